@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(tandem VERSION 0.1.0 LANGUAGES C CXX)
+
+# idlc_generate's INTERFACE_SOURCES must stay GENERATED across directories (dds-runtime.md A.6).
+if(POLICY CMP0118)
+  cmake_policy(SET CMP0118 NEW)
+endif()
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TANDEM_WITH_FASTDDS "Build the Fast DDS 2.9 transport backend" ON)
+option(TANDEM_WITH_CYCLONEDDS "Build the Cyclone DDS 0.10 transport backend" ON)
+option(TANDEM_BUILD_TESTS "Build the test suite" ON)
+option(TANDEM_BUILD_BENCHMARKS "Build the Google Benchmarks" ON)
+# For working on one area in isolation: a list of top-level area names (e.g. "cable;controller")
+# whose component and test directories are configured; empty = everything.
+set(TANDEM_ONLY "" CACHE STRING "Configure only these areas (empty = all)")
+
+# Determinism: no FMA contraction and no fast-math, so that every process of a run and every
+# placement computes the same bits (dds-runtime.md B.1.2).
+add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+include(cmake/TandemHelpers.cmake)
+
+add_subdirectory(idl)
+add_subdirectory(components)
+
+if(TANDEM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,46 @@
+# Small helpers shared by every directory.
+
+# tandem_add_core(NAME SOURCES...): a middleware-free core library. It links Eigen and
+# nlohmann-json only, so no DDS header can creep in.
+function(tandem_add_core name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+endfunction()
+
+# tandem_add_gtest(NAME SOURCES... LIBS ...): one gtest binary, every TEST a ctest entry.
+# Tests that open DDS participants take their domain from tests/support/test_domain.hpp,
+# which hands every concurrently running process its own domain id.
+function(tandem_add_gtest name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} tandem_test_support GTest::gtest GTest::gtest_main)
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
+    ENVIRONMENT "TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+# tandem_add_benchmark(NAME SOURCES... LIBS ...): a Google Benchmark binary (not run by ctest).
+function(tandem_add_benchmark name)
+  if(NOT TANDEM_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  find_package(benchmark REQUIRED)
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main)
+endfunction()
+
+# tandem_dir_selected(DIR OUT): true when TANDEM_ONLY is empty, DIR is always needed (common,
+# support), or DIR's first path element is listed in TANDEM_ONLY.
+function(tandem_dir_selected dir out)
+  string(REGEX REPLACE "/.*" "" area "${dir}")
+  if("${TANDEM_ONLY}" STREQUAL "" OR area STREQUAL "common" OR area IN_LIST TANDEM_ONLY)
+    set(${out} TRUE PARENT_SCOPE)
+  else()
+    set(${out} FALSE PARENT_SCOPE)
+  endif()
+endfunction()

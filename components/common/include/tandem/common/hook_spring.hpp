@@ -1,0 +1,48 @@
+// The hook spring: the spring-damper between a vehicle's cable joint and the first cable node.
+//
+// Both the helicopter core and the cable core evaluate this one law, each against the other
+// side's exchanged state (position and velocity at the start of the step, extrapolated
+// linearly over the RK4 stage). Exchanging states instead of a held force is what keeps the
+// 10 kN/m, 1 ms coupling stable (dds-runtime.md B.1.3). The same law is used between the
+// cable's own masses.
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+
+namespace tandem::physics {
+
+struct SpringDamperParams {
+  double k_n_m = 10000.0;       // [N/m] spring stiffness
+  double c_n_s_m = 0.2;         // [N s/m] damping on the whole relative velocity
+  double rest_length_m = 0.1;   // [m]
+  bool tension_only = false;    // true: a slack segment (r < L) exerts no spring force
+};
+
+/// A point's position and velocity, world frame.
+struct PointState {
+  Eigen::Vector3d p_world_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_world_m_s = Eigen::Vector3d::Zero();
+};
+
+/// The partner's state `tau_s` after the exchanged sample: p + v * tau (FMI-style output
+/// derivative extrapolation), velocity held.
+inline PointState extrapolate(const PointState& s, double tau_s) {
+  return PointState{s.p_world_m + s.v_world_m_s * tau_s, s.v_world_m_s};
+}
+
+/// Force on point a from the segment a-b (cable-payload-model.md):
+///   F_ab = -k (r - L) s / r - c (v_a - v_b),  s = p_a - p_b, r = |s|.
+/// Point b receives -F_ab. At r = 0 the spring direction is undefined and only the damper acts.
+inline Eigen::Vector3d spring_damper_force_on_a(const SpringDamperParams& prm, const Eigen::Vector3d& p_a,
+                                                const Eigen::Vector3d& v_a, const Eigen::Vector3d& p_b,
+                                                const Eigen::Vector3d& v_b) {
+  const Eigen::Vector3d s = p_a - p_b;
+  const double r = s.norm();
+  Eigen::Vector3d f = -prm.c_n_s_m * (v_a - v_b);
+  if (r > 0.0 && !(prm.tension_only && r < prm.rest_length_m)) {
+    f -= prm.k_n_m * (r - prm.rest_length_m) / r * s;
+  }
+  return f;
+}
+
+}  // namespace tandem::physics

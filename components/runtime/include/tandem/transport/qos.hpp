@@ -1,0 +1,51 @@
+// Vendor-neutral QoS: what a profile in qos/profiles.xml resolves to. Every backend maps this
+// struct onto its own API and reads its created entities back into it (for tests). A policy a
+// vendor cannot honour is an error at mapping time, never a silent default.
+#pragma once
+#include <cstdint>
+#include <limits>
+#include <string>
+
+namespace tandem::transport {
+
+inline constexpr int64_t kInfiniteNs = std::numeric_limits<int64_t>::max();
+inline constexpr int32_t kUnlimited = -1;  // resource limits
+
+enum class Reliability { BestEffort, Reliable };
+enum class HistoryKind { KeepLast, KeepAll };
+enum class Durability { Volatile, TransientLocal };
+enum class LivelinessKind { Automatic, ManualByTopic };
+enum class DataRepresentation { Xcdr1 };
+
+struct QosProfile {
+  std::string name;  // e.g. "lockstep::Frame"; not compared by operator==
+  Reliability reliability = Reliability::Reliable;
+  int64_t max_blocking_time_ns = 100'000'000;
+  HistoryKind history = HistoryKind::KeepLast;
+  int32_t history_depth = 1;
+  Durability durability = Durability::Volatile;
+  // Transient-local depth served to late joiners. Cyclone 0.10 takes it from
+  // durability_service.history, not from history (dds-runtime.md B.1.4), so the mapping
+  // mirrors history_depth into it; the loader sets it equal to history_depth.
+  int32_t durability_service_depth = 1;
+  int64_t deadline_ns = kInfiniteNs;
+  int64_t lifespan_ns = kInfiniteNs;
+  LivelinessKind liveliness = LivelinessKind::Automatic;
+  int64_t liveliness_lease_ns = kInfiniteNs;
+  int32_t max_samples = kUnlimited;
+  int32_t max_instances = kUnlimited;
+  int32_t max_samples_per_instance = kUnlimited;
+  DataRepresentation representation = DataRepresentation::Xcdr1;
+
+  bool same_policies(const QosProfile& o) const {
+    return reliability == o.reliability && max_blocking_time_ns == o.max_blocking_time_ns &&
+           history == o.history && history_depth == o.history_depth && durability == o.durability &&
+           durability_service_depth == o.durability_service_depth && deadline_ns == o.deadline_ns &&
+           lifespan_ns == o.lifespan_ns && liveliness == o.liveliness &&
+           liveliness_lease_ns == o.liveliness_lease_ns && max_samples == o.max_samples &&
+           max_instances == o.max_instances && max_samples_per_instance == o.max_samples_per_instance &&
+           representation == o.representation;
+  }
+};
+
+}  // namespace tandem::transport

@@ -1,0 +1,18 @@
+add_subdirectory(support)
+set(tandem_test_dirs
+  common
+  helicopter
+  cable
+  controller
+  kinematic
+  transport
+  interop
+  components
+  integration
+)
+foreach(dir IN LISTS tandem_test_dirs)
+  tandem_dir_selected(${dir} selected)
+  if(selected AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

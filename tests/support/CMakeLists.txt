@@ -1,0 +1,2 @@
+add_library(tandem_test_support STATIC test_domain.cpp)
+target_include_directories(tandem_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
