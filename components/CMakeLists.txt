@@ -3,6 +3,7 @@
 set(tandem_component_dirs
   common
   runtime
+  runtime/exec
   helicopter/core
   cable/core
   controller/core

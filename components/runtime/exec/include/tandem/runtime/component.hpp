@@ -1,0 +1,302 @@
+// The component contract.
+//
+// A component is a thin shell over a middleware-free core. It declares its ports once
+// (topic, instance key, frame schedule, latency), publishes its step-0 frames in initialize(),
+// and in step() reads the frames the executor hands it, calls its core and publishes the
+// frames of the next step. It never waits, never reads the clock and never touches a vendor:
+// the executor (lock-step or asynchronous) owns time and data.
+//
+// Lock-step wait rule (dds-runtime.md B.1.4): at iteration k, for every input port whose
+// `needed_at` schedule contains k, the executor hands the component exactly the frame
+// (key, s*) with s* = the latest step of the port's frame schedule at or before k - latency,
+// never "the latest that arrived". Frames published during iteration k carry step k + 1
+// (step 0 during initialize()).
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "tandem/msg/messages.hpp"
+#include "tandem/runtime/schedule.hpp"
+#include "tandem/transport/transport.hpp"
+
+namespace tandem::runtime {
+
+enum class RunMode { Lockstep, Async };
+
+struct RosterMember {
+  uint32_t component_id = 0;
+  std::string name;  // instance name, e.g. "heli1"
+  std::string kind;  // registered kind, e.g. "helicopter"
+};
+
+/// What a component is built from.
+struct ComponentContext {
+  std::string name;
+  std::string kind;
+  uint32_t component_id = 0;
+  nlohmann::json scenario;  // the effective scenario (defaults plus overrides)
+  nlohmann::json settings;  // this instance's settings from the deployment, e.g. {"vehicle_id": 1}
+  std::vector<RosterMember> roster;
+  RunMode mode = RunMode::Lockstep;
+  uint64_t seed = 0;        // derived from the run seed and the component id
+};
+
+template <class T>
+struct InputHandle {
+  std::size_t index = SIZE_MAX;
+};
+template <class T>
+struct OutputHandle {
+  std::size_t index = SIZE_MAX;
+};
+
+struct InputOptions {
+  std::optional<uint32_t> key;                   // instance (vehicle_id, source_id, ...); none = unkeyed
+  Schedule frames = Schedule::every_step();      // steps at which the producer publishes frames
+  Schedule needed_at = Schedule::every_step();   // iterations at which this component needs it
+  uint64_t latency_steps = 0;                    // L: use the frame for k - L
+  std::optional<int64_t> max_age_ns;             // async runs: older frames count as missing
+                                                 // (default: the topic profile's deadline)
+};
+
+// ---- helpers over the generated structs -------------------------------------------------
+
+template <class T>
+concept FramedMessage = requires(T m) { m.header.step; };
+
+/// The value of the first @key field (0 for unkeyed types).
+template <class T>
+uint32_t message_key(const T& m) {
+  uint32_t key = 0;
+  bool found = false;
+  T::visit(m, [&](const msg::FieldInfo& info, const auto& field) {
+    using F = std::decay_t<decltype(field)>;
+    if constexpr (std::is_integral_v<F>) {
+      if (info.key && !found) {
+        key = static_cast<uint32_t>(field);
+        found = true;
+      }
+    }
+  });
+  return key;
+}
+
+// ---- the executor-side port machinery (components only use the handles) -----------------
+
+/// A received frame with what the executor needs to file it.
+struct ReceivedFrame {
+  uint32_t key = 0;
+  Step step = 0;
+  uint32_t producer_id = 0;
+  uint64_t run_id = 0;
+  int64_t stamp_ns = 0;
+  std::shared_ptr<const void> sample;
+};
+
+class TopicInputBase {
+ public:
+  virtual ~TopicInputBase() = default;
+  virtual void poll(const std::function<void(ReceivedFrame&&)>& sink) = 0;
+};
+
+template <FramedMessage T>
+class TopicInput final : public TopicInputBase {
+ public:
+  explicit TopicInput(transport::Reader<T> reader) : reader_(std::move(reader)) {}
+  void poll(const std::function<void(ReceivedFrame&&)>& sink) override {
+    reader_.take_each([&](const T& m) {
+      sink(ReceivedFrame{message_key(m), m.header.step, m.header.producer_id, m.header.run_id, m.header.stamp_ns,
+                         std::make_shared<const T>(m)});
+    });
+  }
+
+ private:
+  transport::Reader<T> reader_;
+};
+
+struct InputSlot {
+  std::string topic;
+  InputOptions options;
+  int64_t max_age_ns = 0;
+  // lock-step
+  std::map<Step, ReceivedFrame> buffered;
+  Step floor = 0;          // frames below this step were consumed or skipped: one arriving now is a regression
+  // both modes: what get() returns during the current iteration
+  std::shared_ptr<const void> current;
+  // async
+  std::optional<ReceivedFrame> latest;
+  int64_t latest_received_ns = 0;
+};
+
+class OutputBase {
+ public:
+  virtual ~OutputBase() = default;
+  std::string topic;
+  Schedule frames;
+};
+
+template <FramedMessage T>
+class Output final : public OutputBase {
+ public:
+  explicit Output(transport::Writer<T> w) : writer(std::move(w)) {}
+  transport::Writer<T> writer;
+};
+
+/// Resolves a topic name to its QoS profile in the current run mode (from idl/topics.json and
+/// qos/profiles.xml).
+using QosResolver = std::function<transport::QosProfile(const std::string& topic)>;
+
+/// The ports of one component. Built by the executor; the component's declare_ports() calls
+/// input()/output() on it.
+class PortSet {
+ public:
+  PortSet(transport::Participant& participant, QosResolver qos, RunMode mode)
+      : participant_(participant), qos_(std::move(qos)), mode_(mode) {}
+
+  template <FramedMessage T>
+  InputHandle<T> input(const std::string& topic, InputOptions options) {
+    auto it = topic_inputs_.find(topic);
+    const transport::QosProfile profile = qos_(topic);
+    if (it == topic_inputs_.end()) {
+      auto reader = participant_.create_reader<T>(topic, profile);
+      it = topic_inputs_.emplace(topic, std::make_unique<TopicInput<T>>(std::move(reader))).first;
+      topic_order_.push_back(topic);
+    }
+    InputSlot slot;
+    slot.topic = topic;
+    slot.options = options;
+    slot.max_age_ns = options.max_age_ns.value_or(profile.deadline_ns);
+    slots_.push_back(std::move(slot));
+    return InputHandle<T>{slots_.size() - 1};
+  }
+
+  template <FramedMessage T>
+  OutputHandle<T> output(const std::string& topic, Schedule frames) {
+    auto out = std::make_unique<Output<T>>(participant_.create_writer<T>(topic, qos_(topic)));
+    out->topic = topic;
+    out->frames = frames;
+    outputs_.push_back(std::move(out));
+    return OutputHandle<T>{outputs_.size() - 1};
+  }
+
+  RunMode mode() const { return mode_; }
+  std::vector<InputSlot>& slots() { return slots_; }
+  std::vector<std::unique_ptr<OutputBase>>& outputs() { return outputs_; }
+  /// Topic readers in the order the component declared them (a fixed poll order).
+  std::vector<std::pair<std::string, TopicInputBase*>> topic_inputs() {
+    std::vector<std::pair<std::string, TopicInputBase*>> v;
+    for (const auto& t : topic_order_) v.emplace_back(t, topic_inputs_.at(t).get());
+    return v;
+  }
+
+ private:
+  transport::Participant& participant_;
+  QosResolver qos_;
+  RunMode mode_;
+  std::map<std::string, std::unique_ptr<TopicInputBase>> topic_inputs_;
+  std::vector<std::string> topic_order_;
+  std::vector<InputSlot> slots_;
+  std::vector<std::unique_ptr<OutputBase>> outputs_;
+};
+
+/// What initialize() and step() see: the iteration, the inputs resolved for it, and the
+/// outputs. The executor fills every frame header (producer, step, run id, stamp).
+class StepIO {
+ public:
+  StepIO(PortSet& ports, uint32_t producer_id, uint64_t run_id, RunMode mode)
+      : ports_(ports), producer_id_(producer_id), run_id_(run_id), mode_(mode) {}
+
+  /// The iteration being computed (k); frames published now carry step k + 1.
+  Step k() const { return k_; }
+  /// [ns] simulated time of iteration k.
+  int64_t t_ns() const { return static_cast<int64_t>(k_) * kStepNs; }
+  bool initializing() const { return initializing_; }
+  RunMode mode() const { return mode_; }
+
+  /// The frame for this iteration, or nullptr when the port's schedule names none yet
+  /// (lock-step) or nothing fresh arrived (async).
+  template <class T>
+  const T* get(InputHandle<T> h) const {
+    return static_cast<const T*>(ports_.slots().at(h.index).current.get());
+  }
+
+  template <FramedMessage T>
+  void publish(OutputHandle<T> h, T sample) {
+    auto& base = *ports_.outputs().at(h.index);
+    const Step step = initializing_ ? 0 : k_ + 1;
+    if (!base.frames.contains(step)) {
+      throw std::logic_error("component publishes " + base.topic + " at step " + std::to_string(step) +
+                             ", which its declared schedule does not contain");
+    }
+    sample.header.producer_id = producer_id_;
+    sample.header.step = step;
+    sample.header.run_id = run_id_;
+    sample.header.stamp_ns = stamp_for(step);
+    static_cast<Output<T>&>(base).writer.write(sample);
+  }
+
+  // executor side
+  void begin(Step k, bool initializing, int64_t wall_stamp_ns) {
+    k_ = k;
+    initializing_ = initializing;
+    wall_stamp_ns_ = wall_stamp_ns;
+  }
+
+ private:
+  int64_t stamp_for(Step step) const {
+    return mode_ == RunMode::Lockstep ? static_cast<int64_t>(step) * kStepNs : wall_stamp_ns_;
+  }
+  PortSet& ports_;
+  uint32_t producer_id_;
+  uint64_t run_id_;
+  RunMode mode_;
+  Step k_ = 0;
+  bool initializing_ = true;
+  int64_t wall_stamp_ns_ = 0;
+};
+
+class Component {
+ public:
+  virtual ~Component() = default;
+  /// Declares every input and output (called once, before initialize()).
+  virtual void declare_ports(PortSet& ports) = 0;
+  /// Publishes the step-0 frames from the configuration.
+  virtual void initialize(StepIO& io) = 0;
+  /// Computes iteration k -> k + 1 from the inputs the executor resolved for k.
+  virtual void step(StepIO& io) = 0;
+  /// 64-bit digest of the component's full state after the last initialize()/step().
+  virtual uint64_t digest() const = 0;
+  /// Values for the run's per-step CSV (name -> value), sampled by the executor when asked;
+  /// empty by default.
+  virtual void csv_columns(std::vector<std::pair<std::string, double>>& /*out*/) const {}
+};
+
+using ComponentFactory = std::function<std::unique_ptr<Component>(const ComponentContext&)>;
+
+/// Components registered by kind name; a deployment names them.
+class ComponentRegistry {
+ public:
+  static ComponentRegistry& instance();
+  void add(const std::string& kind, ComponentFactory factory);
+  std::unique_ptr<Component> make(const ComponentContext& ctx) const;
+  bool has(const std::string& kind) const { return factories_.count(kind) != 0; }
+  std::vector<std::string> kinds() const;
+
+ private:
+  std::map<std::string, ComponentFactory> factories_;
+};
+
+/// Error in a run's configuration or protocol; the message names the culprit.
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace tandem::runtime

@@ -1,0 +1,81 @@
+// The executors: they own time and data for the components hosted in one process.
+//
+// Lock-step (RunMode::Lockstep): integer 1 ms steps; a component computes iteration k only when
+// it holds, for every input, the exact frame the wait rule names (component.hpp); Progress
+// samples carry per-step digests and drive the flow-control window; a READY barrier precedes
+// step 0; a member that goes silent for longer than the Progress lease, a duplicate or
+// regressed frame, an ABORT from anyone, or a stall aborts the run with a message naming the
+// culprit. The numbers never depend on timing, placement or vendor.
+//
+// Asynchronous (RunMode::Async): the same components paced by the wall clock (times a
+// real-time factor); inputs are the latest frames not older than their maximum age.
+//
+// One executor runs every local component of a process in one thread, in a fixed order, so
+// a single-process run needs no locks and stays deterministic.
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tandem/runtime/component.hpp"
+
+namespace tandem::runtime {
+
+struct RunOptions {
+  RunMode mode = RunMode::Lockstep;
+  uint64_t steps = 0;        // iterations to run (the run covers t = 0 .. steps * 1 ms)
+  uint64_t run_id = 0;
+  uint32_t window_steps = 16;  // W: nobody runs more than W steps ahead of the slowest member
+  std::chrono::milliseconds stall_timeout{10'000};
+  std::chrono::milliseconds start_timeout{60'000};
+  std::chrono::milliseconds done_timeout{30'000};
+  double realtime_factor = 1.0;  // async pacing: simulated seconds per wall second
+  /// Called after every completed iteration of every local component (lock-step digests).
+  std::function<void(uint32_t component_id, Step k, uint64_t digest)> on_digest;
+  /// Called about twice a second with the slowest local step, for progress display.
+  std::function<void(Step done_steps, uint64_t total_steps, double wall_s)> on_progress;
+};
+
+struct MemberStatus {
+  RosterMember member;
+  int64_t last_completed_step = -2;  // -2 = never heard, -1 = ready
+  msg::ProgressState state = msg::ProgressState::PROGRESS_READY;
+  uint64_t digest = 0;
+  std::string reason;
+  bool heard = false;
+};
+
+struct RunResult {
+  int exit_code = 0;       // 0 done; 2 aborted
+  std::string message;     // why it aborted, naming the culprit
+  double wall_s = 0;
+  double realtime_factor = 0;  // simulated / wall time of the stepping phase
+  std::vector<MemberStatus> members;  // as last heard, in roster order
+  /// Digest over every member's last digest, in roster order (equal across placements).
+  uint64_t final_digest = 0;
+};
+
+class Executor {
+ public:
+  Executor(transport::Participant& participant, QosResolver qos, std::vector<RosterMember> roster,
+           RunOptions options);
+  ~Executor();
+
+  /// Hosts one roster member in this process. Components are stepped in the order added.
+  void add(const RosterMember& member, std::unique_ptr<Component> component);
+  /// The hosted component with this id (for the app layer to read results after the run).
+  Component* component(uint32_t component_id);
+
+  RunResult run();
+
+ private:
+  struct Local;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tandem::runtime

@@ -1,0 +1,172 @@
+// Strict reading of JSON configuration (scenarios, deployments): every value is read through
+// a JsonReader that knows its file and JSON path, every key must be known, and every error
+// names the file and the path, e.g.
+//   scenarios/figure-eight.json: $.wind.windows[0].t_end_s: expected a number, got "120"
+#pragma once
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tandem::runtime {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads a JSON file; a missing file or a syntax error names the file (and the byte offset).
+nlohmann::json read_json_file(const std::string& path);
+
+class JsonReader {
+ public:
+  JsonReader(const nlohmann::json& value, std::string file, std::string path = "$")
+      : value_(value), file_(std::move(file)), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& what) const { throw ConfigError(file_ + ": " + path_ + ": " + what); }
+  [[noreturn]] void fail_key(const std::string& key, const std::string& what) const {
+    throw ConfigError(file_ + ": " + path_ + "." + key + ": " + what);
+  }
+
+  const nlohmann::json& json() const { return value_; }
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+
+  bool has(const std::string& key) const {
+    expect_object();
+    return value_.contains(key);
+  }
+
+  /// A child object or array, marking `key` as known.
+  JsonReader child(const std::string& key) {
+    expect_object();
+    seen_.insert(key);
+    if (!value_.contains(key)) fail_key(key, "missing");
+    return JsonReader(value_.at(key), file_, path_ + "." + key);
+  }
+  JsonReader element(std::size_t i) const {
+    return JsonReader(value_.at(i), file_, path_ + "[" + std::to_string(i) + "]");
+  }
+  std::size_t array_size() const {
+    if (!value_.is_array()) fail("expected an array, got " + type_of(value_));
+    return value_.size();
+  }
+
+  double number(const std::string& key) { return number_value(take(key), key); }
+  double number(const std::string& key, double fallback) { return has_mark(key) ? number(key) : fallback; }
+  /// A number in [lo, hi].
+  double number_in(const std::string& key, double lo, double hi) {
+    const double v = number(key);
+    if (!(v >= lo && v <= hi))
+      fail_key(key, "value " + nlohmann::json(v).dump() + " is outside [" + nlohmann::json(lo).dump() + ", " +
+                        nlohmann::json(hi).dump() + "]");
+    return v;
+  }
+  int64_t integer(const std::string& key) {
+    const auto& v = take(key);
+    if (!v.is_number_integer()) fail_key(key, "expected an integer, got " + describe(v));
+    return v.get<int64_t>();
+  }
+  int64_t integer(const std::string& key, int64_t fallback) { return has_mark(key) ? integer(key) : fallback; }
+  int64_t integer_in(const std::string& key, int64_t lo, int64_t hi) {
+    const int64_t v = integer(key);
+    if (v < lo || v > hi)
+      fail_key(key, "value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  std::string string(const std::string& key) {
+    const auto& v = take(key);
+    if (!v.is_string()) fail_key(key, "expected a string, got " + describe(v));
+    return v.get<std::string>();
+  }
+  std::string string(const std::string& key, const std::string& fallback) {
+    return has_mark(key) ? string(key) : fallback;
+  }
+  std::string one_of(const std::string& key, const std::vector<std::string>& allowed) {
+    return check_one_of(key, string(key), allowed);
+  }
+  std::string one_of(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback) {
+    return has_mark(key) ? one_of(key, allowed) : fallback;
+  }
+  bool boolean(const std::string& key) {
+    const auto& v = take(key);
+    if (!v.is_boolean()) fail_key(key, "expected true or false, got " + describe(v));
+    return v.get<bool>();
+  }
+  bool boolean(const std::string& key, bool fallback) { return has_mark(key) ? boolean(key) : fallback; }
+  /// A fixed-length array of numbers.
+  std::vector<double> numbers(const std::string& key, std::size_t n) {
+    const auto& v = take(key);
+    if (!v.is_array() || v.size() != n)
+      fail_key(key, "expected an array of " + std::to_string(n) + " numbers, got " + describe(v));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n; ++i) out.push_back(number_value(v[i], key + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+  std::vector<std::string> strings(const std::string& key) {
+    const auto& v = take(key);
+    if (!v.is_array()) fail_key(key, "expected an array of strings, got " + describe(v));
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_string()) fail_key(key + "[" + std::to_string(i) + "]", "expected a string, got " + describe(v[i]));
+      out.push_back(v[i].get<std::string>());
+    }
+    return out;
+  }
+  /// Marks a key as known without reading it (it is handed to another loader).
+  const nlohmann::json& raw(const std::string& key) { return take(key); }
+  void ignore(const std::string& key) { seen_.insert(key); }
+
+  /// Fails if the object has a key nobody read: a typo must not pass silently.
+  void done() const {
+    expect_object();
+    for (const auto& [k, v] : value_.items()) {
+      if (!seen_.count(k)) fail_key(k, "unknown key");
+    }
+  }
+
+  static std::string type_of(const nlohmann::json& v) { return v.type_name(); }
+  static std::string describe(const nlohmann::json& v) {
+    std::string d = v.dump();
+    if (d.size() > 40) d = d.substr(0, 37) + "...";
+    return std::string(v.type_name()) + " " + d;
+  }
+
+ private:
+  void expect_object() const {
+    if (!value_.is_object()) fail("expected an object, got " + describe(value_));
+  }
+  bool has_mark(const std::string& key) {
+    expect_object();
+    seen_.insert(key);
+    return value_.contains(key);
+  }
+  const nlohmann::json& take(const std::string& key) {
+    expect_object();
+    seen_.insert(key);
+    if (!value_.contains(key)) fail_key(key, "missing");
+    return value_.at(key);
+  }
+  double number_value(const nlohmann::json& v, const std::string& key) const {
+    if (!v.is_number()) fail_key(key, "expected a number, got " + describe(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail_key(key, "expected a finite number");
+    return d;
+  }
+  std::string check_one_of(const std::string& key, const std::string& v, const std::vector<std::string>& allowed) {
+    for (const auto& a : allowed)
+      if (a == v) return v;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail_key(key, "'" + v + "' is not one of: " + list);
+  }
+
+  const nlohmann::json& value_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace tandem::runtime

@@ -1,0 +1,470 @@
+#include "tandem/runtime/executor.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <sstream>
+#include <thread>
+
+#include "tandem/runtime/digest.hpp"
+
+namespace tandem::runtime {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr const char* kProgressTopic = "tandem/progress";
+
+int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+struct Executor::Local {
+  RosterMember member;
+  std::unique_ptr<Component> component;
+  std::unique_ptr<PortSet> ports;
+  std::unique_ptr<StepIO> io;
+  transport::Writer<msg::Progress> progress;
+  Step next_k = 0;
+  bool done = false;
+  uint64_t last_digest = 0;
+  msg::ProgressState state = msg::ProgressState::PROGRESS_READY;
+};
+
+struct Executor::Impl {
+  transport::Participant& participant;
+  QosResolver qos;
+  std::vector<RosterMember> roster;
+  RunOptions opt;
+  std::vector<std::unique_ptr<Local>> locals;
+  transport::Reader<msg::Progress> progress_reader;
+  std::map<uint32_t, MemberStatus> members;
+  std::map<uint32_t, Clock::time_point> last_heard;
+  std::chrono::nanoseconds lease{std::chrono::seconds(2)};
+  Clock::time_point last_heartbeat{};
+  std::string abort_reason;
+
+  Impl(transport::Participant& p, QosResolver q, std::vector<RosterMember> r, RunOptions o)
+      : participant(p), qos(std::move(q)), roster(std::move(r)), opt(std::move(o)) {
+    for (const auto& m : roster) {
+      MemberStatus status;
+      status.member = m;
+      members[m.component_id] = status;
+    }
+    const auto prof = qos(kProgressTopic);
+    if (prof.liveliness_lease_ns != transport::kInfiniteNs) lease = std::chrono::nanoseconds(prof.liveliness_lease_ns);
+    progress_reader = participant.create_reader<msg::Progress>(kProgressTopic, prof);
+  }
+
+  std::string member_name(uint32_t id) const {
+    auto it = members.find(id);
+    if (it == members.end()) return "component " + std::to_string(id);
+    return it->second.member.name + " (id " + std::to_string(id) + ")";
+  }
+
+  void abort(const std::string& why) {
+    if (abort_reason.empty()) abort_reason = why;
+  }
+
+  void publish_progress(Local& l, int64_t last_step, msg::ProgressState state, const std::string& reason = {}) {
+    msg::Progress p;
+    p.component_id = l.member.component_id;
+    p.header.producer_id = l.member.component_id;
+    p.header.step = last_step < 0 ? 0 : static_cast<Step>(last_step);
+    p.header.run_id = opt.run_id;
+    p.header.stamp_ns = opt.mode == RunMode::Lockstep ? std::max<int64_t>(last_step, 0) * kStepNs : realtime_ns();
+    p.last_completed_step = last_step;
+    p.state = state;
+    p.digest = l.last_digest;
+    p.reason = reason.substr(0, 128);
+    l.state = state;
+    l.progress.write(p);
+  }
+
+  void heartbeat_if_due() {
+    const auto now = Clock::now();
+    if (now - last_heartbeat < lease / 4) return;
+    last_heartbeat = now;
+    for (auto& l : locals) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, l->state);
+  }
+
+  /// Takes every Progress sample; aborts on ABORT from anyone or on a regressed step.
+  void poll_progress() {
+    progress_reader.take_each([&](const msg::Progress& p) {
+      if (p.header.run_id != opt.run_id) return;  // another run's leftovers
+      auto it = members.find(p.component_id);
+      if (it == members.end()) return;  // not in the roster: ignored (observers, strangers)
+      MemberStatus& m = it->second;
+      if (m.heard && p.last_completed_step < m.last_completed_step) {
+        abort("protocol error: " + member_name(p.component_id) + " progress regressed from step " +
+              std::to_string(m.last_completed_step) + " to " + std::to_string(p.last_completed_step));
+      }
+      m.heard = true;
+      m.last_completed_step = p.last_completed_step;
+      m.state = p.state;
+      m.digest = p.digest;
+      m.reason = p.reason;
+      last_heard[p.component_id] = Clock::now();
+      if (p.state == msg::ProgressState::PROGRESS_ABORT && !is_local(p.component_id)) {
+        abort("aborted by " + member_name(p.component_id) + ": " + p.reason);
+      }
+    });
+  }
+
+  bool is_local(uint32_t id) const {
+    return std::any_of(locals.begin(), locals.end(), [&](const auto& l) { return l->member.component_id == id; });
+  }
+
+  /// A remote member that was heard once and has been silent for longer than the lease has
+  /// died or hangs: its DDS liveliness alone would not show a hang, its Progress heartbeat does.
+  void check_silence() {
+    const auto now = Clock::now();
+    for (auto& [id, m] : members) {
+      if (is_local(id) || !m.heard || m.state == msg::ProgressState::PROGRESS_DONE) continue;
+      const auto silent = now - last_heard[id];
+      if (silent > lease) {
+        std::ostringstream s;
+        s.precision(2);
+        s << std::fixed << "member " << member_name(id) << " lost: no progress for "
+          << std::chrono::duration<double>(silent).count() << " s (lease "
+          << std::chrono::duration<double>(lease).count() << " s) at step " << m.last_completed_step;
+        abort(s.str());
+      }
+    }
+  }
+
+  /// Files received frames into the component's input slots, checking the protocol.
+  void poll_inputs(Local& l) {
+    auto& slots = l.ports->slots();
+    for (auto& [topic, input] : l.ports->topic_inputs()) {
+      input->poll([&](ReceivedFrame&& f) {
+        if (f.run_id != opt.run_id) return;
+        for (auto& slot : slots) {
+          if (slot.topic != topic) continue;
+          if (slot.options.key && *slot.options.key != f.key) continue;
+          file_frame(l, slot, f);
+        }
+      });
+    }
+  }
+
+  void file_frame(Local& l, InputSlot& slot, const ReceivedFrame& f) {
+    const std::string where = slot.topic + (slot.options.key ? " key " + std::to_string(*slot.options.key) : "") +
+                              " step " + std::to_string(f.step) + " from " + member_name(f.producer_id);
+    if (opt.mode == RunMode::Async) {
+      if (!slot.latest || f.step >= slot.latest->step) {
+        slot.latest = f;
+        slot.latest_received_ns = realtime_ns();
+      }
+      return;
+    }
+    if (!slot.options.frames.contains(f.step)) {
+      abort("protocol error: " + l.member.name + " received " + where + ", a step its schedule does not contain");
+    } else if (f.step < slot.floor) {
+      abort("protocol error: " + l.member.name + " received regressed frame " + where);
+    } else if (!slot.buffered.emplace(f.step, f).second) {
+      abort("protocol error: " + l.member.name + " received duplicate frame " + where);
+    }
+  }
+
+  /// The wait rule for iteration k. Fills `missing` with what is not there yet.
+  bool inputs_ready(Local& l, Step k, std::string* missing) {
+    for (auto& slot : l.ports->slots()) {
+      if (!slot.options.needed_at.contains(k)) continue;
+      const auto s = slot.options.frames.latest_at_or_before(static_cast<int64_t>(k) -
+                                                              static_cast<int64_t>(slot.options.latency_steps));
+      if (!s) continue;  // the schedule names no frame yet: the component starts from its configuration
+      if (!slot.buffered.count(*s)) {
+        if (missing) {
+          *missing = slot.topic + (slot.options.key ? " key " + std::to_string(*slot.options.key) : "") + " step " +
+                     std::to_string(*s);
+        }
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Hands the component the frames of iteration k and drops those no later iteration needs.
+  void resolve_inputs(Local& l, Step k) {
+    for (auto& slot : l.ports->slots()) {
+      if (!slot.options.needed_at.contains(k)) continue;
+      const auto s = slot.options.frames.latest_at_or_before(static_cast<int64_t>(k) -
+                                                              static_cast<int64_t>(slot.options.latency_steps));
+      if (!s) {
+        slot.current.reset();
+        continue;
+      }
+      slot.current = slot.buffered.at(*s).sample;
+      slot.buffered.erase(slot.buffered.begin(), slot.buffered.find(*s));
+      slot.floor = *s;
+    }
+  }
+
+  void resolve_inputs_async(Local& l) {
+    const int64_t now = realtime_ns();
+    for (auto& slot : l.ports->slots()) {
+      if (!slot.latest) {
+        slot.current.reset();
+        continue;
+      }
+      const int64_t age = now - slot.latest->stamp_ns;
+      const bool fresh = slot.max_age_ns == transport::kInfiniteNs || age <= slot.max_age_ns;
+      slot.current = fresh ? slot.latest->sample : nullptr;
+    }
+  }
+
+  /// Flow control: nobody starts iteration k before every member has completed k - 1 - W.
+  bool window_open(Step k) const {
+    const int64_t need = static_cast<int64_t>(k) - 1 - static_cast<int64_t>(opt.window_steps);
+    for (const auto& [id, m] : members) {
+      if (m.state == msg::ProgressState::PROGRESS_DONE) continue;
+      if (m.last_completed_step < need) return false;
+    }
+    return true;
+  }
+
+  std::string not_ready_members() const {
+    std::string s;
+    for (const auto& [id, m] : members) {
+      if (!m.heard) s += (s.empty() ? "" : ", ") + member_name(id);
+    }
+    return s;
+  }
+
+  void step_local(Local& l) {
+    const Step k = l.next_k;
+    l.io->begin(k, false, realtime_ns());
+    l.component->step(*l.io);
+    l.last_digest = l.component->digest();
+    if (opt.on_digest) opt.on_digest(l.member.component_id, k, l.last_digest);
+    ++l.next_k;
+    l.done = l.next_k >= opt.steps;
+    // Async runs publish progress at 10 Hz: there it only carries liveliness and digests.
+    if (opt.mode == RunMode::Lockstep || l.done || k % 100 == 0) {
+      publish_progress(l, static_cast<int64_t>(k),
+                       l.done ? msg::ProgressState::PROGRESS_DONE : msg::ProgressState::PROGRESS_RUNNING);
+    }
+  }
+
+  RunResult finish(Clock::time_point t0, double step_wall_s) {
+    RunResult r;
+    r.wall_s = seconds_since(t0);
+    uint64_t slowest = opt.steps;
+    for (const auto& l : locals) slowest = std::min<uint64_t>(slowest, l->next_k);
+    r.realtime_factor = step_wall_s > 0 ? (static_cast<double>(slowest) * 1e-3) / step_wall_s : 0;
+    Digest all;
+    for (const auto& m : roster) {
+      r.members.push_back(members.at(m.component_id));
+      all.u64(members.at(m.component_id).digest);
+    }
+    r.final_digest = all.value();
+    if (!abort_reason.empty()) {
+      r.exit_code = 2;
+      r.message = abort_reason;
+      for (auto& l : locals) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, msg::ProgressState::PROGRESS_ABORT, abort_reason);
+      // Give the ABORT samples a moment to leave before the writers are destroyed.
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    return r;
+  }
+
+  void wait_all_ready(Clock::time_point t0) {
+    for (;;) {
+      const uint64_t gen = participant.notifier().generation();
+      poll_progress();
+      heartbeat_if_due();
+      if (!abort_reason.empty()) return;
+      if (std::all_of(members.begin(), members.end(), [](const auto& kv) { return kv.second.heard; })) return;
+      if (Clock::now() - t0 > opt.start_timeout) {
+        abort("start: members never became ready within " + std::to_string(opt.start_timeout.count() / 1000) +
+              " s: " + not_ready_members());
+        return;
+      }
+      participant.notifier().wait_for(gen, std::chrono::milliseconds(20));
+    }
+  }
+
+  void wait_all_done() {
+    const auto t0 = Clock::now();
+    for (;;) {
+      const uint64_t gen = participant.notifier().generation();
+      poll_progress();
+      heartbeat_if_due();
+      if (!abort_reason.empty()) return;
+      const bool all_done = std::all_of(members.begin(), members.end(), [](const auto& kv) {
+        return kv.second.state == msg::ProgressState::PROGRESS_DONE;
+      });
+      if (all_done) return;
+      check_silence();
+      if (Clock::now() - t0 > opt.done_timeout) {
+        std::string waiting;
+        for (const auto& [id, m] : members)
+          if (m.state != msg::ProgressState::PROGRESS_DONE) waiting += (waiting.empty() ? "" : ", ") + member_name(id);
+        abort("end: members did not finish within " + std::to_string(opt.done_timeout.count() / 1000) + " s: " + waiting);
+        return;
+      }
+      participant.notifier().wait_for(gen, std::chrono::milliseconds(20));
+    }
+  }
+
+  RunResult run_lockstep(Clock::time_point t0) {
+    wait_all_ready(t0);
+    if (!abort_reason.empty()) return finish(t0, 0);
+    const auto t_steps = Clock::now();
+    auto last_progress = Clock::now();
+    auto last_report = Clock::now();
+    while (abort_reason.empty() &&
+           std::any_of(locals.begin(), locals.end(), [](const auto& l) { return !l->done; })) {
+      const uint64_t gen = participant.notifier().generation();
+      poll_progress();
+      bool progressed = false;
+      for (auto& l : locals) {
+        if (!abort_reason.empty()) break;
+        poll_inputs(*l);
+        // Step as far as the inputs and the window allow before polling the others again.
+        while (!l->done && abort_reason.empty() && window_open(l->next_k) && inputs_ready(*l, l->next_k, nullptr)) {
+          resolve_inputs(*l, l->next_k);
+          step_local(*l);
+          // Our own progress counts for the window at once.
+          auto& me = members.at(l->member.component_id);
+          me.heard = true;
+          me.last_completed_step = static_cast<int64_t>(l->next_k) - 1;
+          me.digest = l->last_digest;
+          me.state = l->state;
+          progressed = true;
+          poll_inputs(*l);
+        }
+      }
+      const auto now = Clock::now();
+      if (progressed) {
+        last_progress = now;
+        if (opt.on_progress && now - last_report > std::chrono::milliseconds(500)) {
+          last_report = now;
+          opt.on_progress(slowest_local(), opt.steps, seconds_since(t_steps));
+        }
+        continue;
+      }
+      check_silence();
+      heartbeat_if_due();
+      if (now - last_progress > opt.stall_timeout) {
+        std::string what = "stalled for " + std::to_string(opt.stall_timeout.count() / 1000) + " s:";
+        for (auto& l : locals) {
+          if (l->done) continue;
+          std::string missing;
+          if (!window_open(l->next_k)) {
+            missing = "the flow-control window (slowest member behind step " +
+                      std::to_string(static_cast<int64_t>(l->next_k) - 1 - static_cast<int64_t>(opt.window_steps)) + ")";
+          } else if (!inputs_ready(*l, l->next_k, &missing)) {
+          }
+          what += " " + l->member.name + " at step " + std::to_string(l->next_k) + " waits for " + missing + ";";
+        }
+        abort(what);
+        break;
+      }
+      participant.notifier().wait_for(gen, std::chrono::milliseconds(20));
+    }
+    const double step_wall = seconds_since(t_steps);
+    if (abort_reason.empty()) {
+      if (opt.on_progress) opt.on_progress(slowest_local(), opt.steps, step_wall);
+      wait_all_done();
+    }
+    return finish(t0, step_wall);
+  }
+
+  RunResult run_async(Clock::time_point t0) {
+    wait_all_ready(t0);
+    if (!abort_reason.empty()) return finish(t0, 0);
+    const auto t_steps = Clock::now();
+    auto last_report = Clock::now();
+    for (Step k = 0; k < opt.steps && abort_reason.empty(); ++k) {
+      const auto due = t_steps + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(k) * kStepNs /
+                                                                                std::max(1e-6, opt.realtime_factor)));
+      std::this_thread::sleep_until(due);
+      poll_progress();
+      check_silence();
+      for (auto& l : locals) {
+        poll_inputs(*l);
+        resolve_inputs_async(*l);
+        step_local(*l);
+      }
+      heartbeat_if_due();
+      if (opt.on_progress && Clock::now() - last_report > std::chrono::milliseconds(500)) {
+        last_report = Clock::now();
+        opt.on_progress(k + 1, opt.steps, seconds_since(t_steps));
+      }
+    }
+    const double step_wall = seconds_since(t_steps);
+    if (abort_reason.empty()) {
+      if (opt.on_progress) opt.on_progress(opt.steps, opt.steps, step_wall);
+      for (auto& l : locals) {
+        if (l->state != msg::ProgressState::PROGRESS_DONE)
+          publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, msg::ProgressState::PROGRESS_DONE);
+        members.at(l->member.component_id).state = msg::ProgressState::PROGRESS_DONE;
+      }
+      wait_all_done();
+    }
+    return finish(t0, step_wall);
+  }
+
+  Step slowest_local() const {
+    Step s = opt.steps;
+    for (const auto& l : locals) s = std::min<Step>(s, l->next_k);
+    return s;
+  }
+};
+
+Executor::Executor(transport::Participant& participant, QosResolver qos, std::vector<RosterMember> roster,
+                   RunOptions options)
+    : impl_(std::make_unique<Impl>(participant, std::move(qos), std::move(roster), std::move(options))) {}
+
+Executor::~Executor() = default;
+
+void Executor::add(const RosterMember& member, std::unique_ptr<Component> component) {
+  if (!impl_->members.count(member.component_id)) {
+    throw RunError("component " + member.name + " (id " + std::to_string(member.component_id) +
+                   ") is not in the run's roster");
+  }
+  auto l = std::make_unique<Local>();
+  l->member = member;
+  l->component = std::move(component);
+  l->ports = std::make_unique<PortSet>(impl_->participant, impl_->qos, impl_->opt.mode);
+  l->io = std::make_unique<StepIO>(*l->ports, member.component_id, impl_->opt.run_id, impl_->opt.mode);
+  l->progress = impl_->participant.create_writer<msg::Progress>(kProgressTopic, impl_->qos(kProgressTopic));
+  impl_->locals.push_back(std::move(l));
+}
+
+Component* Executor::component(uint32_t component_id) {
+  for (auto& l : impl_->locals)
+    if (l->member.component_id == component_id) return l->component.get();
+  return nullptr;
+}
+
+RunResult Executor::run() {
+  const auto t0 = Clock::now();
+  Impl& im = *impl_;
+  // Every local component creates its entities first, then publishes its step-0 frames and
+  // READY: transient-local frames reach readers that match later (dds-runtime.md A.2.2).
+  for (auto& l : im.locals) l->component->declare_ports(*l->ports);
+  for (auto& l : im.locals) {
+    l->io->begin(0, true, realtime_ns());
+    l->component->initialize(*l->io);
+    l->last_digest = l->component->digest();
+    im.publish_progress(*l, -1, msg::ProgressState::PROGRESS_READY);
+    auto& me = im.members.at(l->member.component_id);
+    me.heard = true;
+    me.last_completed_step = -1;
+    me.digest = l->last_digest;
+  }
+  return im.opt.mode == RunMode::Lockstep ? im.run_lockstep(t0) : im.run_async(t0);
+}
+
+}  // namespace tandem::runtime

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The README's test command: install, build, and run the default test set (everything but
+# the long "soak" runs) on both DDS vendors for real.
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$repo/deploy/build.sh"
+build="${TANDEM_BUILD_DIR:-$repo/build}"
+cd "$build"
+start=$(date +%s)
+ctest --output-on-failure -j "${TANDEM_TEST_JOBS:-2}" -LE soak "$@"
+echo "tests: wall time $(( $(date +%s) - start )) s"
