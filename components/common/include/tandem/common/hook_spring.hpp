@@ -45,4 +45,15 @@ inline Eigen::Vector3d spring_damper_force_on_a(const SpringDamperParams& prm, c
   return f;
 }
 
+/// [J] Elastic energy stored in the segment a-b, the potential of the spring part of
+/// spring_damper_force_on_a: 1/2 k (r - L)^2, and 0 for a slack tension-only segment.
+/// (Added for energy diagnostics; the damper has no potential.)
+inline double spring_potential_energy_j(const SpringDamperParams& prm, const Eigen::Vector3d& p_a,
+                                        const Eigen::Vector3d& p_b) {
+  const double r = (p_a - p_b).norm();
+  if (prm.tension_only && r < prm.rest_length_m) return 0.0;
+  const double stretch_m = r - prm.rest_length_m;
+  return 0.5 * prm.k_n_m * stretch_m * stretch_m;
+}
+
 }  // namespace tandem::physics

@@ -1,0 +1,21 @@
+# Cable core tests (label "core"): analytic and reference checks of tandem_cable_core.
+tandem_add_gtest(test_cable_core
+  SOURCES
+    test_cable_params.cpp
+    test_cable_static.cpp
+    test_cable_swing.cpp
+    test_cable_stability.cpp
+    test_cable_ground.cpp
+    test_cable_drag.cpp
+    test_cable_coupling.cpp
+    test_cable_determinism.cpp
+  LIBS tandem_cable_core
+  LABELS core
+  TIMEOUT 120)
+
+tandem_add_benchmark(bench_cable_step
+  SOURCES bench_cable_step.cpp
+  LIBS tandem_cable_core)
+if(TARGET bench_cable_step)
+  target_compile_definitions(bench_cable_step PRIVATE TANDEM_CABLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
