@@ -24,11 +24,13 @@
 
 #include "tandem/msg/messages.hpp"
 #include "tandem/runtime/schedule.hpp"
+#include "tandem/transport/topics.hpp"
 #include "tandem/transport/transport.hpp"
 
 namespace tandem::runtime {
 
-enum class RunMode { Lockstep, Async };
+/// The run mode selects the executor and the QoS profile library (idl/topics.json).
+using RunMode = transport::RunMode;
 
 struct RosterMember {
   uint32_t component_id = 0;

@@ -1,16 +1,18 @@
-// Strict reading of JSON configuration (scenarios, deployments): every value is read through
+// Strict reading of JSON configuration (scenarios, deployments, core parameters): every value is read through
 // a JsonReader that knows its file and JSON path, every key must be known, and every error
 // names the file and the path, e.g.
 //   scenarios/figure-eight.json: $.wind.windows[0].t_end_s: expected a number, got "120"
 #pragma once
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace tandem::runtime {
+namespace tandem::config {
 
 class ConfigError : public std::runtime_error {
  public:
@@ -18,7 +20,17 @@ class ConfigError : public std::runtime_error {
 };
 
 /// Reads a JSON file; a missing file or a syntax error names the file (and the byte offset).
-nlohmann::json read_json_file(const std::string& path);
+inline nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return nlohmann::json::parse(buffer.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ConfigError(path + ": invalid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  }
+}
 
 class JsonReader {
  public:
@@ -169,4 +181,4 @@ class JsonReader {
   std::set<std::string> seen_;
 };
 
-}  // namespace tandem::runtime
+}  // namespace tandem::config
