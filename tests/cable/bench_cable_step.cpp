@@ -65,6 +65,8 @@ void BM_CableStep(benchmark::State& st) {
     t_ns += 1'000'000;
   }
   st.counters["masses"] = model.mass_count();
+  // Simulated seconds per CPU second: the real-time factor of the cable alone.
+  st.counters["x_realtime"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1e-3, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CableStep)->Unit(benchmark::kMicrosecond);
 

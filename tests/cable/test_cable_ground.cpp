@@ -40,7 +40,8 @@ TEST(CableGround, PaperStartRestsOnTheGroundAndStaysPut) {
     for (std::size_t i = 1; i < line.size(); ++i) worst_link = std::max(worst_link, std::abs((line[i] - line[i - 1]).norm() - rest));
   EXPECT_LT(worst_link, 1e-12);
   EXPECT_TRUE(model.payload_on_ground(start));
-  EXPECT_NEAR(start.p_world_m(start.payload_index()).head<2>().x(), 6.0, 1e-12);
+  EXPECT_NEAR(start.p_world_m(start.payload_index()).x(), 6.0, 1e-12);
+  EXPECT_NEAR(start.p_world_m(start.payload_index()).y(), 2.0, 1e-12);
 
   CableState s = start;
   const WindField calm;

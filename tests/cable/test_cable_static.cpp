@@ -171,5 +171,32 @@ TEST(CableStatic, SettledJointForcesAndSagMatchAnalytic) {
   EXPECT_LT(geo_err, 1e-3);
 }
 
+// The core's equilibrium is a state of rest of the dynamics for other joint placements too
+// (unequal heights, one common point, a wide span, payload down on the ground): stepping the
+// full model from it for 1 s moves no mass by more than a micrometre.
+TEST(CableStatic, CoreEquilibriumIsAtRestForVariousJointPlacements) {
+  CableModel model(table1());
+  const std::array<std::array<Eigen::Vector3d, kCableCount>, 5> cases = {{
+      {Eigen::Vector3d(2.0, 0.0, 5.0), Eigen::Vector3d(-2.0, 1.0, 3.0)},
+      {Eigen::Vector3d(0.0, 0.0, 6.0), Eigen::Vector3d(0.0, 0.0, 6.0)},
+      {Eigen::Vector3d(3.5, 0.0, 5.0), Eigen::Vector3d(-3.5, 0.0, 5.0)},
+      {Eigen::Vector3d(2.0, 0.0, 2.0), Eigen::Vector3d(-2.0, 0.0, 2.0)},
+      {Eigen::Vector3d(0.5, 0.3, 4.5), Eigen::Vector3d(-0.2, 0.1, 5.0)},
+  }};
+  const WindField calm;
+  for (std::size_t n = 0; n < cases.size(); ++n) {
+    EquilibriumReport rep;
+    const CableState eq = hanging_equilibrium(model, cases[n], {}, &rep);
+    CableState s = eq;
+    const JointStates js = fixed_joints(cases[n][0], cases[n][1]);
+    for (int k = 0; k < 1000; ++k) model.step(s, js, calm, k * kDtNs, kDtNs);
+    double moved = 0.0;
+    for (int i = 0; i < s.mass_count(); ++i) moved = std::max(moved, (s.p_world_m(i) - eq.p_world_m(i)).norm());
+    std::printf("[static] placement %zu: %d iterations, residual %.3g N, payload z %.4f m, moved in 1 s %.3g m\n", n,
+                rep.iterations, rep.max_residual_n, eq.p_world_m(eq.payload_index()).z(), moved);
+    EXPECT_LT(moved, 1e-6) << "placement " << n;
+  }
+}
+
 }  // namespace
 }  // namespace tandem::cable::test

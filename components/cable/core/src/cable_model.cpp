@@ -9,11 +9,6 @@ namespace tandem::cable {
 using tandem::physics::extrapolate;
 using tandem::physics::spring_damper_force_on_a;
 
-Eigen::Vector3d hook_force_on_joint(const tandem::physics::SpringDamperParams& spring, const PointState& joint,
-                                    const PointState& node1) {
-  return spring_damper_force_on_a(spring, joint.p_world_m, joint.v_world_m_s, node1.p_world_m, node1.v_world_m_s);
-}
-
 CableModel::CableModel(const CableParams& prm, const std::string& source)
     : prm_(prm), derived_(derive(prm, source)), spring_(spring_params(prm)) {
   const Eigen::Index n = 6 * derived_.mass_count;
@@ -50,8 +45,8 @@ void CableModel::accelerations(const double* p_world_m, const double* v_world_m_
     const int first = c * n_per;
     // Hook spring: a = joint, b = node 1.
     {
-      const Eigen::Vector3d f = spring_damper_force_on_a(spring_, joints[c].p_world_m, joints[c].v_world_m_s,
-                                                         CMap(p_world_m + 3 * first), CMap(v_world_m_s + 3 * first));
+      const PointState node1{CMap(p_world_m + 3 * first), CMap(v_world_m_s + 3 * first)};
+      const Eigen::Vector3d f = hook_force_on_joint(spring_, joints[c], node1);
       Map(a_world_m_s2 + 3 * first) -= f;
       if (force_on_joints) (*force_on_joints)[c] = f;
     }

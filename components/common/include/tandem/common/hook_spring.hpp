@@ -56,4 +56,14 @@ inline double spring_potential_energy_j(const SpringDamperParams& prm, const Eig
   return 0.5 * prm.k_n_m * stretch_m * stretch_m;
 }
 
+/// The hook spring's force on the vehicle's joint: spring_damper_force_on_a with a = the joint
+/// and b = node 1 of the cable (cable-payload-model.md "Coupling to the vehicles"). The vehicle
+/// core evaluates it in each RK4 stage against node 1's exchanged state extrapolated to the
+/// stage; the cable core applies minus it to node 1 and reports it. Argument order matters
+/// for bit-identical results on both sides.
+inline Eigen::Vector3d hook_force_on_joint(const SpringDamperParams& prm, const PointState& joint,
+                                           const PointState& node1) {
+  return spring_damper_force_on_a(prm, joint.p_world_m, joint.v_world_m_s, node1.p_world_m, node1.v_world_m_s);
+}
+
 }  // namespace tandem::physics

@@ -23,7 +23,7 @@
 namespace tandem::cable {
 
 struct EquilibriumOptions {
-  int max_iterations = 300;
+  int max_iterations = 1000;
   /// Converged when the largest net static force on any free mass is below this.
   double force_tolerance_n = 1e-9;
   /// Steady wind acting on the masses at rest (air friction + drag of v_rel = -w(p, t_ns)).

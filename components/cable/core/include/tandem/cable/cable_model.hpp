@@ -70,10 +70,9 @@ struct StepOutputs {
   bool payload_on_ground = false;                    // payload below the ground plane at t_{k+1}
 };
 
-/// Force on the joint from its hook spring (the convention above). Both sides of the
-/// coupling call exactly this.
-Eigen::Vector3d hook_force_on_joint(const tandem::physics::SpringDamperParams& spring, const PointState& joint,
-                                    const PointState& node1);
+/// Force on the joint from its hook spring (the convention above), the shared law of
+/// hook_spring.hpp. Both sides of the coupling call exactly this.
+using tandem::physics::hook_force_on_joint;
 
 class CableModel {
  public:
