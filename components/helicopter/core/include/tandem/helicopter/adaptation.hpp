@@ -1,0 +1,80 @@
+// The adaptation stage of helicopter-model.md Section 8 ([PAY] Section 5.3): world-frame
+// velocity commands [x_dot, y_dot, z_dot, psi_dot] -> the five servo commands, at 500 Hz.
+//   1. rotation of command and measured velocity into the heading frame (8.2);
+//   2. cascaded PI velocity -> attitude (P with yaw-rate kinematic feed-forward) -> PI rates;
+//      PI climb rate -> collective; PI + feed-forward governor -> throttle (8.3);
+//   3. saturations, conditional-integration anti-windup, integral clamps (8.5).
+// Starting gains of Section 8.4 live in params/adaptation_gains.json.
+//
+// Consumes per update: VelocityCommand (W, z up, psi_dot CCW positive) and the plant's
+// world-frame Outputs (measured states, no estimator). Produces: ServoInputs, held by the
+// shell for the next two 1 ms plant steps (zero-order hold). The shell calls update() on the
+// steps for which runs_on_step(k) is true (k even), from integer step counters only.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "tandem/helicopter/model.hpp"
+#include "tandem/helicopter/trim.hpp"
+
+namespace tandem::helicopter {
+
+struct AdaptationGains {
+  double controller_period_s = 0.002;
+  double Kv_1_s = 0, Kvi_1_s2 = 0, a_max_m_s2 = 0, att_max_rad = 0;
+  double Kz_1_s = 0, Kzi_1_s2 = 0, Z_col_m_s2_rad = 0, cos_floor = 0.5;
+  double Kphi_1_s = 0, Ktheta_1_s = 0, rate_max_rad_s = 0, r_max_rad_s = 0;
+  double Kpp = 0, Kip = 0, Kpq = 0, Kiq = 0, Kpr = 0, Kir = 0, k_cr = 0;
+  double Omega_c_rad_s = 0, Kgp_s_rad = 0, Kgi_1_rad = 0, k_ct_1_rad = 0;
+};
+AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::string& source_name);
+AdaptationGains load_adaptation_gains(const std::string& path);
+std::string default_adaptation_gains_path();
+
+/// Trim feed-forwards (Section 8.4): d_col0, d_lat0, d_lon0 = 0, d_r0 = trim d_r_cmd, d_t0, phi_0.
+struct Feedforward {
+  double d_col0_rad = 0, d_lat0_rad = 0, d_lon0_rad = 0, d_r0_rad = 0, d_t0 = 0;
+  double phi0_rad = 0;  // hover trim roll, FRD (right side down positive)
+  double g_m_s2 = 9.7917;
+};
+/// From a hover trim (Section 7.2 / 7.3 values); d_lon0 = 0 as the spec prescribes.
+Feedforward feedforward_from_trim(const TrimResult& hover_trim, double g_m_s2);
+
+/// World-frame command of the 60 Hz kinematic controller.
+struct VelocityCommand {
+  Eigen::Vector3d v_world_m_s = Eigen::Vector3d::Zero();  // [x_dot, y_dot, z_dot] in W (NWU)
+  double psi_dot_rad_s = 0;                               // world yaw rate, CCW from above
+};
+
+class AdaptationStage {
+ public:
+  AdaptationStage(const Params& plant, const AdaptationGains& gains, const Feedforward& ff);
+
+  /// 500 Hz on a 1 kHz plant: update on even steps (integer parity, never a clock).
+  static bool runs_on_step(int64_t step) { return step % 2 == 0; }
+
+  /// One controller sample. Returns the saturated servo commands.
+  ServoInputs update(const VelocityCommand& cmd, const Outputs& measured);
+
+  /// Governor set-point (default gains.Omega_c_rad_s).
+  void set_rotor_speed_setpoint(double Omega_c_rad_s) { Omega_c_rad_s_ = Omega_c_rad_s; }
+  double rotor_speed_setpoint() const { return Omega_c_rad_s_; }
+  /// Integrators to zero (bumpless start at the feed-forwards, Section 8.5).
+  void reset();
+  const ServoInputs& last_output() const { return last_; }
+  /// Integrator values, for digests: [I_f, I_l, I_up, I_p, I_q, I_r, I_Omega].
+  std::vector<double> to_vector() const;
+
+ private:
+  Params plant_;
+  AdaptationGains k_;
+  Feedforward ff_;
+  double Omega_c_rad_s_;
+  double I_f_ = 0, I_l_ = 0, I_up_ = 0, I_p_ = 0, I_q_ = 0, I_r_ = 0, I_Omega_ = 0;
+  ServoInputs last_;
+};
+
+}  // namespace tandem::helicopter

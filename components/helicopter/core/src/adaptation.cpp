@@ -1,0 +1,192 @@
+// Adaptation stage, helicopter-model.md Section 8.
+#include "tandem/helicopter/adaptation.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "json_reader.hpp"
+#include "tandem/helicopter/frames.hpp"
+
+namespace tandem::helicopter {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+inline double clampd(double x, double lo, double hi) { return std::fmax(lo, std::fmin(hi, x)); }
+
+/// Conditional integration (Section 8.5): freeze when the loop output was clamped and the error
+/// would deepen the clamp. `sat` = +1 clamped high, -1 clamped low, 0 free; `sense` = +1 when a
+/// positive error raises the clamped output.
+inline void integrate(double& I, double err, double dt, int sat, double sense, double gain, double contrib_max) {
+  const double push = sense * err;
+  if ((sat > 0 && push > 0) || (sat < 0 && push < 0)) return;
+  I += err * dt;
+  if (gain > 0) I = clampd(I, -contrib_max / gain, contrib_max / gain);
+}
+inline int sat_of(double unclamped, double lo, double hi) { return unclamped > hi ? 1 : (unclamped < lo ? -1 : 0); }
+}  // namespace
+
+std::string default_adaptation_gains_path() { return std::string(TANDEM_HELICOPTER_PARAMS_DIR) + "/adaptation_gains.json"; }
+
+AdaptationGains load_adaptation_gains(const std::string& path) { return adaptation_gains_from_json(read_json_file(path), path); }
+
+AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::string& source) {
+  using detail::Section;
+  AdaptationGains k;
+  Section root(j, "", source);
+  if (root.string("schema") != "tandem.helicopter.adaptation.v1")
+    root.fail("schema", "must be \"tandem.helicopter.adaptation.v1\"");
+  k.controller_period_s = root.number("controller_period_s", 1e-4, 0.1);
+  {
+    Section s = root.section("velocity");
+    k.Kv_1_s = s.number("Kv_1_s", 0, 20);
+    k.Kvi_1_s2 = s.number("Kvi_1_s2", 0, 20);
+    k.a_max_m_s2 = s.number("a_max_m_s2", 0.1, 20);
+    k.att_max_rad = s.number("att_max_deg", 1, 60) * kPi / 180.0;
+    s.finish();
+  }
+  {
+    Section s = root.section("vertical");
+    k.Kz_1_s = s.number("Kz_1_s", 0, 50);
+    k.Kzi_1_s2 = s.number("Kzi_1_s2", 0, 50);
+    k.Z_col_m_s2_rad = s.number("Z_col_m_s2_rad", 1, 1e4);
+    k.cos_floor = s.number("cos_floor", 0.1, 1);
+    s.finish();
+  }
+  {
+    Section s = root.section("attitude");
+    k.Kphi_1_s = s.number("Kphi_1_s", 0, 200);
+    k.Ktheta_1_s = s.number("Ktheta_1_s", 0, 200);
+    k.rate_max_rad_s = s.number("rate_max_rad_s", 0.01, 20);
+    k.r_max_rad_s = s.number("r_max_rad_s", 0.01, 20);
+    s.finish();
+  }
+  {
+    Section s = root.section("rate");
+    k.Kpp = s.number("Kpp_rad_per_rad_s", 0, 1);
+    k.Kip = s.number("Kip_rad_per_rad", 0, 10);
+    k.Kpq = s.number("Kpq_rad_per_rad_s", 0, 1);
+    k.Kiq = s.number("Kiq_rad_per_rad", 0, 10);
+    k.Kpr = s.number("Kpr_rad_per_rad_s", 0, 10);
+    k.Kir = s.number("Kir_rad_per_rad", 0, 100);
+    k.k_cr = s.number("k_cr_rad_rad", -10, 10);
+    s.finish();
+  }
+  {
+    Section s = root.section("governor");
+    k.Omega_c_rad_s = s.number("Omega_c_rad_s", 10, 1000);
+    k.Kgp_s_rad = s.number("Kgp_s_rad", 0, 10);
+    k.Kgi_1_rad = s.number("Kgi_1_rad", 0, 10);
+    k.k_ct_1_rad = s.number("k_ct_1_rad", -100, 100);
+    s.finish();
+  }
+  root.finish();
+  return k;
+}
+
+Feedforward feedforward_from_trim(const TrimResult& t, double g_m_s2) {
+  Feedforward f;
+  f.d_col0_rad = t.inputs.d_col_rad;
+  f.d_lat0_rad = t.inputs.d_lat_rad;
+  f.d_lon0_rad = 0.0;
+  f.d_r0_rad = t.inputs.d_r_cmd_rad;
+  f.d_t0 = t.inputs.d_t;
+  f.phi0_rad = t.phi_rad;
+  f.g_m_s2 = g_m_s2;
+  return f;
+}
+
+AdaptationStage::AdaptationStage(const Params& plant, const AdaptationGains& gains, const Feedforward& ff)
+    : plant_(plant), k_(gains), ff_(ff), Omega_c_rad_s_(gains.Omega_c_rad_s) {
+  reset();
+}
+
+void AdaptationStage::reset() {
+  I_f_ = I_l_ = I_up_ = I_p_ = I_q_ = I_r_ = I_Omega_ = 0.0;
+  last_ = saturate(plant_, ServoInputs{ff_.d_col0_rad, ff_.d_lat0_rad, ff_.d_lon0_rad, ff_.d_r0_rad, ff_.d_t0});
+}
+
+std::vector<double> AdaptationStage::to_vector() const { return {I_f_, I_l_, I_up_, I_p_, I_q_, I_r_, I_Omega_}; }
+
+ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y) {
+  const double dt = k_.controller_period_s;
+  const double g = ff_.g_m_s2;
+
+  // Measured attitude and rates back in the spec's FRD convention (Section 2.3 table).
+  const double phi = y.phi_rad;
+  const double theta = -y.theta_rad;
+  const double p = y.omega_body_rad_s.x(), q = -y.omega_body_rad_s.y(), r = -y.omega_body_rad_s.z();
+
+  // 8.2: heading-frame velocities (forward, left, up), command and measurement alike.
+  const double c = std::cos(y.psi_rad), s = std::sin(y.psi_rad);
+  const auto to_heading = [&](const Eigen::Vector3d& vw) {
+    return Eigen::Vector3d(c * vw.x() + s * vw.y(), -s * vw.x() + c * vw.y(), vw.z());
+  };
+  const Eigen::Vector3d vH_cmd = to_heading(cmd.v_world_m_s);
+  const Eigen::Vector3d vH = to_heading(y.v_world_m_s);
+  const double e_f = vH_cmd.x() - vH.x(), e_l = vH_cmd.y() - vH.y(), e_up = vH_cmd.z() - vH.z();
+  const double psi_dot_N = -cmd.psi_dot_rad_s;
+
+  // On the skids the horizontal, attitude and rate integrators cannot act on the motion:
+  // freeze them (project addition, README) so that lift-off starts from the feed-forwards.
+  const bool hold = y.weight_on_skids;
+
+  // 1. Horizontal velocity PI -> acceleration -> attitude.
+  const double a_f_u = k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f_;
+  const double a_f = clampd(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2);
+  const double theta_d_u = -std::atan(a_f / g);
+  const double theta_d = clampd(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
+  // a positive forward error raises a_f and lowers theta_d: "high" means a_f clamped high or
+  // theta_d clamped low.
+  const int sat_f = sat_of(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
+  const double a_l_u = k_.Kv_1_s * e_l + k_.Kvi_1_s2 * I_l_;
+  const double a_l = clampd(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2);
+  const double phi_d_u = std::atan(-a_l / g) + ff_.phi0_rad;
+  const double phi_d = clampd(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
+  const int sat_l = sat_of(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
+
+  // 2. Climb rate PI -> collective.
+  const double a_up = k_.Kz_1_s * e_up + k_.Kzi_1_s2 * I_up_;
+  const double cosprod = std::fmax(std::cos(phi) * std::cos(theta), k_.cos_floor);
+  const double d_col_u = ff_.d_col0_rad + a_up / (k_.Z_col_m_s2_rad * cosprod);
+  const double d_col = clampd(d_col_u, -plant_.d_col_max_rad, plant_.d_col_max_rad);
+
+  // 3. Attitude P with the yaw-rate kinematic feed-forward.
+  const double p_d = clampd(k_.Kphi_1_s * (phi_d - phi) - psi_dot_N * std::sin(theta), -k_.rate_max_rad_s, k_.rate_max_rad_s);
+  const double q_d = clampd(k_.Ktheta_1_s * (theta_d - theta) + psi_dot_N * std::sin(phi) * std::cos(theta),
+                            -k_.rate_max_rad_s, k_.rate_max_rad_s);
+  const double r_d = clampd(psi_dot_N * std::cos(phi) * std::cos(theta), -k_.r_max_rad_s, k_.r_max_rad_s);
+
+  // 4. Rate PI (the yaw integral is a heading hold) with the collective -> tail feed-forward.
+  const double e_p = p_d - p, e_q = q_d - q, e_r = r_d - r;
+  const double d_lat_u = ff_.d_lat0_rad + k_.Kpp * e_p + k_.Kip * I_p_;
+  const double d_lon_u = ff_.d_lon0_rad + k_.Kpq * e_q + k_.Kiq * I_q_;
+  const double d_r_u = ff_.d_r0_rad + k_.k_cr * (d_col - ff_.d_col0_rad) + k_.Kpr * e_r + k_.Kir * I_r_;
+
+  // 5. Governor PI + collective feed-forward -> throttle.
+  const double e_O = Omega_c_rad_s_ - y.rotor_speed_rad_s;
+  const double d_t_u = ff_.d_t0 + k_.k_ct_1_rad * (d_col - ff_.d_col0_rad) + k_.Kgp_s_rad * e_O + k_.Kgi_1_rad * I_Omega_;
+
+  ServoInputs out;
+  out.d_col_rad = d_col;
+  out.d_lat_rad = clampd(d_lat_u, -plant_.d_lat_max_rad, plant_.d_lat_max_rad);
+  out.d_lon_rad = clampd(d_lon_u, -plant_.d_lon_max_rad, plant_.d_lon_max_rad);
+  out.d_r_cmd_rad = clampd(d_r_u, -plant_.d_r_cmd_max_rad, plant_.d_r_cmd_max_rad);
+  out.d_t = clampd(d_t_u, 0.0, 1.0);
+
+  // Integrator updates (after the outputs: forward Euler), with anti-windup (8.5).
+  if (!hold) {
+    integrate(I_f_, e_f, dt, sat_f, 1.0, k_.Kvi_1_s2, k_.a_max_m_s2);
+    integrate(I_l_, e_l, dt, sat_l, 1.0, k_.Kvi_1_s2, k_.a_max_m_s2);
+    integrate(I_p_, e_p, dt, sat_of(d_lat_u, -plant_.d_lat_max_rad, plant_.d_lat_max_rad), 1.0, k_.Kip, plant_.d_lat_max_rad);
+    integrate(I_q_, e_q, dt, sat_of(d_lon_u, -plant_.d_lon_max_rad, plant_.d_lon_max_rad), 1.0, k_.Kiq, plant_.d_lon_max_rad);
+    integrate(I_r_, e_r, dt, sat_of(d_r_u, -plant_.d_r_cmd_max_rad, plant_.d_r_cmd_max_rad), 1.0, k_.Kir,
+              plant_.d_r_cmd_max_rad);
+  }
+  integrate(I_up_, e_up, dt, sat_of(d_col_u, -plant_.d_col_max_rad, plant_.d_col_max_rad), 1.0, k_.Kzi_1_s2, k_.a_max_m_s2);
+  integrate(I_Omega_, e_O, dt, sat_of(d_t_u, 0.0, 1.0), 1.0, k_.Kgi_1_rad, 1.0);
+
+  last_ = out;
+  return out;
+}
+
+}  // namespace tandem::helicopter

@@ -1,0 +1,174 @@
+// Parameter file: Table 15.1 values, Section 4.4 derived constants (T1), and strict validation
+// (unknown, missing, out-of-range keys name the key and the file).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "heli_test_util.hpp"
+
+using namespace heli_test;
+
+namespace {
+nlohmann::json default_json() { return read_json_file(default_params_path()); }
+
+std::string error_of(const nlohmann::json& j, const std::string& source = "test.json") {
+  try {
+    params_from_json(j, source);
+  } catch (const ParamError& e) {
+    return e.what();
+  }
+  return "";
+}
+std::string gains_error_of(const nlohmann::json& j) {
+  try {
+    adaptation_gains_from_json(j, "gains.json");
+  } catch (const ParamError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(HeliParams, Table151Values) {
+  const Params& p = params();
+  EXPECT_EQ(p.m_kg, 8.2);
+  EXPECT_EQ(p.Ixx_kg_m2, 0.18);
+  EXPECT_EQ(p.Iyy_kg_m2, 0.34);
+  EXPECT_EQ(p.Izz_kg_m2, 0.28);
+  EXPECT_EQ(p.K_beta_N_m_rad, 54);
+  EXPECT_EQ(p.Omega_nom_rad_s, 167);
+  EXPECT_EQ(p.R_mr_m, 0.775);
+  EXPECT_EQ(p.c_mr_m, 0.058);
+  EXPECT_EQ(p.C_T_max, 0.0055);
+  EXPECT_EQ(p.n_tr, 4.66);
+  EXPECT_EQ(p.d_r_trim_rad, 0.1);
+  EXPECT_EQ(p.S_z_fus_m2, 0.15);
+  EXPECT_EQ(p.l_tr_m, 0.91);
+  EXPECT_EQ(p.h_tr_m, 0.08);
+  EXPECT_EQ(p.l_ht_m, 0.71);
+  EXPECT_EQ(p.P_max_W, 2000);
+  EXPECT_EQ(p.l_joint_m, 0.2);
+  EXPECT_TRUE(p.corrections.c1_flap_away_from_side_wind && p.corrections.c2_stabilizer_lift_minus_sign &&
+              p.corrections.c3_fuselage_downwash_minus_sign && p.corrections.c4_rotor_speed_minus_r_dot &&
+              p.corrections.c5_tail_mu_square_root);
+  ASSERT_EQ(p.tail_table.U_eq_m_s.size(), 11u);
+  EXPECT_EQ(p.tail_table.Y_dr_m_s2_rad[0], -5.15);
+  EXPECT_EQ(p.tail_table.Y_v_1_s[10], -0.0856);
+}
+
+// T1: Section 4.4 derived constants to 4 significant digits.
+TEST(HeliParams, T1DerivedConstants) {
+  const Params& p = params();
+  const double rho = 1.225;
+  const double V_tip = p.Omega_nom_rad_s * p.R_mr_m;
+  const double Omega_tr = p.n_tr * p.Omega_nom_rad_s;
+  const double V_tip_tr = Omega_tr * p.R_tr_m;
+  const double lock = rho * p.c_mr_m * p.a_mr_1_rad * std::pow(p.R_mr_m, 4) / p.I_beta_mr_kg_m2;
+  const double rel = 5e-4;
+  EXPECT_TRUE(near_rel(p.sigma(), 0.047646, rel, 0));
+  EXPECT_TRUE(near_rel(p.sigma_tr(), 0.14202, rel, 0));
+  EXPECT_TRUE(near_rel(lock, 3.71, 2e-3, 0));  // printed to 3 digits
+  EXPECT_TRUE(near_rel(16.0 / (p.gamma_fb * p.Omega_nom_rad_s), 0.11976, rel, 0));
+  EXPECT_TRUE(near_rel(V_tip, 129.43, rel, 0));
+  EXPECT_TRUE(near_rel(rho * V_tip * V_tip * kPi * p.R_mr_m * p.R_mr_m, 38719, rel, 0));
+  EXPECT_TRUE(near_rel(Omega_tr, 778.2, rel, 0));
+  EXPECT_TRUE(near_rel(V_tip_tr, 101.17, rel, 0));
+  EXPECT_TRUE(near_rel(p.A_tr_m2(), 0.053093, rel, 0));
+  EXPECT_TRUE(near_rel(p.f_t(), 0.83049, rel, 0));
+  EXPECT_TRUE(near_rel(p.f_t() * p.C_T_max_tr * rho * V_tip_tr * V_tip_tr * p.A_tr_m2(), 27.6, 2e-3, 0));
+  EXPECT_TRUE(near_rel(p.g_i(), 0.0625, rel, 0));
+  EXPECT_TRUE(near_rel(p.g_f(), 3.3125, rel, 0));
+  EXPECT_TRUE(near_rel(p.I_rot_kg_m2, 2.5 * p.I_beta_mr_kg_m2, 1e-12, 0));
+  // Hover yaw control power N_dr = -m Y_dr l_tr / Izz = 137 rad/s^2 per rad (Section 4.5).
+  EXPECT_TRUE(near_rel(-p.m_kg * p.tail_table.Y_dr_m_s2_rad[0] * p.l_tr_m / p.Izz_kg_m2, 137, 5e-3, 0));
+}
+
+TEST(HeliParams, UnknownKeyIsAnErrorNamingKeyAndFile) {
+  nlohmann::json j = default_json();
+  j["main_rotor"]["R_mr_inch"] = 30.5;
+  const std::string e = error_of(j, "my_heli.json");
+  EXPECT_NE(e.find("my_heli.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("main_rotor.R_mr_inch"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown"), std::string::npos) << e;
+  nlohmann::json j2 = default_json();
+  j2["extra_section"] = nlohmann::json::object();
+  EXPECT_NE(error_of(j2).find("'extra_section' is unknown"), std::string::npos) << error_of(j2);
+}
+
+TEST(HeliParams, MissingKeyIsAnError) {
+  nlohmann::json j = default_json();
+  j["engine"].erase("P_max_W");
+  const std::string e = error_of(j);
+  EXPECT_NE(e.find("engine.P_max_W"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  nlohmann::json j2 = default_json();
+  j2.erase("ground_contact");
+  EXPECT_NE(error_of(j2).find("ground_contact"), std::string::npos);
+}
+
+TEST(HeliParams, OutOfRangeAndWrongTypeAreErrors) {
+  struct Case {
+    const char* section;
+    const char* key;
+    nlohmann::json value;
+  };
+  const Case cases[] = {{"mass_properties", "m_kg", -8.2},      {"main_rotor", "R_mr_m", 0.0},
+                        {"main_rotor", "eta_w", 3.0},           {"actuators", "swash_zeta", 0.0},
+                        {"ground_contact", "friction_coefficient", -0.1}, {"engine", "Omega_min_rad_s", 500.0},
+                        {"mass_properties", "Izz_kg_m2", "0.28"}, {"corrections", "C2_stabilizer_lift_minus_sign", 1}};
+  for (const Case& c : cases) {
+    nlohmann::json j = default_json();
+    j[c.section][c.key] = c.value;
+    const std::string e = error_of(j, "bad.json");
+    EXPECT_NE(e.find(std::string(c.section) + "." + c.key), std::string::npos) << c.key << ": " << e;
+    EXPECT_NE(e.find("bad.json"), std::string::npos) << e;
+  }
+  nlohmann::json j = default_json();
+  j["tail_rotor"]["derivative_table"]["Y_v_1_s"][3] = 0.05;  // sign: the derivatives are negative
+  EXPECT_NE(error_of(j).find("tail_rotor.derivative_table.Y_v_1_s[3]"), std::string::npos) << error_of(j);
+  nlohmann::json j2 = default_json();
+  j2["tail_rotor"]["derivative_table"]["Y_v_1_s"].erase(0);
+  EXPECT_NE(error_of(j2).find("Y_v_1_s"), std::string::npos);
+  nlohmann::json j3 = default_json();
+  j3["ground_contact"]["contact_points_body_flu_m"][2][2] = 0.1;  // above the CG
+  EXPECT_NE(error_of(j3).find("contact_points_body_flu_m[2][2]"), std::string::npos) << error_of(j3);
+}
+
+TEST(HeliParams, FileErrorsNameTheFile) {
+  try {
+    load_params("/nonexistent/heli.json");
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/heli.json"), std::string::npos);
+  }
+  const std::string path = ::testing::TempDir() + "broken_heli.json";
+  std::ofstream(path) << "{ \"schema\": ";
+  try {
+    load_params(path);
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+}
+
+TEST(HeliParams, AdaptationGainsFileAndValidation) {
+  const AdaptationGains& g = gains();
+  EXPECT_EQ(g.Kv_1_s, 0.7);
+  EXPECT_EQ(g.Kphi_1_s, 16);
+  EXPECT_EQ(g.Kpq, 0.006);
+  EXPECT_EQ(g.Kir, 0.25);
+  EXPECT_EQ(g.k_ct_1_rad, 3.7);
+  EXPECT_NEAR(g.att_max_rad, 25 * kDeg, 1e-15);
+  const nlohmann::json base = read_json_file(default_adaptation_gains_path());
+  nlohmann::json j = base;
+  j["rate"]["Kpp"] = 0.005;
+  EXPECT_NE(gains_error_of(j).find("rate.Kpp' is unknown"), std::string::npos) << gains_error_of(j);
+  j = base;
+  j["governor"].erase("Kgi_1_rad");
+  EXPECT_NE(gains_error_of(j).find("governor.Kgi_1_rad' is missing"), std::string::npos) << gains_error_of(j);
+  j = base;
+  j["velocity"]["att_max_deg"] = 90;
+  EXPECT_NE(gains_error_of(j).find("velocity.att_max_deg"), std::string::npos);
+  EXPECT_NE(gains_error_of(j).find("gains.json"), std::string::npos);
+}
