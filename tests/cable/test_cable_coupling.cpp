@@ -73,7 +73,7 @@ TEST(CableCoupling, ExchangedHookStatesTrackMonolithicReferenceFor60s) {
   const MonolithicRigidMassCable mono(model, st.mass);
 
   double max_payload_err = 0.0, max_mass_err = 0.0, max_force_err = 0.0, t_worst = 0.0;
-  double payload_travel = 0.0, max_force = 0.0;
+  double payload_travel = 0.0, max_force = 0.0, max_end_estimate_err = 0.0;
   const Eigen::Vector3d payload0 = st.cable.p_world_m(st.cable.payload_index());
   bool finite = true;
   const int steps = 60000;
@@ -101,14 +101,17 @@ TEST(CableCoupling, ExchangedHookStatesTrackMonolithicReferenceFor60s) {
       const JointForce fj = model.joint_force(cable_j, c, joints_of(st.mass, mass_j)[c], out.t_ns);
       const JointForce fm = model.joint_force(cable_m, c, jm[c], out.t_ns);
       max_force_err = std::max(max_force_err, (fj.f_world_n - fm.f_world_n).norm());
+      // What the cable reports for t_{k+1} (joint extrapolated) against the force at t_{k+1}
+      // with the mass's true joint state (what the vehicle side evaluates next).
+      max_end_estimate_err = std::max(max_end_estimate_err, (out.joint_force_at_end[c].f_world_n - fj.f_world_n).norm());
       max_force = std::max(max_force, fm.norm_n);
     }
     payload_travel = std::max(payload_travel, (pm - payload0).norm());
   }
   std::printf("[coupling] 60 s: max |payload - monolithic| = %.3g m (at t = %.3f s), max |mass - monolithic| = "
-              "%.3g m, max joint-force difference %.3g N (peak force %.3f N); payload moved up to %.3f m from its "
-              "start\n",
-              max_payload_err, t_worst, max_mass_err, max_force_err, max_force, payload_travel);
+              "%.3g m, max joint-force difference %.3g N (peak force %.3f N); joint_force_at_end vs the force with the "
+              "true joint state %.3g N; payload moved up to %.3f m from its start\n",
+              max_payload_err, t_worst, max_mass_err, max_force_err, max_force, max_end_estimate_err, payload_travel);
   ASSERT_TRUE(finite);
   EXPECT_LT(max_payload_err, 0.01);
   // The motion is not trivial (the test would be empty if nothing moved).

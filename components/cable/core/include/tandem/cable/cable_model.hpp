@@ -27,13 +27,15 @@
 // StepOutputs carries it at two instants, each stamped with its t_ns:
 //   joint_force_at_start: at t_k, with the joint state exactly as passed to step() (the
 //       exchanged sample, not extrapolated) and node 1 at t_k. This is the force of the
-//       cable's RK4 stage 1 and is bit-identical to what a vehicle computes in ITS stage 1
-//       of the same step (hook_force_on_joint(prm, joint(t_k), hook(t_k))), so both sides
-//       agree on it exactly.
+//       cable's RK4 stage 1 and equals what a vehicle computes in ITS stage 1 of the same
+//       step from the same exchanged states, hook_force_on_joint(prm, joint(t_k), hook(t_k))
+//       (bit for bit; a vehicle that extrapolates with tau = 0 can at most flip the sign of
+//       a zero). Both sides agree on it exactly. Stamped t_k: it belongs to frame k.
 //   joint_force_at_end: at t_{k+1}, with node 1 at t_{k+1} and the joint extrapolated to
 //       t_{k+1} (p + v dt, v held; the joint state of the cable's RK4 stage 4). It differs
 //       from what the vehicle will evaluate at the start of step k+1 (with its true joint
 //       state at t_{k+1}) by the extrapolation error, O(dt^2 a_joint) in position.
+//       Stamped t_{k+1}: the cable's estimate for frame k+1, available without waiting.
 #pragma once
 #include <Eigen/Core>
 #include <array>
