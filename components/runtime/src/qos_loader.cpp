@@ -546,8 +546,8 @@ QosProfiles parse_qos_xml(std::string_view xml, const std::string& source) {
     q.name = partials[i].name;
     std::set<std::string> policies;
     std::optional<int32_t> ds_depth;
-    int ds_line = 0;
     std::optional<HistoryKind> ds_kind;
+    int ds_depth_line = 0, ds_kind_line = 0;
     int last_line = partials[i].line;
     for (std::size_t k : chain) {
       const Partial& p = partials[k];
@@ -566,11 +566,11 @@ QosProfiles parse_qos_xml(std::string_view xml, const std::string& source) {
       overlay(p.representation, q.representation);
       if (p.ds_history_depth.value) {
         ds_depth = p.ds_history_depth.value;
-        ds_line = p.ds_history_depth.line;
+        ds_depth_line = p.ds_history_depth.line;
       }
       if (p.ds_history_kind.value) {
         ds_kind = p.ds_history_kind.value;
-        ds_line = p.ds_history_kind.line;
+        ds_kind_line = p.ds_history_kind.line;
       }
       policies.insert(p.policies.begin(), p.policies.end());
     }
@@ -609,12 +609,12 @@ QosProfiles parse_qos_xml(std::string_view xml, const std::string& source) {
     // durability_service mirrors history (Cyclone serves late joiners from it).
     if (ds_kind && *ds_kind != q.history) {
       fail(QosErrorKind::Inconsistent, "durability_service.history_kind",
-           std::string("must mirror history.kind (") + to_string(q.history) + ")", ds_line);
+           std::string("must mirror history.kind (") + to_string(q.history) + ")", ds_kind_line);
     }
     if (ds_depth && *ds_depth != q.history_depth) {
       fail(QosErrorKind::Inconsistent, "durability_service.history_depth",
            "must mirror history.depth (" + std::to_string(q.history_depth) + "), got " + std::to_string(*ds_depth),
-           ds_line);
+           ds_depth_line);
     }
     q.durability_service_depth = q.history_depth;
     if (q.durability == Durability::TransientLocal && q.history == HistoryKind::KeepAll) {
