@@ -79,6 +79,12 @@ AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::s
     k.k_ct_1_rad = s.number("k_ct_1_rad", -100, 100);
     s.finish();
   }
+  {
+    Section s = root.section("ground");
+    k.takeoff_climb_rate_m_s = s.number("takeoff_climb_rate_m_s", 0, 5);
+    k.d_col_landed_rad = s.number("d_col_landed_rad", -0.2, 0.2);
+    s.finish();
+  }
   root.finish();
   return k;
 }
@@ -101,11 +107,11 @@ AdaptationStage::AdaptationStage(const Params& plant, const AdaptationGains& gai
 }
 
 void AdaptationStage::reset() {
-  I_f_ = I_l_ = I_up_ = I_p_ = I_q_ = I_r_ = I_Omega_ = 0.0;
+  I_f_ = I_l_ = I_up_ = I_p_ = I_q_ = I_r_ = I_Omega_ = I_Omega_landed_ = 0.0;
   last_ = saturate(plant_, ServoInputs{ff_.d_col0_rad, ff_.d_lat0_rad, ff_.d_lon0_rad, ff_.d_r0_rad, ff_.d_t0});
 }
 
-std::vector<double> AdaptationStage::to_vector() const { return {I_f_, I_l_, I_up_, I_p_, I_q_, I_r_, I_Omega_}; }
+std::vector<double> AdaptationStage::to_vector() const { return {I_f_, I_l_, I_up_, I_p_, I_q_, I_r_, I_Omega_, I_Omega_landed_}; }
 
 ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y) {
   const double dt = k_.controller_period_s;
@@ -129,6 +135,27 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
   // On the skids the horizontal, attitude and rate integrators cannot act on the motion:
   // freeze them (project addition, README) so that lift-off starts from the feed-forwards.
   const bool hold = y.weight_on_skids;
+  landed_ = y.weight_on_skids && cmd.v_world_m_s.z() <= k_.takeoff_climb_rate_m_s;
+  if (landed_) {
+    // Parked: flat pitch, no cyclic, tail feed-forward for the flat-pitch torque, governor on.
+    I_up_ = 0.0;
+    ServoInputs out;
+    out.d_col_rad = clampd(k_.d_col_landed_rad, -plant_.d_col_max_rad, plant_.d_col_max_rad);
+    const double e_O = Omega_c_rad_s_ - y.rotor_speed_rad_s;
+    out.d_lat_rad = 0.0;
+    out.d_lon_rad = 0.0;
+    out.d_r_cmd_rad = clampd(ff_.d_r0_rad + k_.k_cr * (out.d_col_rad - ff_.d_col0_rad), -plant_.d_r_cmd_max_rad,
+                             plant_.d_r_cmd_max_rad);
+    // The governor integral of the landed mode is its own: the collective feed-forward k_ct is a
+    // hover linearisation and misses the flat-pitch torque, and that error must not wind into
+    // the flight integral (it would overspeed the rotor at lift-off).
+    const double d_t_u = ff_.d_t0 + k_.k_ct_1_rad * (out.d_col_rad - ff_.d_col0_rad) + k_.Kgp_s_rad * e_O +
+                         k_.Kgi_1_rad * I_Omega_landed_;
+    out.d_t = clampd(d_t_u, 0.0, 1.0);
+    integrate(I_Omega_landed_, e_O, dt, sat_of(d_t_u, 0.0, 1.0), 1.0, k_.Kgi_1_rad, 1.0);
+    last_ = out;
+    return out;
+  }
 
   // 1. Horizontal velocity PI -> acceleration -> attitude.
   const double a_f_u = k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f_;

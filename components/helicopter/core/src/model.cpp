@@ -241,10 +241,8 @@ StateVector state_derivative(const Params& P, const StateVector& x, double lambd
   Eigen::Vector3d F_load_W = extra_force_world_n;
   if (hook.attached) {
     // Joint state from this stage's own state, node 1 extrapolated to the stage time.
-    const Eigen::Vector3d pj_W = flip_yz(x.segment<3>(kPn) + R * r_joint);
-    const Eigen::Vector3d vj_W = flip_yz(R * (vB + wB.cross(r_joint)));
-    const physics::PointState node = physics::extrapolate(hook.node1_world, tau_s);
-    F_load_W += physics::spring_damper_force_on_a(hook.spring, pj_W, vj_W, node.p_world_m, node.v_world_m_s);
+    const physics::PointState joint{flip_yz(x.segment<3>(kPn) + R * r_joint), flip_yz(R * (vB + wB.cross(r_joint)))};
+    F_load_W += physics::hook_force_on_joint(hook.spring, joint, physics::extrapolate(hook.node1_world, tau_s));
   }
   const Eigen::Vector3d F_load_B = R.transpose() * flip_yz(F_load_W);
   const Eigen::Vector3d M_load_B = r_joint.cross(F_load_B);

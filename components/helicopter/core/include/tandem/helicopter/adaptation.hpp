@@ -3,7 +3,11 @@
 //   1. rotation of command and measured velocity into the heading frame (8.2);
 //   2. cascaded PI velocity -> attitude (P with yaw-rate kinematic feed-forward) -> PI rates;
 //      PI climb rate -> collective; PI + feed-forward governor -> throttle (8.3);
-//   3. saturations, conditional-integration anti-windup, integral clamps (8.5).
+//   3. saturations, conditional-integration anti-windup, integral clamps (8.5);
+//   4. a landed mode (project addition): weight on skids and z_dot command <= the take-off
+//      threshold -> flat collective, zero cyclic, heading-rate loops and integrators held, the
+//      governor still running; so a vehicle parked with a zero command stays parked, and a
+//      climb command lifts it off from the feed-forwards.
 // Starting gains of Section 8.4 live in params/adaptation_gains.json.
 //
 // Consumes per update: VelocityCommand (W, z up, psi_dot CCW positive) and the plant's
@@ -29,6 +33,9 @@ struct AdaptationGains {
   double Kphi_1_s = 0, Ktheta_1_s = 0, rate_max_rad_s = 0, r_max_rad_s = 0;
   double Kpp = 0, Kip = 0, Kpq = 0, Kiq = 0, Kpr = 0, Kir = 0, k_cr = 0;
   double Omega_c_rad_s = 0, Kgp_s_rad = 0, Kgi_1_rad = 0, k_ct_1_rad = 0;
+  // Landed mode (project addition, README): on the skids with a commanded climb rate at or
+  // below the threshold the stage holds flat collective and zero cyclic.
+  double takeoff_climb_rate_m_s = 0.05, d_col_landed_rad = 0.0;
 };
 AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::string& source_name);
 AdaptationGains load_adaptation_gains(const std::string& path);
@@ -65,16 +72,19 @@ class AdaptationStage {
   /// Integrators to zero (bumpless start at the feed-forwards, Section 8.5).
   void reset();
   const ServoInputs& last_output() const { return last_; }
-  /// Integrator values, for digests: [I_f, I_l, I_up, I_p, I_q, I_r, I_Omega].
+  /// Integrator values, for digests: [I_f, I_l, I_up, I_p, I_q, I_r, I_Omega, I_Omega_landed].
   std::vector<double> to_vector() const;
+  /// True if the last update ran in landed mode.
+  bool landed() const { return landed_; }
 
  private:
   Params plant_;
   AdaptationGains k_;
   Feedforward ff_;
   double Omega_c_rad_s_;
-  double I_f_ = 0, I_l_ = 0, I_up_ = 0, I_p_ = 0, I_q_ = 0, I_r_ = 0, I_Omega_ = 0;
+  double I_f_ = 0, I_l_ = 0, I_up_ = 0, I_p_ = 0, I_q_ = 0, I_r_ = 0, I_Omega_ = 0, I_Omega_landed_ = 0;
   ServoInputs last_;
+  bool landed_ = false;
 };
 
 }  // namespace tandem::helicopter
