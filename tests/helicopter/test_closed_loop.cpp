@@ -239,10 +239,11 @@ TEST(HeliClosedLoop, ClimbAt1msFromTheGround) {
   EXPECT_LT(parked_motion, 2e-3);
   VelocityCommand climb;
   climb.v_world_m_s = Eigen::Vector3d(0, 0, 1.0);
-  double t_liftoff = -1, t90 = -1, tilt_max = 0, min_vz_after_liftoff = 1e9;
+  double t_liftoff = -1, t90 = -1, tilt_max = 0, min_vz_after_liftoff = 1e9, dOmega = 0;
   bool touched_again = false;
   for (int k = 0; k < 8000; ++k) {
     const Outputs y = cl.advance(climb);
+    dOmega = std::max(dOmega, std::fabs(y.rotor_speed_rad_s - 167.0));
     const double t = k * 1e-3;
     if (t_liftoff < 0 && !y.weight_on_skids) t_liftoff = t;
     if (t_liftoff >= 0 && y.weight_on_skids) touched_again = true;
@@ -253,8 +254,8 @@ TEST(HeliClosedLoop, ClimbAt1msFromTheGround) {
   const Outputs y = cl.outputs();
   const double horiz = (y.p_world_m - p0).head<2>().norm();
   std::printf("climb from the ground: parked 3 s (max motion %.2e m), lift-off %.3f s after the climb command, 90%% of 1 m/s at %.3f s,"
-              " v_up(8 s) %.4f, height %.3f m, horizontal drift %.3f m, max tilt from trim %.2f deg, heading change %.4f rad\n",
-              parked_motion, t_liftoff, t90, y.v_world_m_s.z(), y.p_world_m.z(), horiz, tilt_max / kDeg, y.psi_rad - 0.3);
+              " v_up(8 s) %.4f, height %.3f m, horizontal drift %.3f m, max tilt from trim %.2f deg, heading change %.4f rad, max |Omega-167| %.3f rad/s\n",
+              parked_motion, t_liftoff, t90, y.v_world_m_s.z(), y.p_world_m.z(), horiz, tilt_max / kDeg, y.psi_rad - 0.3, dOmega);
   EXPECT_GE(t_liftoff, 0.0);
   EXPECT_LT(t_liftoff, 1.0);
   EXPECT_FALSE(touched_again);
@@ -265,6 +266,7 @@ TEST(HeliClosedLoop, ClimbAt1msFromTheGround) {
   EXPECT_GT(y.p_world_m.z(), 6.0);
   EXPECT_LT(horiz, 0.5);
   EXPECT_LT(tilt_max, 10 * kDeg);
+  EXPECT_LT(dOmega, 3.0);  // the governor holds the rotor through the take-off (measured ~2.1 rad/s)
   // The yaw loop is PI on the rate: it holds the heading with the stiffness Kir, so the changed
   // tail pitch of the climb leaves an offset of delta_d_r / Kir (a few hundredths of a rad).
   EXPECT_NEAR(y.psi_rad, 0.3, 0.05);

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <complex>
+#include <cstdio>
 #include <cstring>
 
 #include "heli_test_util.hpp"
@@ -112,6 +113,9 @@ TEST(HeliModel, T6LinearHoverModes) {
   const Eigen::Matrix<double, 12, 12> A = hover_jacobian(params(), sea_level(), t);
   Eigen::EigenSolver<Eigen::Matrix<double, 12, 12>> es(A);
   std::vector<std::complex<double>> ev(es.eigenvalues().data(), es.eigenvalues().data() + 12);
+  std::printf("hover eigenvalues (sea level, 12 states):");
+  for (const auto& e : ev) std::printf(" (%.3f%+.3fj)", e.real(), e.imag());
+  std::printf("\n");
   const std::vector<std::complex<double>> want = {{-4.18, 19.74}, {-4.18, 14.07}, {-2.11, 0}, {-0.81, 0}, {-0.59, 0},
                                                   {-0.057, 0.149}, {-0.016, 0.157}, {0, 0}};
   for (const auto& w : want) {
@@ -488,7 +492,7 @@ TEST(HeliModel, RestsStillOnTheGroundWithRotorIdling) {
   EXPECT_NEAR(y0.rotor_speed_rad_s, P.Omega_nom_rad_s, 1e-12);
   EXPECT_EQ(ic.inputs.d_col_rad, 0.0);
   State s = ic.state;
-  Eigen::Vector3d p_settled;
+  Eigen::Vector3d p_settled = Eigen::Vector3d::Zero();
   double max_v_late = 0, max_w_late = 0;
   for (int k = 0; k < 12000; ++k) {
     s = step(P, s, ic.inputs, env, HookInput{}).state;

@@ -1,0 +1,129 @@
+// Adaptation stage unit tests (helicopter-model.md Section 8.2-8.5), one sample at a time
+// against fixed measurements: bumpless start, the sign of every channel, the heading-frame
+// rotation, saturations and anti-windup.
+#include <gtest/gtest.h>
+
+#include "heli_test_util.hpp"
+
+using namespace heli_test;
+
+namespace {
+struct Fixture {
+  Environment env = project_env();
+  TrimResult trim = solve_trim(params(), env);
+  Feedforward ff = feedforward_from_trim(trim, env.g_m_s2);
+  Outputs hover_at(double psi) const {
+    TrimRequest rq;
+    rq.psi_world_rad = psi;
+    return world_outputs(params(), solve_trim(params(), env, rq).state);
+  }
+};
+}  // namespace
+
+TEST(HeliAdaptation, BumplessStartAtTrim) {
+  Fixture f;
+  AdaptationStage ad(params(), gains(), f.ff);
+  const ServoInputs u = ad.update(VelocityCommand{}, f.hover_at(0.0));
+  EXPECT_NEAR(u.d_col_rad, f.trim.inputs.d_col_rad, 1e-9);
+  EXPECT_NEAR(u.d_lat_rad, f.trim.inputs.d_lat_rad, 1e-9);
+  EXPECT_NEAR(u.d_lon_rad, 0.0, 1e-9);
+  EXPECT_NEAR(u.d_r_cmd_rad, f.trim.inputs.d_r_cmd_rad, 1e-9);
+  EXPECT_NEAR(u.d_t, f.trim.inputs.d_t, 1e-9);
+  EXPECT_FALSE(ad.landed());
+}
+
+TEST(HeliAdaptation, ChannelSignsAndHeadingFrame) {
+  Fixture f;
+  for (double psi : {0.0, 90 * kDeg, -135 * kDeg}) {
+    const Outputs y = f.hover_at(psi);
+    auto first = [&](const Eigen::Vector3d& v_heading, double psi_dot) {
+      AdaptationStage ad(params(), gains(), f.ff);
+      VelocityCommand c;
+      c.v_world_m_s = Eigen::Vector3d(std::cos(psi) * v_heading.x() - std::sin(psi) * v_heading.y(),
+                                      std::sin(psi) * v_heading.x() + std::cos(psi) * v_heading.y(), v_heading.z());
+      c.psi_dot_rad_s = psi_dot;
+      return ad.update(c, y);
+    };
+    const ServoInputs base = first(Eigen::Vector3d::Zero(), 0.0);
+    // forward -> nose down: longitudinal cyclic forward (d_lon < 0), lateral untouched
+    const ServoInputs fwd = first(Eigen::Vector3d(1, 0, 0), 0.0);
+    EXPECT_LT(fwd.d_lon_rad, base.d_lon_rad - 1e-3) << psi;
+    EXPECT_NEAR(fwd.d_lat_rad, base.d_lat_rad, 1e-9) << psi;
+    // left (+y heading frame) -> roll left: d_lat < trim
+    const ServoInputs left = first(Eigen::Vector3d(0, 1, 0), 0.0);
+    EXPECT_LT(left.d_lat_rad, base.d_lat_rad - 1e-3) << psi;
+    EXPECT_NEAR(left.d_lon_rad, base.d_lon_rad, 1e-9) << psi;
+    // up -> more collective, more throttle (k_ct), more tail pitch (k_cr)
+    const ServoInputs up = first(Eigen::Vector3d(0, 0, 1), 0.0);
+    EXPECT_NEAR(up.d_col_rad - base.d_col_rad, 2.0 / (132.0 * std::cos(y.phi_rad) * std::cos(y.theta_rad)), 1e-9);
+    EXPECT_NEAR(up.d_t - base.d_t, 3.7 * (up.d_col_rad - base.d_col_rad), 1e-12);
+    EXPECT_NEAR(up.d_r_cmd_rad - base.d_r_cmd_rad, 1.1 * (up.d_col_rad - base.d_col_rad), 1e-12);
+    // world yaw rate > 0 (CCW, nose left) -> NED r < 0 -> less tail pitch
+    const ServoInputs yaw = first(Eigen::Vector3d::Zero(), 0.5);
+    EXPECT_LT(yaw.d_r_cmd_rad, base.d_r_cmd_rad - 0.01) << psi;
+  }
+}
+
+TEST(HeliAdaptation, SaturationAndAntiWindup) {
+  Fixture f;
+  const Outputs y = f.hover_at(0.0);  // the plant "does not respond": measurements held
+  AdaptationStage ad(params(), gains(), f.ff);
+  VelocityCommand c;
+  c.v_world_m_s = Eigen::Vector3d(10.0, 0, 3.0);
+  ServoInputs u;
+  for (int i = 0; i < 50000; ++i) u = ad.update(c, y);  // 100 s
+  const std::vector<double> I = ad.to_vector();
+  const AdaptationGains& g = gains();
+  // forward: a_f is clamped from the first sample with a positive error: the integral never moves
+  EXPECT_EQ(I[0], 0.0);
+  // pitch rate loop: d_lon saturates forward, its integral is frozen within its clamp
+  EXPECT_EQ(u.d_lon_rad, -params().d_lon_max_rad);
+  EXPECT_LE(std::fabs(g.Kiq * I[4]), params().d_lon_max_rad + 1e-12);
+  // climb 3 m/s: the climb integral stops at its own clamp a_max before the collective reaches
+  // its stop (0.1045 + (2 * 3 + 4) / 132 / cos = 0.1805 < 0.183)
+  EXPECT_NEAR(g.Kzi_1_s2 * I[2], g.a_max_m_s2, 1e-12);
+  EXPECT_LT(u.d_col_rad, params().d_col_max_rad);
+  {
+    // climb 5 m/s: the collective saturates first and the integral freezes below its clamp
+    AdaptationStage ad5(params(), gains(), f.ff);
+    VelocityCommand c5;
+    c5.v_world_m_s = Eigen::Vector3d(0, 0, 5.0);
+    ServoInputs u5;
+    for (int i = 0; i < 5000; ++i) u5 = ad5.update(c5, y);
+    EXPECT_EQ(u5.d_col_rad, params().d_col_max_rad);
+    const double I5 = ad5.to_vector()[2];
+    EXPECT_LT(g.Kzi_1_s2 * I5, 1.0);
+    for (int i = 0; i < 5000; ++i) ad5.update(c5, y);
+    EXPECT_EQ(ad5.to_vector()[2], I5);  // frozen: the error would deepen the clamp
+  }
+  // Outputs never leave their ranges
+  EXPECT_GE(u.d_t, 0.0);
+  EXPECT_LE(u.d_t, 1.0);
+  // Recovery: with the command back to zero the outputs return to the feed-forwards quickly,
+  // because nothing wound up beyond its own range.
+  const std::vector<double> before = ad.to_vector();
+  ServoInputs back;
+  for (int i = 0; i < 5; ++i) back = ad.update(VelocityCommand{}, y);
+  EXPECT_LT(std::fabs(back.d_col_rad - f.trim.inputs.d_col_rad), 0.04);
+  ad.reset();
+  for (double v : ad.to_vector()) EXPECT_EQ(v, 0.0);
+  EXPECT_NE(before, ad.to_vector());
+}
+
+TEST(HeliAdaptation, LandedModeOnTheSkids) {
+  Fixture f;
+  const InitialCondition ic = initial_state_on_ground(params(), f.env, 0, 0, 0);
+  const Outputs y = world_outputs(params(), ic.state);
+  ASSERT_TRUE(y.weight_on_skids);
+  AdaptationStage ad(params(), gains(), f.ff);
+  const ServoInputs parked = ad.update(VelocityCommand{}, y);
+  EXPECT_TRUE(ad.landed());
+  EXPECT_EQ(parked.d_col_rad, gains().d_col_landed_rad);
+  EXPECT_EQ(parked.d_lat_rad, 0.0);
+  EXPECT_EQ(parked.d_lon_rad, 0.0);
+  VelocityCommand climb;
+  climb.v_world_m_s.z() = 0.5;
+  const ServoInputs lift = ad.update(climb, y);
+  EXPECT_FALSE(ad.landed());
+  EXPECT_GT(lift.d_col_rad, f.trim.inputs.d_col_rad);
+}
