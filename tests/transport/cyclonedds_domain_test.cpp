@@ -1,0 +1,170 @@
+// The Cyclone domain configuration: what the backend hands to dds_create_domain, what Cyclone
+// actually applied (from its own configuration trace), that CYCLONEDDS_URI is never consulted,
+// and how participants of one process share a domain.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include "backends.hpp"
+#include "cyclonedds_domain.hpp"
+#include "tandem/msg/messages.hpp"
+#include "dds/dds.h"
+#include "test_domain.hpp"
+
+namespace tandem {
+namespace {
+
+using namespace transport;
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+ParticipantOptions options(const std::string& name = "domain-test") {
+  ParticipantOptions o;
+  o.vendor = Vendor::CycloneDds;
+  o.domain_id = test::test_domain();
+  o.name = name;
+  return o;
+}
+
+// Creates the domain with the backend's configuration plus a tracing fragment and returns
+// Cyclone's configuration trace: "config: Domain/...: value {sources}" lines.
+std::string traced_config(const NetworkConfig& net, uint32_t domain) {
+  const std::string log = "/tmp/tandem-cyc-config-" + std::to_string(::getpid()) + ".log";
+  std::remove(log.c_str());
+  const std::string cfg = cyclonedds::domain_config(net) +
+                          ",<CycloneDDS><Domain id=\"any\"><Tracing><Verbosity>config</Verbosity><OutputFile>" + log +
+                          "</OutputFile></Tracing></Domain></CycloneDDS>";
+  const dds_entity_t d = dds_create_domain(domain, cfg.c_str());
+  EXPECT_GT(d, 0) << dds_strretcode(d);
+  const dds_entity_t p = dds_create_participant(domain, nullptr, nullptr);
+  EXPECT_GT(p, 0);
+  dds_delete(d);
+  std::string text = slurp(log);
+  std::remove(log.c_str());
+  return text;
+}
+
+bool has_line(const std::string& trace, const std::string& key_value) {
+  return trace.find("config: " + key_value + " {") != std::string::npos;
+}
+
+TEST(CycloneDomain, DefaultConfigurationIsPinnedToLoopback) {
+  const std::string trace = traced_config(NetworkConfig{}, test::test_domain());
+  ASSERT_FALSE(trace.empty());
+  EXPECT_TRUE(has_line(trace, "Domain/General/Interfaces/NetworkInterface[@address]: 127.0.0.1")) << trace;
+  EXPECT_TRUE(has_line(trace, "Domain/General/Interfaces/NetworkInterface[@multicast]: true"));
+  EXPECT_TRUE(has_line(trace, "Domain/General/AllowMulticast/#text: true"));
+  EXPECT_TRUE(has_line(trace, "Domain/Discovery/Peers/Peer[@Address]: 127.0.0.1"));
+  EXPECT_TRUE(has_line(trace, "Domain/Discovery/ParticipantIndex/#text: auto"));
+  EXPECT_TRUE(has_line(trace, "Domain/Discovery/MaxAutoParticipantIndex/#text: " +
+                                  std::to_string(cyclonedds::kMaxAutoParticipantIndex)));
+  // Vendor knobs of qos/vendor/cyclonedds.xml.
+  EXPECT_TRUE(has_line(trace, "Domain/Internal/HeartbeatInterval/#text: 20 ms"));
+  EXPECT_TRUE(has_line(trace, "Domain/Internal/NackDelay/#text: 5 ms"));
+  EXPECT_TRUE(has_line(trace, "Domain/SharedMemory/Enable/#text: false"));
+  // What Cyclone selected at run time.
+  EXPECT_NE(trace.find("selected interfaces: lo "), std::string::npos);
+  EXPECT_NE(trace.find("assuming multicast capable interface lo"), std::string::npos);
+  EXPECT_EQ(trace.find("selected interfaces: eth"), std::string::npos);
+}
+
+TEST(CycloneDomain, UnicastOnlyConfigurationHasNoMulticast) {
+  NetworkConfig net;
+  net.multicast_on_interface = false;
+  const std::string trace = traced_config(net, test::test_domain());
+  EXPECT_TRUE(has_line(trace, "Domain/General/Interfaces/NetworkInterface[@multicast]: false")) << trace;
+  EXPECT_TRUE(has_line(trace, "Domain/General/AllowMulticast/#text: false"));
+  EXPECT_TRUE(has_line(trace, "Domain/Discovery/Peers/Peer[@Address]: 127.0.0.1"));
+}
+
+TEST(CycloneDomain, CycloneddsUriIsNeverConsulted) {
+  // An interface that does not exist: a domain configured from this would fail to start.
+  ASSERT_EQ(::setenv("CYCLONEDDS_URI",
+                     "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"203.0.113.9\"/>"
+                     "</Interfaces></General></Domain></CycloneDDS>",
+                     1),
+            0);
+  // Control: a bare dds_create_participant creates its domain implicitly from CYCLONEDDS_URI,
+  // and fails on it.
+  const dds_entity_t implicit = dds_create_participant(test::test_domain(), nullptr, nullptr);
+  EXPECT_LT(implicit, 0) << "the poisoned CYCLONEDDS_URI did not take effect for an implicit domain";
+  if (implicit > 0) dds_delete(implicit);
+  // The backend creates its domain explicitly: the variable plays no part.
+  std::unique_ptr<Participant> p;
+  ASSERT_NO_THROW(p = make_cyclonedds_participant(options()));
+  auto w = p->create_writer<msg::Progress>("test/uri", QosProfile{});
+  auto r = p->create_reader<msg::Progress>("test/uri", QosProfile{});
+  EXPECT_TRUE(r);
+  ::unsetenv("CYCLONEDDS_URI");
+}
+
+TEST(CycloneDomain, ParticipantsOfOneProcessShareTheDomain) {
+  auto a = make_cyclonedds_participant(options("a"));
+  auto b = make_cyclonedds_participant(options("b"));  // dds_create_domain would say "exists"
+  auto c = make_cyclonedds_participant(options("c"));
+  c.reset();
+  b.reset();
+  // The domain survives while one participant holds it, and is re-created after the last.
+  auto w = a->create_writer<msg::Progress>("test/share", QosProfile{});
+  w = {};
+  a.reset();
+  auto d = make_cyclonedds_participant(options("d"));
+  EXPECT_EQ(d->vendor(), Vendor::CycloneDds);
+  EXPECT_EQ(d->domain_id(), test::test_domain());
+}
+
+TEST(CycloneDomain, ADifferentNetworkForADomainInUseIsAnError) {
+  auto a = make_cyclonedds_participant(options("a"));
+  ParticipantOptions o = options("b");
+  o.network.multicast_on_interface = false;
+  try {
+    make_cyclonedds_participant(o);
+    FAIL() << "a second configuration for the same domain was accepted";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("different network configuration"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CycloneDomain, ADomainCreatedOutsideTheBackendIsRefused) {
+  // Pinned (never the vendor default, which would use eth0), but not the backend's string.
+  NetworkConfig other;
+  other.multicast_on_interface = false;
+  const dds_entity_t foreign = dds_create_domain(test::test_domain(), cyclonedds::network_config_xml(other).c_str());
+  ASSERT_GT(foreign, 0);
+  EXPECT_THROW(make_cyclonedds_participant(options()), TransportError);
+  dds_delete(foreign);
+  EXPECT_NO_THROW(make_cyclonedds_participant(options()));
+}
+
+TEST(CycloneDomain, BadNetworkConfigAndDomainIdAreErrors) {
+  ParticipantOptions o = options();
+  o.network.interface_address = "127.0.0.1\"/><Peer address=\"10.0.0.1";
+  EXPECT_THROW(make_cyclonedds_participant(o), TransportError);
+  o = options();
+  o.network.peers = {"bad peer"};
+  EXPECT_THROW(make_cyclonedds_participant(o), TransportError);
+  o = options();
+  o.domain_id = 231;
+  try {
+    make_cyclonedds_participant(o);
+    FAIL();
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("domain id 231"), std::string::npos) << e.what();
+  }
+  o = options();
+  o.network.interface_address = "198.51.100.77";  // not an address of this host
+  EXPECT_THROW(make_cyclonedds_participant(o), TransportError);
+}
+
+}  // namespace
+}  // namespace tandem
