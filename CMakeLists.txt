@@ -27,7 +27,8 @@ set(TANDEM_ONLY "" CACHE STRING "Configure only these areas (empty = all)")
 
 # Determinism: no FMA contraction and no fast-math, so that every process of a run and every
 # placement computes the same bits (dds-runtime.md B.1.2).
-add_compile_options(-Wall -Wextra -ffp-contract=off -fno-fast-math)
+# Designated initialisers that leave fields at their defaults are intended (InputOptions).
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -ffp-contract=off -fno-fast-math)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -8,13 +8,6 @@ set(tandem_component_dirs
   cable/core
   controller/core
   kinematic/core
-  helicopter/component
-  cable/component
-  controller/component
-  kinematic/component
-  mission
-  obstacles
-  wind
   app
 )
 foreach(dir IN LISTS tandem_component_dirs)

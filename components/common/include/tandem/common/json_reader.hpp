@@ -76,6 +76,9 @@ class JsonReader {
                         nlohmann::json(hi).dump() + "]");
     return v;
   }
+  double number_in(const std::string& key, double lo, double hi, double fallback) {
+    return has_mark(key) ? number_in(key, lo, hi) : fallback;
+  }
   int64_t integer(const std::string& key) {
     const auto& v = take(key);
     if (!v.is_number_integer()) fail_key(key, "expected an integer, got " + describe(v));

@@ -1,0 +1,203 @@
+#include "monitor.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+
+#include "tandem/app/components.hpp"
+#include "tandem/runtime/digest.hpp"
+#include "tandem/runtime/msg_eigen.hpp"
+
+namespace tandem::app {
+
+namespace {
+using runtime::to_eigen;
+/// Figures "after settling" leave out the take-off and the initial spreading of the formation.
+constexpr double kSettleS = 20.0;
+}  // namespace
+
+Monitor::Monitor(const runtime::ComponentContext& ctx)
+    : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+      run_dir_(ctx.settings.value("run_dir", std::string("."))),
+      samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)) {
+  for (std::size_t i = 0; i < scenario_.rho_schedule.size(); ++i) {
+    Phase p;
+    p.t_start_s = scenario_.rho_schedule[i].t_s;
+    p.t_end_s = i + 1 < scenario_.rho_schedule.size() ? scenario_.rho_schedule[i + 1].t_s : scenario_.duration_s;
+    p.rho = scenario_.rho_schedule[i].rho;
+    phases_.push_back(p);
+  }
+}
+
+void Monitor::declare_ports(runtime::PortSet& ports) {
+  for (uint32_t id = 1; id <= 2; ++id) {
+    vehicle_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id, .needed_at = samples_});
+    force_[id - 1] = ports.input<msg::LoadForce>("tandem/load_force", {.key = id, .needed_at = samples_});
+  }
+  payload_ = ports.input<msg::PayloadState>("tandem/payload_state", {.needed_at = samples_});
+  telemetry_ = ports.input<msg::FormationTelemetry>("tandem/formation_telemetry",
+                                                    {.frames = runtime::Schedule::at_rate(60, 1), .needed_at = samples_});
+  reference_ = ports.input<msg::Reference>("tandem/reference", {.frames = runtime::Schedule::at_rate(60), .needed_at = samples_});
+  std::vector<std::pair<uint32_t, uint32_t>> sources;
+  for (const auto& s : scenario_.obstacles) sources.emplace_back(s.source_id, s.rate_hz);
+  std::sort(sources.begin(), sources.end());
+  for (const auto& [id, rate] : sources) {
+    tracks_.push_back(ports.input<msg::ObstacleTrackSet>(
+        "tandem/obstacle_tracks", {.key = id, .frames = runtime::Schedule::at_rate(rate), .needed_at = samples_}));
+  }
+}
+
+void Monitor::initialize(runtime::StepIO&) {
+  std::filesystem::create_directories(run_dir_);
+  csv_.open(std::filesystem::path(run_dir_) / "timeseries.csv", std::ios::trunc);
+  csv_ << "t_s,ref_x_m,ref_y_m,ref_z_m,payload_x_m,payload_y_m,payload_z_m,err_x_m,err_y_m,err_z_m,"
+          "v1_x_m,v1_y_m,v1_z_m,v1_psi_rad,v1_vx_m_s,v1_vy_m_s,v1_vz_m_s,v2_x_m,v2_y_m,v2_z_m,v2_psi_rad,v2_vx_m_s,v2_vy_m_s,v2_vz_m_s,"
+          "d_m,f1_n,f2_n,share1,rho,"
+          "potential_V,active_obstacles,gamma1_rad,gamma2_rad,alpha_rad,e_gamma2_rad,ctrl_flags,payload_on_ground\n";
+  csv_ << std::setprecision(10);
+}
+
+void Monitor::step(runtime::StepIO& io) {
+  if (!samples_.contains(io.k())) return;
+  const auto* v1 = io.get(vehicle_[0]);
+  const auto* v2 = io.get(vehicle_[1]);
+  const auto* pl = io.get(payload_);
+  const auto* f1 = io.get(force_[0]);
+  const auto* f2 = io.get(force_[1]);
+  const auto* tm = io.get(telemetry_);
+  const auto* ref = io.get(reference_);
+  if (!(v1 && v2 && pl && f1 && f2 && ref)) return;  // async start-up, or before the first telemetry
+  const double t = static_cast<double>(io.k()) * 1e-3;
+  const Eigen::Vector3d p1 = to_eigen(v1->p_world_m), p2 = to_eigen(v2->p_world_m), pp = to_eigen(pl->p_world_m);
+  // The reference frame is the one of the controller tick this sample follows.
+  const Eigen::Vector3d err = pp - to_eigen(ref->p_m);
+  const double d = (p1 - p2).norm();
+  const double fsum = f1->norm_n + f2->norm_n;
+  const double share = fsum > 0 ? f1->norm_n / fsum : 0.5;
+  ++n_;
+  for (int a = 0; a < 3; ++a) sq_err_[a] += err[a] * err[a];
+  d_min_ = std::min(d_min_, d);
+  d_max_ = std::max(d_max_, d);
+  if (t >= kSettleS) {
+    ++n_settled_;
+    for (int a = 0; a < 3; ++a) sq_err_settled_[a] += err[a] * err[a];
+    d_min_settled_ = std::min(d_min_settled_, d);
+    d_max_settled_ = std::max(d_max_settled_, d);
+  }
+  for (auto& ph : phases_) {
+    if (t < ph.t_start_s || t >= ph.t_end_s) continue;
+    ph.share_sum += share;
+    ++ph.n;
+    if (t >= 0.5 * (ph.t_start_s + ph.t_end_s)) {
+      ph.share_late_sum += share;
+      ++ph.n_late;
+    }
+  }
+  // Formation centre (xi_1 + xi_2 + xi_l) / 3, paper Section 3.3.
+  const Eigen::Vector3d centre = (p1 + p2 + pp) / 3.0;
+  for (const auto& h : tracks_) {
+    const auto* set = io.get(h);
+    if (!set) continue;
+    for (const auto& tr : set->tracks) {
+      const double dt = static_cast<double>(io.t_ns() - tr.stamp_ns) * 1e-9;
+      const Eigen::Vector3d po = to_eigen(tr.p_world_m) + to_eigen(tr.v_world_m_s) * dt;
+      Track& rec = obstacle_distance_[{tr.source_id, tr.track_id}];
+      const double dist = (centre - po).norm();
+      if (dist < rec.min_distance_m) {
+        rec.min_distance_m = dist;
+        rec.t_min_s = t;
+      }
+    }
+  }
+  const bool active = tm && tm->active_obstacles > 0;
+  if (active && !obstacle_active_) {
+    // Attribute the detection to the track nearest the formation centre at that instant.
+    double best = 1e300;
+    std::pair<uint32_t, uint32_t> which{0, 0};
+    for (const auto& h : tracks_) {
+      const auto* set = io.get(h);
+      if (!set) continue;
+      for (const auto& tr : set->tracks) {
+        const double dt = static_cast<double>(io.t_ns() - tr.stamp_ns) * 1e-9;
+        const double dist = (centre - (to_eigen(tr.p_world_m) + to_eigen(tr.v_world_m_s) * dt)).norm();
+        if (dist < best) {
+          best = dist;
+          which = {tr.source_id, tr.track_id};
+        }
+      }
+    }
+    detections_.push_back({{"t_s", t}, {"source_id", which.first}, {"track_id", which.second}, {"distance_m", best}});
+  }
+  obstacle_active_ = active;
+  csv_ << t << ',' << ref->p_m[0] << ',' << ref->p_m[1] << ',' << ref->p_m[2] << ',' << pp.x() << ',' << pp.y() << ','
+       << pp.z() << ',' << err.x() << ',' << err.y() << ',' << err.z() << ',' << p1.x() << ',' << p1.y() << ',' << p1.z()
+       << ',' << v1->psi_rad << ',' << v1->v_world_m_s[0] << ',' << v1->v_world_m_s[1] << ',' << v1->v_world_m_s[2] << ','
+       << p2.x() << ',' << p2.y() << ',' << p2.z() << ',' << v2->psi_rad << ',' << v2->v_world_m_s[0] << ',' << v2->v_world_m_s[1] << ',' << v2->v_world_m_s[2]
+       << ',' << d << ','
+       << f1->norm_n << ',' << f2->norm_n << ',' << share << ',' << ref->rho << ',' << (tm ? tm->potential_V : 0.0) << ','
+       << (tm ? tm->active_obstacles : 0u) << ',' << (tm ? tm->gamma1_rad : 0.0) << ',' << (tm ? tm->gamma2_rad : 0.0)
+       << ',' << (tm ? tm->alpha_rad : 0.0) << ',' << (tm ? tm->e_gamma2_rad : 0.0) << ',' << (tm ? tm->flags : 0u)
+       << ',' << (pl->on_ground ? 1 : 0) << '\n';
+  digest_ = runtime::Digest().u64(digest_).f64(err.x()).f64(err.y()).f64(err.z()).f64(d).f64(share).value();
+}
+
+nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const std::string& vendor,
+                                      const std::string& deployment) const {
+  nlohmann::json s;
+  s["scenario"] = scenario_.name;
+  s["deployment"] = deployment;
+  s["vendor_of_monitor_process"] = vendor;
+  s["simulated_s"] = scenario_.duration_s;
+  s["samples"] = n_;
+  auto rms = [](const double* sq, uint64_t n) {
+    return nlohmann::json{{"x", n ? std::sqrt(sq[0] / n) : 0.0}, {"y", n ? std::sqrt(sq[1] / n) : 0.0},
+                          {"z", n ? std::sqrt(sq[2] / n) : 0.0}};
+  };
+  s["payload_tracking_rms_m"] = {{"whole_run", rms(sq_err_, n_)}, {"after_20_s", rms(sq_err_settled_, n_settled_)}};
+  s["distance_d_m"] = {{"whole_run", {{"min", d_min_}, {"max", d_max_}}},
+                       {"after_20_s", n_settled_ ? nlohmann::json{{"min", d_min_settled_}, {"max", d_max_settled_}}
+                                                 : nlohmann::json(nullptr)}};
+  nlohmann::json phases = nlohmann::json::array();
+  for (const auto& ph : phases_) {
+    phases.push_back({{"t_start_s", ph.t_start_s},
+                      {"t_end_s", ph.t_end_s},
+                      {"rho", ph.rho},
+                      {"mean_share_f1", ph.n ? ph.share_sum / ph.n : 0.0},
+                      {"mean_share_f1_second_half", ph.n_late ? ph.share_late_sum / ph.n_late : 0.0}});
+  }
+  s["load_share_f1_over_f1_plus_f2"] = phases;
+  // Per source: the closest approach of the formation centre to any of its tracks, and for
+  // sources with few tracks, each track's.
+  nlohmann::json obstacles = nlohmann::json::array();
+  std::map<uint32_t, std::vector<std::pair<uint32_t, Track>>> by_source;
+  for (const auto& [key, tr] : obstacle_distance_) by_source[key.first].emplace_back(key.second, tr);
+  for (const auto& [src, list] : by_source) {
+    nlohmann::json o = {{"source_id", src}, {"tracks", list.size()}};
+    const auto best = std::min_element(list.begin(), list.end(),
+                                       [](const auto& a, const auto& b) { return a.second.min_distance_m < b.second.min_distance_m; });
+    o["min_distance_m"] = best->second.min_distance_m;
+    o["closest_track_id"] = best->first;
+    o["t_of_min_s"] = best->second.t_min_s;
+    if (list.size() <= 16) {
+      for (const auto& [id, tr] : list)
+        o["per_track"].push_back({{"track_id", id}, {"min_distance_m", tr.min_distance_m}, {"t_of_min_s", tr.t_min_s}});
+    }
+    obstacles.push_back(o);
+  }
+  s["obstacle_min_distance_to_formation_centre"] = obstacles;
+  s["obstacle_detections"] = detections_;
+  s["real_time_factor"] = result.realtime_factor;
+  s["wall_s"] = result.wall_s;
+  std::ostringstream hex;
+  hex << std::hex << std::setw(16) << std::setfill('0') << result.final_digest;
+  s["final_digest"] = hex.str();
+  s["exit"] = result.exit_code == 0 ? "done" : "aborted: " + result.message;
+  std::ofstream(std::filesystem::path(run_dir_) / "summary.json") << s.dump(2) << "\n";
+  return s;
+}
+
+void register_monitor_component(runtime::ComponentRegistry& reg) {
+  reg.add("monitor", [](const runtime::ComponentContext& ctx) { return std::make_unique<Monitor>(ctx); });
+}
+
+}  // namespace tandem::app

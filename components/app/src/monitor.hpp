@@ -1,0 +1,65 @@
+// monitor component: watches a run and writes its outputs.
+//
+// Consumes, at the controller ticks + 1 (iterations floor(j * 1000 / csv_rate_hz) + 1):
+//   tandem/vehicle_state key 1, 2; tandem/payload_state; tandem/load_force key 1, 2;
+//   tandem/formation_telemetry; tandem/reference; tandem/obstacle_tracks of every source.
+// Produces: no topics. Files in the run directory: timeseries.csv (one row per sample) and,
+//   after the run, summary.json with figures measured from the run.
+// As a roster member it is flow-controlled like everyone else, so it never misses a frame.
+#pragma once
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "tandem/app/scenario.hpp"
+#include "tandem/runtime/component.hpp"
+#include "tandem/runtime/executor.hpp"
+
+namespace tandem::app {
+
+class Monitor final : public runtime::Component {
+ public:
+  explicit Monitor(const runtime::ComponentContext& ctx);
+  void declare_ports(runtime::PortSet& ports) override;
+  void initialize(runtime::StepIO& io) override;
+  void step(runtime::StepIO& io) override;
+  uint64_t digest() const override { return digest_; }
+
+  /// Writes summary.json (adding the run's real-time factor, vendor, deployment and final
+  /// digest) and returns it.
+  nlohmann::json write_summary(const runtime::RunResult& result, const std::string& vendor,
+                               const std::string& deployment) const;
+
+ private:
+  struct Track {
+    double min_distance_m = 1e300;
+    double t_min_s = 0;
+  };
+  struct Phase {
+    double t_start_s = 0, t_end_s = 0, rho = 0;
+    double share_sum = 0, share_late_sum = 0;
+    uint64_t n = 0, n_late = 0;
+  };
+
+  Scenario scenario_;
+  std::string run_dir_;
+  runtime::Schedule samples_;
+  std::ofstream csv_;
+  runtime::InputHandle<msg::VehicleState> vehicle_[2];
+  runtime::InputHandle<msg::LoadForce> force_[2];
+  runtime::InputHandle<msg::PayloadState> payload_;
+  runtime::InputHandle<msg::FormationTelemetry> telemetry_;
+  runtime::InputHandle<msg::Reference> reference_;
+  std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;
+
+  uint64_t n_ = 0, n_settled_ = 0;
+  double sq_err_[3] = {0, 0, 0}, sq_err_settled_[3] = {0, 0, 0};
+  double d_min_ = 1e300, d_max_ = -1e300, d_min_settled_ = 1e300, d_max_settled_ = -1e300;
+  std::vector<Phase> phases_;
+  std::map<std::pair<uint32_t, uint32_t>, Track> obstacle_distance_;
+  std::vector<nlohmann::json> detections_;
+  bool obstacle_active_ = false;
+  uint64_t digest_ = 0;
+};
+
+}  // namespace tandem::app

@@ -1,0 +1,325 @@
+#include "run_host.hpp"
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "deployment.hpp"
+#include "monitor.hpp"
+#include "progress_display.hpp"
+#include "tandem/app/scenario.hpp"
+#include "tandem/common/json_reader.hpp"
+#include "tandem/runtime/digest.hpp"
+#include "tandem/runtime/executor.hpp"
+#include "tandem/transport/qos_loader.hpp"
+
+namespace tandem::app {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string run_name(const RunArgs& a, const Scenario& s, const Deployment& d) {
+  return a.name ? *a.name : s.name + "-" + d.name;
+}
+
+int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+/// The process that publishes RunConfig: the one hosting component id 1.
+bool owns_run_config(const Deployment& d, const ProcessSpec& p) {
+  const std::string& first = d.components.front().name;
+  return std::find(p.components.begin(), p.components.end(), first) != p.components.end();
+}
+
+/// Every process checks that it runs the same configuration as the owner: a process started
+/// with another scenario file, overrides or duration must not join (it would diverge silently).
+void exchange_run_config(transport::Participant& participant, const runtime::QosResolver& qos, const Scenario& s,
+                         const Deployment& d, bool owner, uint64_t run_id, transport::RunMode mode,
+                         std::chrono::milliseconds timeout) {
+  const std::string topic = "tandem/run_config";
+  auto reader = participant.create_reader<msg::RunConfig>(topic, qos(topic));
+  transport::Writer<msg::RunConfig> writer;
+  if (owner) {
+    writer = participant.create_writer<msg::RunConfig>(topic, qos(topic));
+    msg::RunConfig rc;
+    rc.header.run_id = run_id;
+    rc.scenario = s.name.substr(0, 64);
+    rc.mode = transport::to_string(mode);
+    rc.config_hash = s.config_hash;
+    for (const auto& m : d.roster()) rc.roster.push_back({m.component_id, m.name.substr(0, 64), m.kind.substr(0, 64)});
+    rc.config_json = s.effective.dump();
+    writer.write(rc);
+  }
+  const auto t0 = Clock::now();
+  for (;;) {
+    const uint64_t gen = participant.notifier().generation();
+    for (const auto& rc : reader.take()) {
+      if (rc.header.run_id != run_id) continue;
+      if (rc.config_hash != s.config_hash) {
+        throw runtime::RunError("configuration mismatch: RunConfig of run " + std::to_string(run_id) + " has hash " +
+                                std::to_string(rc.config_hash) + ", this process loaded " + s.file + " with hash " +
+                                std::to_string(s.config_hash));
+      }
+      if (rc.mode != transport::to_string(mode)) {
+        throw runtime::RunError("configuration mismatch: the run is " + rc.mode + ", this process was started " +
+                                transport::to_string(mode));
+      }
+      return;
+    }
+    if (Clock::now() - t0 > timeout) {
+      throw runtime::RunError("start: no RunConfig for run " + std::to_string(run_id) + " within " +
+                              std::to_string(timeout.count() / 1000) + " s (is the owner process running?)");
+    }
+    participant.notifier().wait_for(gen, std::chrono::milliseconds(50));
+  }
+}
+
+}  // namespace
+
+int run_here(const RunArgs& a) {
+  const std::string& pfx = a.log_prefix;
+  try {
+    Scenario scenario = load_scenario(a.scenario_path, a.overrides, a.duration_s);
+    Deployment deploy = load_deployment(a.deploy_path);
+    const ProcessSpec* proc = nullptr;
+    if (a.process) {
+      proc = &deploy.process(*a.process);
+    } else if (deploy.processes.size() == 1) {
+      proc = &deploy.processes.front();
+    } else {
+      throw config::ConfigError(deploy.file + ": has " + std::to_string(deploy.processes.size()) +
+                                 " processes: name one with --process, or start them all with tandem launch");
+    }
+    const std::string vendor_name = (proc->vendor == "default" && a.dds) ? *a.dds : proc->vendor;
+    const transport::Vendor vendor = resolve_vendor(vendor_name, deploy.file + ": process " + proc->name);
+    const uint32_t domain = a.domain.value_or(deploy.domain_id);
+    const transport::QosProfiles qos_profiles = transport::load_qos_or_default(a.qos_path);
+    const transport::TopicTable& topics = transport::default_topic_table();
+    topics.check_profiles(qos_profiles);
+    const transport::RunMode mode = a.mode;
+    runtime::QosResolver qos = [&topics, &qos_profiles, mode](const std::string& topic) {
+      return topics.qos(topic, mode, qos_profiles);
+    };
+
+    const std::string name = run_name(a, scenario, deploy);
+    const fs::path run_dir = fs::path(a.runs_dir) / name;
+    fs::create_directories(run_dir);
+    const bool owner = owns_run_config(deploy, *proc);
+    if (owner) {
+      std::ofstream(run_dir / "effective-config.json") << scenario.effective.dump(2) << "\n";
+    }
+    const uint64_t run_id = a.run_id.value_or(scenario.config_hash ^ static_cast<uint64_t>(domain));
+
+    transport::ParticipantOptions popts;
+    popts.vendor = vendor;
+    popts.domain_id = domain;
+    popts.name = "tandem-" + proc->name;
+    if (proc->network) popts.network = *proc->network;
+    auto participant = transport::make_participant(popts);
+
+    runtime::RunOptions ro;
+    ro.mode = mode;
+    ro.steps = scenario.steps;
+    ro.run_id = run_id;
+    ro.window_steps = scenario.window_steps;
+    ro.realtime_factor = a.realtime_factor;
+
+    exchange_run_config(*participant, qos, scenario, deploy, owner, run_id, mode, ro.start_timeout);
+
+    std::map<uint32_t, std::ofstream> digest_files;
+    if (a.digests && mode == transport::RunMode::Lockstep) {
+      fs::create_directories(run_dir / "digests");
+      for (const auto& cname : proc->components) {
+        const auto& c = deploy.component(cname);
+        digest_files[c.component_id].open(run_dir / "digests" / (c.name + ".u64"), std::ios::binary | std::ios::trunc);
+      }
+      ro.on_digest = [&digest_files](uint32_t id, runtime::Step, uint64_t digest) {
+        digest_files[id].write(reinterpret_cast<const char*>(&digest), sizeof digest);
+      };
+    }
+    ProgressDisplay display(pfx + scenario.name, a.progress);
+    ro.on_progress = [&display](runtime::Step done, uint64_t total, double wall_s) { display.update(done, total, wall_s); };
+
+    runtime::Executor exec(*participant, qos, deploy.roster(), ro);
+    Monitor* monitor = nullptr;
+    for (const auto& cname : proc->components) {
+      const auto& c = deploy.component(cname);
+      runtime::ComponentContext ctx;
+      ctx.name = c.name;
+      ctx.kind = c.kind;
+      ctx.component_id = c.component_id;
+      ctx.scenario = scenario.effective;
+      ctx.settings = c.settings;
+      ctx.settings["run_dir"] = run_dir.string();
+      ctx.roster = deploy.roster();
+      ctx.mode = mode;
+      ctx.seed = runtime::Digest().u64(scenario.seed).u64(c.component_id).value();
+      auto comp = runtime::ComponentRegistry::instance().make(ctx);
+      if (auto* m = dynamic_cast<Monitor*>(comp.get())) monitor = m;
+      exec.add({c.component_id, c.name, c.kind}, std::move(comp));
+    }
+
+    const runtime::RunResult result = exec.run();
+    display.finish();
+    for (auto& [id, f] : digest_files) f.close();
+    if (monitor) {
+      const nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);
+      if (result.exit_code == 0) std::cout << pfx << "summary (" << (run_dir / "summary.json").string() << "):\n"
+                                           << summary.dump(2) << "\n";
+    }
+    if (result.exit_code != 0) {
+      std::cerr << pfx << "run aborted: " << result.message << "\n";
+      return result.exit_code;
+    }
+    std::cerr << pfx << "done: " << scenario.steps << " steps, real-time factor " << result.realtime_factor
+              << ", final digest " << std::hex << result.final_digest << std::dec << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << pfx << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+// ---- tandem launch ---------------------------------------------------------------------
+
+namespace {
+
+volatile sig_atomic_t g_stop_signal = 0;
+void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+struct Child {
+  std::string process;
+  pid_t pid = -1;
+  bool running = true;
+  int status = 0;
+};
+
+std::string describe_exit(int status) {
+  if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("was killed by signal ") + strsignal(WTERMSIG(status));
+  return "ended";
+}
+
+bool failed(int status) { return !(WIFEXITED(status) && WEXITSTATUS(status) == 0); }
+
+}  // namespace
+
+int launch(const RunArgs& a, const std::string& self_exe) {
+  std::vector<Child> children;
+  try {
+    // Check everything before starting anything: a bad file must not leave half a run behind.
+    Scenario scenario = load_scenario(a.scenario_path, a.overrides, a.duration_s);
+    Deployment deploy = load_deployment(a.deploy_path);
+    for (const auto& p : deploy.processes) {
+      const std::string v = (p.vendor == "default" && a.dds) ? *a.dds : p.vendor;
+      resolve_vendor(v, deploy.file + ": process " + p.name);
+    }
+    const transport::QosProfiles qos_profiles = transport::load_qos_or_default(a.qos_path);
+    transport::default_topic_table().check_profiles(qos_profiles);
+    const std::string name = run_name(a, scenario, deploy);
+    const uint64_t run_id = a.run_id.value_or(static_cast<uint64_t>(realtime_ns()) ^ scenario.config_hash);
+    // The monitor's process shows progress; the others stay quiet.
+    std::string progress_process;
+    for (const auto& p : deploy.processes)
+      for (const auto& c : p.components)
+        if (deploy.component(c).kind == "monitor") progress_process = p.name;
+
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+
+    for (const auto& p : deploy.processes) {
+      std::vector<std::string> argv = {self_exe, "run", "--scenario", a.scenario_path, "--deploy", a.deploy_path,
+                                       "--process", p.name, "--name", name, "--runs-dir", a.runs_dir,
+                                       "--run-id", std::to_string(run_id), "--mode", transport::to_string(a.mode),
+                                       "--rtf", std::to_string(a.realtime_factor), "--log-prefix", "[" + p.name + "] "};
+      if (a.dds) argv.insert(argv.end(), {"--dds", *a.dds});
+      if (a.domain) argv.insert(argv.end(), {"--domain", std::to_string(*a.domain)});
+      if (a.qos_path) argv.insert(argv.end(), {"--qos", *a.qos_path});
+      if (a.duration_s) argv.insert(argv.end(), {"--duration-s", std::to_string(*a.duration_s)});
+      for (const auto& o : a.overrides) argv.insert(argv.end(), {"--set", o});
+      if (p.name != progress_process) argv.push_back("--no-progress");
+      if (!a.digests) argv.push_back("--no-digests");
+      const pid_t parent = getpid();
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("launch: fork failed");
+      if (pid == 0) {
+        // A child must not outlive the launcher, even when the launcher is killed with -9.
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent) _exit(1);
+        std::vector<char*> cargv;
+        for (auto& s : argv) cargv.push_back(s.data());
+        cargv.push_back(nullptr);
+        execv(self_exe.c_str(), cargv.data());
+        std::perror("launch: execv");
+        _exit(127);
+      }
+      children.push_back({p.name, pid});
+    }
+
+    const auto lease = std::chrono::nanoseconds(
+        transport::default_topic_table().qos("tandem/progress", a.mode, qos_profiles).liveliness_lease_ns);
+    std::string first_failure;
+    std::optional<Clock::time_point> kill_at;
+    for (;;) {
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, WNOHANG);
+      if (pid > 0) {
+        for (auto& c : children) {
+          if (c.pid != pid) continue;
+          c.running = false;
+          c.status = status;
+          if (failed(status) && first_failure.empty()) {
+            first_failure = "process " + c.process + " " + describe_exit(status);
+            // The others detect the loss themselves (naming it) within the lease; then stop them.
+            kill_at = Clock::now() + lease + std::chrono::milliseconds(1500);
+          }
+        }
+      }
+      if (g_stop_signal && !kill_at) {
+        first_failure = std::string("launcher interrupted by signal ") + strsignal(g_stop_signal);
+        for (auto& c : children)
+          if (c.running) kill(c.pid, SIGTERM);
+        kill_at = Clock::now() + std::chrono::seconds(3);
+      }
+      if (std::none_of(children.begin(), children.end(), [](const Child& c) { return c.running; })) break;
+      if (kill_at && Clock::now() > *kill_at) {
+        for (auto& c : children)
+          if (c.running) kill(c.pid, SIGKILL);
+      }
+      if (pid <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (!first_failure.empty()) {
+      std::cerr << "launch: " << first_failure << "\n";
+      for (const auto& c : children)
+        std::cerr << "launch:   " << c.process << " " << describe_exit(c.status) << "\n";
+      return 2;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    for (auto& c : children)
+      if (c.running) kill(c.pid, SIGKILL);
+    for (auto& c : children)
+      if (c.running) waitpid(c.pid, nullptr, 0);
+    std::cerr << "launch: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace tandem::app

@@ -1,0 +1,39 @@
+// `tandem run` and `tandem launch`: host components in this process, or start and supervise
+// the processes of a deployment.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tandem/transport/topics.hpp"
+
+namespace tandem::app {
+
+struct RunArgs {
+  std::string scenario_path;
+  std::string deploy_path;
+  std::optional<std::string> process;   // which process of the deployment to host
+  std::optional<std::string> dds;       // replaces "default" vendors (also TANDEM_DDS)
+  std::optional<uint32_t> domain;       // replaces the deployment's domain
+  std::optional<std::string> qos_path;  // replaces the embedded qos/profiles.xml
+  transport::RunMode mode = transport::RunMode::Lockstep;
+  std::optional<double> duration_s;     // replaces the scenario's duration
+  double realtime_factor = 1.0;         // async pacing
+  std::string runs_dir = "runs";
+  std::optional<std::string> name;      // run name: runs/<name>/
+  std::optional<uint64_t> run_id;       // set by the launcher; otherwise derived
+  std::vector<std::string> overrides;   // --set json.path=value
+  bool progress = true;                 // show progress (the launcher keeps it to one process)
+  bool digests = true;                  // write runs/<name>/digests/<component>.u64
+  std::string log_prefix;               // "[process] " on every message of a launched process
+};
+
+/// Hosts the chosen process's components; returns the exit code (0 done, 2 aborted, 1 error).
+int run_here(const RunArgs& args);
+
+/// Starts one `tandem run` per process of the deployment and supervises them: when one fails,
+/// the others get the Progress lease plus 1.5 s to abort by themselves (naming the culprit),
+/// then the rest are terminated. Returns 0 only if every process exited 0.
+int launch(const RunArgs& args, const std::string& self_exe);
+
+}  // namespace tandem::app

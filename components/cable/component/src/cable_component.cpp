@@ -1,0 +1,148 @@
+// cable component: the two cables and the payload (tandem::cable core).
+//
+// Consumes: tandem/vehicle_state key 1 and 2, every step, latency 0 (Jacobi: the joints'
+//           states at t_k); tandem/wind_field, once at step 0.
+// Produces: tandem/hook_state key 1, 2 (node 1 of each cable), tandem/load_force key 1, 2 and
+//           tandem/payload_state at every step; tandem/cable_shape at 20 Hz.
+#include <cmath>
+
+#include "tandem/app/components.hpp"
+#include "tandem/app/scenario.hpp"
+#include "tandem/cable/cable_initial_states.hpp"
+#include "tandem/cable/cable_model.hpp"
+#include "tandem/helicopter/params.hpp"
+#include "tandem/runtime/msg_eigen.hpp"
+
+namespace tandem::app {
+
+namespace {
+
+using runtime::to_array;
+using runtime::to_eigen;
+
+class CableComponent final : public runtime::Component {
+ public:
+  explicit CableComponent(const runtime::ComponentContext& ctx)
+      : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+        model_(load_cable(ctx.scenario)) {}
+
+  void declare_ports(runtime::PortSet& ports) override {
+    for (uint32_t id = 1; id <= 2; ++id) {
+      vehicle_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id});
+    }
+    wind_in_ = ports.input<msg::WindField>("tandem/wind_field", {.frames = runtime::Schedule::once_at(0)});
+    hook_out_ = ports.output<msg::HookState>("tandem/hook_state", runtime::Schedule::every_step());
+    force_out_ = ports.output<msg::LoadForce>("tandem/load_force", runtime::Schedule::every_step());
+    payload_out_ = ports.output<msg::PayloadState>("tandem/payload_state", runtime::Schedule::every_step());
+    shape_out_ = ports.output<msg::CableShape>("tandem/cable_shape", runtime::Schedule::at_rate(kShapeRateHz));
+  }
+
+  void initialize(runtime::StepIO& io) override {
+    cable::JointStates joints = initial_joints();
+    if (scenario_.cable_initial == "hanging") {
+      state_ = cable::hanging_equilibrium(model_, {joints[0].p_world_m, joints[1].p_world_m});
+    } else {
+      state_ = cable::resting_on_ground(model_, {joints[0].p_world_m, joints[1].p_world_m},
+                                        scenario_.payload_initial_world_m.head<2>());
+    }
+    cable::StepOutputs out;
+    out.t_ns = 0;
+    for (int c = 0; c < 2; ++c) {
+      out.hook[c] = state_.point(state_.node_index(c, 1));
+      out.joint_force_at_end[c] = model_.joint_force(state_, c, joints[c], 0);
+    }
+    out.payload = state_.point(state_.payload_index());
+    out.payload_on_ground = model_.payload_on_ground(state_);
+    publish(io, out, joints);
+  }
+
+  void step(runtime::StepIO& io) override {
+    cable::JointStates joints;
+    for (int c = 0; c < 2; ++c) {
+      const msg::VehicleState* v = io.get(vehicle_[c]);
+      if (v) {
+        joints[c] = {to_eigen(v->p_joint_world_m), to_eigen(v->v_joint_world_m_s)};
+        last_joints_[c] = joints[c];
+      } else {
+        joints[c] = last_joints_[c];  // async: hold the last known joint state
+      }
+    }
+    if (const msg::WindField* w = io.get(wind_in_)) wind_ = wind_from_msg(*w);
+    const cable::StepOutputs out = model_.step(state_, joints, wind_, io.t_ns(), runtime::kStepNs);
+    publish(io, out, joints);
+  }
+
+  uint64_t digest() const override { return cable::digest(state_); }
+
+ private:
+  static constexpr uint32_t kShapeRateHz = 20;
+
+  static cable::CableModel load_cable(const nlohmann::json& eff) {
+    nlohmann::json block = eff.at("cable");
+    block["gravity_m_s2"] = eff.at("environment").at("gravity_m_s2");
+    block["air_density_kg_m3"] = eff.at("environment").at("air_density_kg_m3");
+    return cable::CableModel(cable::load_cable_params(block, "effective configuration: $.cable"));
+  }
+
+  /// The joints at t = 0: 0.2 m (the helicopter's l_joint) below each level CG.
+  cable::JointStates initial_joints() {
+    const double l_joint =
+        helicopter::params_from_json(scenario_.effective.at("helicopter").at("params"), "effective configuration").l_joint_m;
+    cable::JointStates j;
+    for (int c = 0; c < 2; ++c) {
+      j[c].p_world_m = scenario_.vehicles[c].p_world_m - Eigen::Vector3d(0, 0, l_joint);
+      last_joints_[c] = j[c];
+    }
+    return j;
+  }
+
+  void publish(runtime::StepIO& io, const cable::StepOutputs& out, const cable::JointStates& joints) {
+    for (uint32_t c = 0; c < 2; ++c) {
+      msg::HookState h;
+      h.vehicle_id = c + 1;
+      h.p_world_m = to_array(out.hook[c].p_world_m);
+      h.v_world_m_s = to_array(out.hook[c].v_world_m_s);
+      io.publish(hook_out_, h);
+      msg::LoadForce f;
+      f.vehicle_id = c + 1;
+      f.f_world_n = to_array(out.joint_force_at_end[c].f_world_n);
+      f.norm_n = out.joint_force_at_end[c].norm_n;
+      io.publish(force_out_, f);
+    }
+    msg::PayloadState p;
+    p.p_world_m = to_array(out.payload.p_world_m);
+    p.v_world_m_s = to_array(out.payload.v_world_m_s);
+    p.on_ground = out.payload_on_ground;
+    io.publish(payload_out_, p);
+    const runtime::Step frame_step = io.initializing() ? 0 : io.k() + 1;
+    if (runtime::Schedule::at_rate(kShapeRateHz).contains(frame_step)) {
+      msg::CableShape s;
+      const auto lines = cable::viewing_polylines(state_, joints);
+      s.cable_count = 2;
+      s.nodes_per_cable = static_cast<uint32_t>(lines[0].size());
+      for (const auto& line : lines)
+        for (const auto& pt : line) s.p_world_m.push_back(runtime::to_vec3(pt));
+      io.publish(shape_out_, s);
+    }
+  }
+
+  Scenario scenario_;
+  cable::CableModel model_;
+  cable::CableState state_;
+  physics::WindField wind_;
+  cable::JointStates last_joints_;
+  runtime::InputHandle<msg::VehicleState> vehicle_[2];
+  runtime::InputHandle<msg::WindField> wind_in_;
+  runtime::OutputHandle<msg::HookState> hook_out_;
+  runtime::OutputHandle<msg::LoadForce> force_out_;
+  runtime::OutputHandle<msg::PayloadState> payload_out_;
+  runtime::OutputHandle<msg::CableShape> shape_out_;
+};
+
+}  // namespace
+
+void register_cable_component(runtime::ComponentRegistry& reg) {
+  reg.add("cable", [](const runtime::ComponentContext& ctx) { return std::make_unique<CableComponent>(ctx); });
+}
+
+}  // namespace tandem::app

@@ -1,0 +1,136 @@
+// helicopter component: one X-Cell .60 (tandem::helicopter core) with its 500 Hz adaptation
+// stage.
+//
+// Consumes: tandem/hook_state key vehicle_id, every step, latency 0 (Jacobi coupling: node 1 of
+//           its cable at t_k, extrapolated inside the core's RK4 stages — never a held force);
+//           tandem/velocity_command key vehicle_id, frames at the controller's 60 Hz ticks + 1,
+//           latency lockstep.command_latency_steps; tandem/wind_field once at step 0.
+// Produces: tandem/vehicle_state key vehicle_id every step.
+// The adaptation stage runs on even steps (integer parity of k), as the core specifies.
+#include "tandem/app/components.hpp"
+#include "tandem/app/scenario.hpp"
+#include "tandem/cable/cable_params.hpp"
+#include "tandem/helicopter/adaptation.hpp"
+#include "tandem/helicopter/model.hpp"
+#include "tandem/helicopter/trim.hpp"
+#include "tandem/runtime/digest.hpp"
+#include "tandem/runtime/msg_eigen.hpp"
+
+namespace tandem::app {
+
+namespace {
+
+using runtime::to_array;
+using runtime::to_eigen;
+
+helicopter::Params load_params(const nlohmann::json& eff) {
+  return helicopter::params_from_json(eff.at("helicopter").at("params"), "effective configuration: $.helicopter.params");
+}
+
+class HelicopterComponent final : public runtime::Component {
+ public:
+  explicit HelicopterComponent(const runtime::ComponentContext& ctx)
+      : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+        vehicle_id_(ctx.settings.value("vehicle_id", 0u)),
+        params_(load_params(ctx.scenario)),
+        env_{scenario_.air_density_kg_m3, scenario_.gravity_m_s2, Eigen::Vector3d::Zero()},
+        adaptation_(params_,
+                    helicopter::adaptation_gains_from_json(ctx.scenario.at("helicopter").at("adaptation_gains"),
+                                                           "effective configuration: $.helicopter.adaptation_gains"),
+                    helicopter::feedforward_from_trim(helicopter::solve_trim(params_, env_), env_.g_m_s2)) {
+    if (vehicle_id_ != 1 && vehicle_id_ != 2)
+      throw runtime::RunError("component " + ctx.name + ": settings.vehicle_id must be 1 or 2");
+    nlohmann::json cable_block = ctx.scenario.at("cable");
+    cable_block["gravity_m_s2"] = scenario_.gravity_m_s2;
+    cable_block["air_density_kg_m3"] = scenario_.air_density_kg_m3;
+    hook_.attached = true;
+    hook_.spring = cable::spring_params(cable::load_cable_params(cable_block, "effective configuration: $.cable"));
+  }
+
+  void declare_ports(runtime::PortSet& ports) override {
+    hook_in_ = ports.input<msg::HookState>("tandem/hook_state", {.key = vehicle_id_});
+    command_in_ = ports.input<msg::VelocityCommand>(
+        "tandem/velocity_command",
+        {.key = vehicle_id_, .frames = runtime::Schedule::at_rate(60, 1), .latency_steps = scenario_.command_latency_steps});
+    wind_in_ = ports.input<msg::WindField>("tandem/wind_field", {.frames = runtime::Schedule::once_at(0)});
+    state_out_ = ports.output<msg::VehicleState>("tandem/vehicle_state", runtime::Schedule::every_step());
+  }
+
+  void initialize(runtime::StepIO& io) override {
+    const VehicleInit& init = scenario_.vehicles[vehicle_id_ - 1];
+    const helicopter::InitialCondition ic =
+        init.start == "hover" ? helicopter::initial_state_hover_trim(params_, env_, init.p_world_m, init.psi_rad)
+                              : helicopter::initial_state_on_ground(params_, env_, init.p_world_m.x(), init.p_world_m.y(),
+                                                                    init.psi_rad);
+    state_ = ic.state;
+    servos_ = ic.inputs;
+    publish(io);
+  }
+
+  void step(runtime::StepIO& io) override {
+    if (const msg::HookState* h = io.get(hook_in_)) {
+      hook_.node1_world = {to_eigen(h->p_world_m), to_eigen(h->v_world_m_s)};
+    }
+    if (const msg::VelocityCommand* c = io.get(command_in_)) {
+      command_.v_world_m_s = to_eigen(c->v_world_m_s);
+      command_.psi_dot_rad_s = c->psi_dot_rad_s;
+    } else if (io.mode() == runtime::RunMode::Async) {
+      command_ = {};  // no fresh command: hold position (hover)
+    }
+    if (const msg::WindField* w = io.get(wind_in_)) wind_ = wind_from_msg(*w);
+    const helicopter::Outputs measured = helicopter::world_outputs(params_, state_, last_load_world_n_);
+    if (helicopter::AdaptationStage::runs_on_step(static_cast<int64_t>(io.k()))) {
+      servos_ = adaptation_.update(command_, measured);
+    }
+    env_.wind_world_m_s = wind_.at(measured.p_world_m, io.t_ns());
+    const helicopter::StepResult r = helicopter::step(params_, state_, servos_, env_, hook_, 1e-3);
+    state_ = r.state;
+    last_load_world_n_ = r.load_force_world_n;
+    publish(io);
+  }
+
+  uint64_t digest() const override {
+    return runtime::Digest().doubles(state_.to_vector()).doubles(adaptation_.to_vector()).value();
+  }
+
+ private:
+  void publish(runtime::StepIO& io) {
+    const helicopter::Outputs o = helicopter::world_outputs(params_, state_, last_load_world_n_);
+    msg::VehicleState m;
+    m.vehicle_id = vehicle_id_;
+    m.p_world_m = to_array(o.p_world_m);
+    m.v_world_m_s = to_array(o.v_world_m_s);
+    m.q_world_body = {o.q_world_body[0], o.q_world_body[1], o.q_world_body[2], o.q_world_body[3]};
+    m.omega_body_rad_s = to_array(o.omega_body_rad_s);
+    m.psi_rad = o.psi_rad;
+    m.p_joint_world_m = to_array(o.joint_p_world_m);
+    m.v_joint_world_m_s = to_array(o.joint_v_world_m_s);
+    m.rotor_speed_rad_s = o.rotor_speed_rad_s;
+    m.servo_cmd = {servos_.d_col_rad, servos_.d_lat_rad, servos_.d_lon_rad, servos_.d_r_cmd_rad, servos_.d_t};
+    io.publish(state_out_, m);
+  }
+
+  Scenario scenario_;
+  uint32_t vehicle_id_;
+  helicopter::Params params_;
+  helicopter::Environment env_;
+  helicopter::AdaptationStage adaptation_;
+  helicopter::HookInput hook_;
+  helicopter::State state_;
+  helicopter::ServoInputs servos_;
+  helicopter::VelocityCommand command_;
+  physics::WindField wind_;
+  Eigen::Vector3d last_load_world_n_ = Eigen::Vector3d::Zero();
+  runtime::InputHandle<msg::HookState> hook_in_;
+  runtime::InputHandle<msg::VelocityCommand> command_in_;
+  runtime::InputHandle<msg::WindField> wind_in_;
+  runtime::OutputHandle<msg::VehicleState> state_out_;
+};
+
+}  // namespace
+
+void register_helicopter_component(runtime::ComponentRegistry& reg) {
+  reg.add("helicopter", [](const runtime::ComponentContext& ctx) { return std::make_unique<HelicopterComponent>(ctx); });
+}
+
+}  // namespace tandem::app
