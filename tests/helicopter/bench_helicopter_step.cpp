@@ -90,7 +90,7 @@ void BM_ModelStep(benchmark::State& st) {
     benchmark::DoNotOptimize(r);
     if (++i == rec.size()) i = 0;
   }
-  st.counters["sim_s_per_wall_s"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1e-3, benchmark::Counter::kIsRate);
+  st.counters["sim_s_per_cpu_s"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1e-3, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ModelStep);
 
@@ -108,7 +108,7 @@ void BM_ModelStepWithHook(benchmark::State& st) {
     benchmark::DoNotOptimize(r);
     if (++i == rec.size()) i = 0;
   }
-  st.counters["sim_s_per_wall_s"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1e-3, benchmark::Counter::kIsRate);
+  st.counters["sim_s_per_cpu_s"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1e-3, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ModelStepWithHook);
 
@@ -128,7 +128,7 @@ void BM_ModelPlusAdaptationEveryOtherStep(benchmark::State& st) {
       ad.reset();
     }
   }
-  st.counters["sim_s_per_wall_s"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1e-3, benchmark::Counter::kIsRate);
+  st.counters["sim_s_per_cpu_s"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1e-3, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ModelPlusAdaptationEveryOtherStep);
 

@@ -222,6 +222,53 @@ TEST(HeliClosedLoop, YawRateStep) {
   EXPECT_GT(r.y.back().psi_rad, 1.0);  // CCW seen from above: the world heading grows
 }
 
+TEST(HeliClosedLoop, Section86DisturbanceRampAndWindRows) {
+  const Environment env = sea_level();
+  {
+    // disturbance [1, -1, 0.5] m/s (W) and [0.3, -0.3, 0.2] rad/s (FRD body) on the hover trim
+    InitialCondition ic = initial_state_hover_trim(params(), env, Eigen::Vector3d(0, 0, 50), 0.0);
+    const Eigen::Matrix3d R = rotation_from_quat(ic.state.quat_ned_frd());
+    ic.state.x.segment<3>(kVb) = R.transpose() * flip_yz(Eigen::Vector3d(1, -1, 0.5));
+    ic.state.x.segment<3>(kWb) = Eigen::Vector3d(0.3, -0.3, 0.2);
+    ClosedLoop cl(env, ic, ff_hover(env));
+    double v_after4 = 0;
+    for (int k = 0; k < 10000; ++k) {
+      const Outputs y = cl.advance(VelocityCommand{});
+      if (k >= 4000) v_after4 = std::max(v_after4, y.v_world_m_s.norm());
+    }
+    std::printf("disturbance [1,-1,0.5] m/s, [0.3,-0.3,0.2] rad/s: max |v| from 4 s to 10 s %.4f m/s (spec: within 0.15 in 4 s)\n",
+                v_after4);
+    EXPECT_LT(v_after4, 0.15);
+  }
+  {
+    // ramp to 10 m/s forward in 10 s, hold 15 s: the pitch matches the 7.2 trim (-4.1 deg)
+    const InitialCondition ic = initial_state_hover_trim(params(), env, Eigen::Vector3d(0, 0, 50), 0.0);
+    ClosedLoop cl(env, ic, ff_hover(env));
+    VelocityCommand c;
+    for (int k = 0; k < 25000; ++k) {
+      c.v_world_m_s.x() = std::min(10.0, k * 1e-3);
+      cl.advance(c);
+    }
+    const Outputs y = cl.outputs();
+    std::printf("ramp to 10 m/s: v %.4f m/s, theta (FRD) %.3f deg (7.2 trim -4.10)\n", y.v_world_m_s.x(), -y.theta_rad / kDeg);
+    EXPECT_NEAR(y.v_world_m_s.x(), 10.0, 0.2);  // slow integral tail after a ramp (8.6: "slow integral tail")
+    EXPECT_NEAR(-y.theta_rad / kDeg, -4.10, 0.1);
+  }
+  {
+    // 3 m/s wind applied at t = 0 on a calm-air hover trim: position drift < 1.5 m, recovers
+    const InitialCondition ic = initial_state_hover_trim(params(), env, Eigen::Vector3d(0, 0, 50), 0.0);
+    Environment windy = env;
+    windy.wind_world_m_s = Eigen::Vector3d(3, 0, 0);
+    ClosedLoop cl(windy, ic, ff_hover(env));
+    const Eigen::Vector3d p0 = cl.outputs().p_world_m;
+    double drift = 0;
+    for (int k = 0; k < 30000; ++k) drift = std::max(drift, (cl.advance(VelocityCommand{}).p_world_m - p0).norm());
+    std::printf("3 m/s wind at t = 0: max drift %.3f m (spec < 1.5 m), |v| at 30 s %.4f m/s\n", drift, cl.outputs().v_world_m_s.norm());
+    EXPECT_LT(drift, 1.5);
+    EXPECT_LT(cl.outputs().v_world_m_s.norm(), 0.02);
+  }
+}
+
 // ------------------------------------------------------------------------------------------
 TEST(HeliClosedLoop, ClimbAt1msFromTheGround) {
   // Parked on the skids, rotor idling, zero command for 3 s (must stay parked), then 1 m/s climb.

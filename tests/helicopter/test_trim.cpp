@@ -38,9 +38,14 @@ void expect_row(const TrimResult& t, const Row& r, bool a1_column) {
   EXPECT_TRUE(near_rel(t.inputs.d_t, r.d_t, rel, 5e-4)) << "d_t U=" << r.U;
   EXPECT_TRUE(near_rel(t.phi_rad / kDeg, r.phi_deg, rel, 5e-3)) << "phi U=" << r.U;
   EXPECT_TRUE(near_rel(t.theta_rad / kDeg, r.theta_deg, rel, 5e-3)) << "theta U=" << r.U;
-  if (a1_column) EXPECT_TRUE(near_rel(t.a1_rad, r.a1_or_b1, rel, 5e-6)) << "a1 U=" << r.U;
-  else EXPECT_TRUE(near_rel(t.b1_rad, r.a1_or_b1, rel, 5e-6)) << "b1";
-  if (r.P_W > 0) EXPECT_TRUE(near_rel(t.diag.P_e_W, r.P_W, rel, 0.5)) << "P U=" << r.U;
+  if (a1_column) {
+    EXPECT_TRUE(near_rel(t.a1_rad, r.a1_or_b1, rel, 5e-6)) << "a1 U=" << r.U;
+  } else {
+    EXPECT_TRUE(near_rel(t.b1_rad, r.a1_or_b1, rel, 5e-6)) << "b1";
+  }
+  if (r.P_W > 0) {
+    EXPECT_TRUE(near_rel(t.diag.P_e_W, r.P_W, rel, 0.5)) << "P U=" << r.U;
+  }
 }
 }  // namespace
 
