@@ -58,6 +58,7 @@ void pubsub(const TopicRow& row) {
   ASSERT_TRUE(test::wait_until([&] { return writer.status().matched_readers == 1 && reader.status().matched_writers == 1; },
                                10s))
       << "no match on " << row.name;
+  EXPECT_EQ(reader.status().alive_writers, 1) << "a matched writer with an infinite lease is alive";
 
   std::mt19937_64 rng(std::hash<std::string>{}(row.name));
   std::vector<T> sent(kRandomSamples + 1);

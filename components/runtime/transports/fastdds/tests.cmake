@@ -3,10 +3,12 @@
 # shared conformance suite) and drive the backend directly through make_fastdds_participant.
 #
 # This directory is configured before the top level calls find_package(GTest) and
-# enable_testing(), so both are done here for this directory's scope.
+# enable_testing(). GTest is found here for this directory's scope. Testing is not enabled in
+# the parents (components/, components/runtime/), so ctest never reaches this directory's
+# CTestTestfile: the test include files are handed to the top-level directory instead (end of
+# this file), so every test is registered exactly once (the Cyclone backend does the same).
 find_package(GTest REQUIRED)
 include(GoogleTest)
-enable_testing()
 
 set(fdds_test_src ${fdds_repo_root}/tests/transport)
 
@@ -56,6 +58,14 @@ if(CycloneDDS_FOUND)
 endif()
 
 # The knobs file is validated strictly at build time; this checks that bad files really fail.
-add_test(NAME fastdds_knobs_rejects_bad_files
-  COMMAND Python3::Interpreter ${fdds_test_src}/fastdds_knobs_test.py ${fdds_codegen} ${fdds_knobs})
-set_tests_properties(fastdds_knobs_rejects_bad_files PROPERTIES LABELS transport TIMEOUT 60)
+# A plain test, written as a ctest include script so that it is registered at the top level too.
+set(fdds_knobs_test_include ${CMAKE_CURRENT_BINARY_DIR}/fastdds_knobs_test_include.cmake)
+file(WRITE ${fdds_knobs_test_include}
+  "add_test(fastdds_knobs_rejects_bad_files \"${Python3_EXECUTABLE}\" \"${fdds_test_src}/fastdds_knobs_test.py\" "
+  "\"${fdds_codegen}\" \"${fdds_knobs}\")\n"
+  "set_tests_properties(fastdds_knobs_rejects_bad_files PROPERTIES LABELS transport TIMEOUT 60)\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${fdds_knobs_test_include})
+
+get_property(fdds_test_includes DIRECTORY PROPERTY TEST_INCLUDE_FILES)
+set_property(DIRECTORY PROPERTY TEST_INCLUDE_FILES "")
+set_property(DIRECTORY ${CMAKE_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES ${fdds_test_includes})

@@ -271,7 +271,10 @@ class FastReader final : public ErasedReader {
     entry_->delete_fast(fast_sample_);
     entry_->delete_project(project_sample_);
   }
-  void attach(dds::DataReader* r) { reader_ = r; }
+  void attach(dds::DataReader* r) {
+    reader_ = r;
+    infinite_lease_ = r->get_qos().liveliness().lease_duration.is_infinite();
+  }
   ReaderListener* listener() { return &listener_; }
   dds::DataReader* entity() { return reader_; }
 
@@ -300,7 +303,11 @@ class FastReader final : public ErasedReader {
   ReaderStatus status() override {
     ReaderStatus s;
     s.matched_writers = listener_.matched.load();
-    s.alive_writers = listener_.alive.load();
+    // Fast DDS tracks writer liveliness only for readers with a finite lease
+    // (StatefulReader::matched_writer_add registers writers with the liveliness manager only
+    // then); with an infinite requested lease it never reports a change, and every matched
+    // writer counts as alive.
+    s.alive_writers = infinite_lease_ ? s.matched_writers : listener_.alive.load();
     s.not_alive_writers_total = listener_.not_alive_total.load();
     s.incompatible_qos_total = listener_.incompatible_total.load();
     s.deadline_missed_total = listener_.deadline_total.load();
@@ -320,6 +327,7 @@ class FastReader final : public ErasedReader {
   void* fast_sample_;
   void* project_sample_;
   std::atomic<int32_t> rejected_by_backend_{0};
+  bool infinite_lease_ = false;
 };
 
 class FastParticipant final : public Participant {
