@@ -1,0 +1,180 @@
+// controller component: the NSB formation controller (tandem::controller core) at 60 Hz.
+//
+// Consumes, at the ticks k_j = floor(j * 1000 / 60), latency 0: tandem/vehicle_state key 1, 2;
+//   tandem/payload_state; tandem/load_force key 1, 2; tandem/reference (60 Hz frames); and
+//   tandem/obstacle_tracks of every obstacle source of the scenario (its own rate; the latest
+//   frame at or before k_j). Obstacles enter sorted by (source_id, track_id), extrapolated to
+//   t_{k_j}, and only while valid.
+// Produces, tagged k_j + 1: tandem/velocity_command key 1, 2 (valid from k_j + 1 + latency) and
+//   tandem/formation_telemetry.
+#include <algorithm>
+#include <cmath>
+
+#include "tandem/app/components.hpp"
+#include "tandem/app/scenario.hpp"
+#include "tandem/controller/formation_controller.hpp"
+#include "tandem/runtime/digest.hpp"
+#include "tandem/runtime/msg_eigen.hpp"
+
+namespace tandem::app {
+
+namespace {
+
+using runtime::to_eigen;
+
+constexpr uint32_t kRateHz = 60;
+
+/// World heading rate from body rates: psi_dot = (w_y sin(phi) + w_z cos(phi)) / cos(theta)
+/// (3-2-1 Euler angles of q_world_body, body FLU).
+double heading_rate(const msg::VehicleState& v) {
+  const double w = v.q_world_body[0], x = v.q_world_body[1], y = v.q_world_body[2], z = v.q_world_body[3];
+  const double phi = std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  const double theta = std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0));
+  const double c = std::max(std::cos(theta), 1e-6);
+  return (v.omega_body_rad_s[1] * std::sin(phi) + v.omega_body_rad_s[2] * std::cos(phi)) / c;
+}
+
+class ControllerComponent final : public runtime::Component {
+ public:
+  explicit ControllerComponent(const runtime::ComponentContext& ctx)
+      : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+        controller_(controller::ControllerParams::from_json(ctx.scenario.at("controller"),
+                                                            "effective configuration: $.controller")) {
+    for (const auto& src : scenario_.obstacles) source_rates_.emplace_back(src.source_id, src.rate_hz);
+    std::sort(source_rates_.begin(), source_rates_.end());
+  }
+
+  void declare_ports(runtime::PortSet& ports) override {
+    const runtime::Schedule ticks = runtime::Schedule::at_rate(kRateHz);
+    for (uint32_t id = 1; id <= 2; ++id) {
+      vehicle_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id, .needed_at = ticks});
+      force_[id - 1] = ports.input<msg::LoadForce>("tandem/load_force", {.key = id, .needed_at = ticks});
+      command_out_[id - 1] = ports.output<msg::VelocityCommand>("tandem/velocity_command", runtime::Schedule::at_rate(kRateHz, 1));
+    }
+    payload_ = ports.input<msg::PayloadState>("tandem/payload_state", {.needed_at = ticks});
+    reference_ = ports.input<msg::Reference>("tandem/reference", {.frames = ticks, .needed_at = ticks});
+    for (const auto& [id, rate] : source_rates_) {
+      tracks_.push_back(ports.input<msg::ObstacleTrackSet>(
+          "tandem/obstacle_tracks", {.key = id, .frames = runtime::Schedule::at_rate(rate), .needed_at = ticks}));
+    }
+    telemetry_out_ = ports.output<msg::FormationTelemetry>("tandem/formation_telemetry", runtime::Schedule::at_rate(kRateHz, 1));
+  }
+
+  void initialize(runtime::StepIO&) override {}
+
+  void step(runtime::StepIO& io) override {
+    if (!runtime::Schedule::at_rate(kRateHz).contains(io.k())) return;
+    const msg::VehicleState* v1 = io.get(vehicle_[0]);
+    const msg::VehicleState* v2 = io.get(vehicle_[1]);
+    const msg::PayloadState* pl = io.get(payload_);
+    const msg::LoadForce* f1 = io.get(force_[0]);
+    const msg::LoadForce* f2 = io.get(force_[1]);
+    const msg::Reference* ref = io.get(reference_);
+    const uint64_t sample = *runtime::Schedule::at_rate(kRateHz).last_index_at_or_before(static_cast<int64_t>(io.k()));
+    controller::Vector8 v_c = controller::Vector8::Zero();
+    msg::FormationTelemetry tm;
+    if (v1 && v2 && pl && f1 && f2 && ref) {
+      controller::ControllerInput in;
+      in.q << v1->p_world_m[0], v1->p_world_m[1], v1->p_world_m[2], v1->psi_rad, v2->p_world_m[0], v2->p_world_m[1],
+          v2->p_world_m[2], v2->psi_rad;
+      in.q_dot << v1->v_world_m_s[0], v1->v_world_m_s[1], v1->v_world_m_s[2], heading_rate(*v1), v2->v_world_m_s[0],
+          v2->v_world_m_s[1], v2->v_world_m_s[2], heading_rate(*v2);
+      in.payload_p_world_m = to_eigen(pl->p_world_m);
+      in.payload_v_world_m_s = to_eigen(pl->v_world_m_s);
+      in.f1_n = f1->norm_n;
+      in.f2_n = f2->norm_n;
+      in.reference.p_m = to_eigen(ref->p_m);
+      in.reference.v_m_s = to_eigen(ref->v_m_s);
+      in.reference.a_m_s2 = to_eigen(ref->a_m_s2);
+      in.reference.j_m_s3 = to_eigen(ref->j_m_s3);
+      in.reference.rho = ref->rho;
+      gather_obstacles(io);
+      in.obstacles = obstacles_;
+      const controller::ControllerOutput out = controller_.tick(in);
+      v_c = out.v_c;
+      fill_telemetry(out.telemetry, tm);
+    } else {
+      // Async only (lock-step always hands every input): without a complete picture the
+      // vehicles are told to hold position, and the telemetry says so.
+      tm.flags = kFlagInputsMissing;
+    }
+    tm.sample = sample;
+    for (uint32_t id = 1; id <= 2; ++id) {
+      msg::VelocityCommand c;
+      c.vehicle_id = id;
+      const int o = static_cast<int>(id - 1) * 4;
+      c.v_world_m_s = {v_c[o], v_c[o + 1], v_c[o + 2]};
+      c.psi_dot_rad_s = v_c[o + 3];
+      c.valid_from_step = io.k() + 1 + scenario_.command_latency_steps;
+      c.sample = sample;
+      io.publish(command_out_[id - 1], c);
+    }
+    io.publish(telemetry_out_, tm);
+  }
+
+  uint64_t digest() const override { return runtime::Digest().doubles(controller_.state_vector()).value(); }
+
+  /// Set in FormationTelemetry.flags when a tick had to run without all of its inputs (async).
+  static constexpr uint32_t kFlagInputsMissing = 1u << 31;
+
+ private:
+  void gather_obstacles(runtime::StepIO& io) {
+    obstacles_.clear();
+    const int64_t t_ns = io.t_ns();
+    for (const auto& h : tracks_) {  // sources in ascending source_id
+      const msg::ObstacleTrackSet* set = io.get(h);
+      if (!set) continue;
+      sorted_.assign(set->tracks.begin(), set->tracks.end());
+      std::sort(sorted_.begin(), sorted_.end(), [](const auto& a, const auto& b) { return a.track_id < b.track_id; });
+      for (const auto& t : sorted_) {
+        if (t_ns < t.valid_from_ns || t_ns > t.valid_until_ns) continue;
+        const double dt = static_cast<double>(t_ns - t.stamp_ns) * 1e-9;
+        controller::ObstacleInput o;
+        o.v_world_m_s = to_eigen(t.v_world_m_s);
+        o.p_world_m = to_eigen(t.p_world_m) + o.v_world_m_s * dt;
+        o.varsigma = t.varsigma;
+        obstacles_.push_back(o);
+      }
+    }
+  }
+
+  static void fill_telemetry(const controller::ControllerTelemetry& t, msg::FormationTelemetry& m) {
+    m.potential_V = t.potential_V;
+    m.active_obstacles = t.active_obstacles;
+    m.e_distance_m = t.distance_band_error_m;
+    m.e_gamma1_rate_rad_s = t.gamma1_rate_cmd_rad_s;
+    m.e_altitude_m = t.altitude_error_m;
+    m.e_xy_m = t.xy_error_m;
+    m.e_gamma2_rad = t.gamma2_error_rad;
+    m.e_psi_rad = t.psi_error_rad;
+    m.f_filtered_n = t.f_filtered_n;
+    m.d_m = t.d_m;
+    m.gamma1_rad = t.gamma1_rad;
+    m.gamma2_rad = t.gamma2_rad;
+    m.alpha_rad = t.alpha_rad;
+    m.h_m = t.h_m;
+    m.conflict_norm = t.conflict_norm;
+    m.flags = t.flags;
+  }
+
+  Scenario scenario_;
+  controller::FormationController controller_;
+  std::vector<std::pair<uint32_t, uint32_t>> source_rates_;  // (source_id, rate_hz), ascending
+  std::vector<controller::ObstacleInput> obstacles_;
+  std::vector<msg::ObstacleTrack> sorted_;
+  runtime::InputHandle<msg::VehicleState> vehicle_[2];
+  runtime::InputHandle<msg::LoadForce> force_[2];
+  runtime::InputHandle<msg::PayloadState> payload_;
+  runtime::InputHandle<msg::Reference> reference_;
+  std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;
+  runtime::OutputHandle<msg::VelocityCommand> command_out_[2];
+  runtime::OutputHandle<msg::FormationTelemetry> telemetry_out_;
+};
+
+}  // namespace
+
+void register_controller_component(runtime::ComponentRegistry& reg) {
+  reg.add("controller", [](const runtime::ComponentContext& ctx) { return std::make_unique<ControllerComponent>(ctx); });
+}
+
+}  // namespace tandem::app

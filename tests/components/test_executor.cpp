@@ -1,0 +1,149 @@
+// The lock-step executor on the in-process transport, with small test components: the wait
+// rule hands exactly the scheduled frames, protocol errors abort naming the culprit, and a
+// missing member is named at start.
+#include <gtest/gtest.h>
+
+#include "tandem/runtime/digest.hpp"
+#include "tandem/runtime/executor.hpp"
+#include "tandem/transport/qos_loader.hpp"
+#include "tandem/transport/topics.hpp"
+
+namespace rt = tandem::runtime;
+namespace tr = tandem::transport;
+namespace msg = tandem::msg;
+
+namespace {
+
+rt::QosResolver lockstep_qos() {
+  return [](const std::string& topic) {
+    return tr::default_topic_table().qos(topic, tr::RunMode::Lockstep, tr::default_qos_profiles());
+  };
+}
+
+/// Publishes a 60 Hz "reference" whose rho carries the step it is published for; with
+/// `duplicate`, the first tick after step 100 goes out twice (a protocol error).
+class Producer : public rt::Component {
+ public:
+  explicit Producer(bool duplicate = false) : duplicate_(duplicate) {}
+  void declare_ports(rt::PortSet& p) override { out_ = p.output<msg::Reference>("tandem/reference", rt::Schedule::at_rate(60)); }
+  void initialize(rt::StepIO& io) override { send(io, 0); }
+  void step(rt::StepIO& io) override {
+    if (!rt::Schedule::at_rate(60).contains(io.k() + 1)) return;
+    send(io, io.k() + 1);
+    if (duplicate_ && !duplicated_ && io.k() + 1 > 100) {
+      send(io, io.k() + 1);
+      duplicated_ = true;
+    }
+  }
+  uint64_t digest() const override { return sent_; }
+
+ private:
+  void send(rt::StepIO& io, uint64_t step) {
+    msg::Reference r;
+    r.rho = static_cast<double>(step);
+    io.publish(out_, r);
+    ++sent_;
+  }
+  bool duplicate_;
+  bool duplicated_ = false;
+  rt::OutputHandle<msg::Reference> out_;
+  uint64_t sent_ = 0;
+};
+
+/// Needs the reference at every step with latency L; records which frame it was handed.
+class Consumer : public rt::Component {
+ public:
+  explicit Consumer(uint64_t latency) : latency_(latency) {}
+  void declare_ports(rt::PortSet& p) override {
+    in_ = p.input<msg::Reference>("tandem/reference", {.frames = rt::Schedule::at_rate(60), .latency_steps = latency_});
+  }
+  void initialize(rt::StepIO&) override {}
+  void step(rt::StepIO& io) override {
+    const msg::Reference* r = io.get(in_);
+    seen.push_back(r ? static_cast<int64_t>(r->header.step) : -1);
+    if (r) EXPECT_EQ(r->rho, static_cast<double>(r->header.step));
+    d_.u64(seen.back());
+  }
+  uint64_t digest() const override { return d_.value(); }
+  std::vector<int64_t> seen;
+
+ private:
+  uint64_t latency_;
+  rt::InputHandle<msg::Reference> in_;
+  rt::Digest d_;
+};
+
+struct Run {
+  std::unique_ptr<tr::Participant> participant = tr::make_participant({tr::Vendor::Local, 77});
+  std::vector<rt::RosterMember> roster = {{1, "producer", "test"}, {2, "consumer", "test"}};
+};
+
+}  // namespace
+
+TEST(LockstepExecutor, HandsExactlyTheScheduledFrame) {
+  for (uint64_t latency : {0u, 1u, 17u}) {
+    Run run;
+    rt::RunOptions o;
+    o.steps = 500;
+    o.run_id = 42;
+    rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+    exec.add(run.roster[0], std::make_unique<Producer>());
+    auto consumer = std::make_unique<Consumer>(latency);
+    Consumer* c = consumer.get();
+    exec.add(run.roster[1], std::move(consumer));
+    const rt::RunResult r = exec.run();
+    ASSERT_EQ(r.exit_code, 0) << r.message;
+    ASSERT_EQ(c->seen.size(), 500u);
+    for (int64_t k = 0; k < 500; ++k) {
+      const auto want = rt::Schedule::at_rate(60).latest_at_or_before(k - static_cast<int64_t>(latency));
+      EXPECT_EQ(c->seen[k], want ? static_cast<int64_t>(*want) : -1) << "k " << k << " latency " << latency;
+    }
+  }
+}
+
+TEST(LockstepExecutor, DuplicateFrameAbortsNamingTheProducer) {
+  Run run;
+  rt::RunOptions o;
+  o.steps = 300;
+  o.run_id = 43;
+  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  exec.add(run.roster[0], std::make_unique<Producer>(true));
+  exec.add(run.roster[1], std::make_unique<Consumer>(0));
+  const rt::RunResult r = exec.run();
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.message.find("duplicate frame tandem/reference step"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("from producer (id 1)"), std::string::npos) << r.message;
+}
+
+TEST(LockstepExecutor, MissingMemberIsNamedAtStart) {
+  Run run;
+  run.roster.push_back({3, "ghost", "test"});
+  rt::RunOptions o;
+  o.steps = 10;
+  o.run_id = 44;
+  o.start_timeout = std::chrono::milliseconds(500);
+  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  exec.add(run.roster[0], std::make_unique<Producer>());
+  exec.add(run.roster[1], std::make_unique<Consumer>(0));
+  const rt::RunResult r = exec.run();
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.message.find("never became ready"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("ghost (id 3)"), std::string::npos) << r.message;
+}
+
+TEST(LockstepExecutor, SameInputsSameDigests) {
+  std::vector<uint64_t> finals;
+  for (int i = 0; i < 2; ++i) {
+    Run run;
+    rt::RunOptions o;
+    o.steps = 400;
+    o.run_id = 45 + i;
+    rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+    exec.add(run.roster[0], std::make_unique<Producer>());
+    exec.add(run.roster[1], std::make_unique<Consumer>(3));
+    const auto r = exec.run();
+    ASSERT_EQ(r.exit_code, 0) << r.message;
+    finals.push_back(r.final_digest);
+  }
+  EXPECT_EQ(finals[0], finals[1]);
+}

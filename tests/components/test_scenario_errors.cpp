@@ -1,0 +1,123 @@
+// One test per kind of scenario mistake: each error names the file and the JSON path.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tandem/app/scenario.hpp"
+#include "tandem/common/json_reader.hpp"
+
+namespace {
+
+const std::string kSrc = std::getenv("TANDEM_SOURCE_DIR") ? std::getenv("TANDEM_SOURCE_DIR") : ".";
+const std::string kFigureEight = kSrc + "/scenarios/figure-eight.json";
+
+nlohmann::json figure_eight() { return tandem::config::read_json_file(kFigureEight); }
+
+/// Writes `j` next to the real scenario (so its relative {"file": ...} references resolve)
+/// and returns the error message of loading it.
+std::string load_error(const nlohmann::json& j, const std::vector<std::string>& overrides = {}) {
+  const std::string path = kSrc + "/scenarios/.test-" + std::to_string(::getpid()) + ".json";
+  std::ofstream(path) << j.dump(2);
+  std::string msg;
+  try {
+    tandem::app::load_scenario(path, overrides);
+  } catch (const std::exception& e) {
+    msg = e.what();
+  }
+  std::filesystem::remove(path);
+  EXPECT_FALSE(msg.empty()) << "loading succeeded";
+  EXPECT_NE(msg.find(".test-"), std::string::npos) << "error does not name the file: " << msg;
+  return msg;
+}
+
+}  // namespace
+
+TEST(Scenario, ShippedScenariosLoad) {
+  for (const char* f : {"figure-eight.json", "city.json"}) {
+    const auto s = tandem::app::load_scenario(kSrc + "/scenarios/" + f);
+    EXPECT_GT(s.steps, 0u);
+    // The effective configuration loads again to the same thing (components re-read it).
+    const auto again = tandem::app::parse_scenario(s.effective, "effective");
+    EXPECT_EQ(again.config_hash, s.config_hash) << f;
+  }
+  const auto fe = tandem::app::load_scenario(kFigureEight);
+  EXPECT_EQ(fe.steps, 240000u);
+  EXPECT_DOUBLE_EQ(fe.rho_at(189.999), 0.5);
+  EXPECT_DOUBLE_EQ(fe.rho_at(190.0), 2.0 / 3.0);
+}
+
+TEST(Scenario, UnknownKeyIsNamed) {
+  auto j = figure_eight();
+  j["wind"]["windows"][0]["t_stop_s"] = 1.0;
+  const auto m = load_error(j);
+  EXPECT_NE(m.find("$.wind.windows[0].t_stop_s: unknown key"), std::string::npos) << m;
+}
+
+TEST(Scenario, UnknownTopLevelKeyIsNamed) {
+  auto j = figure_eight();
+  j["durration_s"] = 3;
+  EXPECT_NE(load_error(j).find("$.durration_s: unknown key"), std::string::npos);
+}
+
+TEST(Scenario, MissingKeyIsNamed) {
+  auto j = figure_eight();
+  j["payload"].erase("initial_position_m");
+  EXPECT_NE(load_error(j).find("$.payload.initial_position_m: missing"), std::string::npos);
+}
+
+TEST(Scenario, WrongTypeIsNamed) {
+  auto j = figure_eight();
+  j["vehicles"][1]["initial_position_m"] = "5,2,0.25";
+  const auto m = load_error(j);
+  EXPECT_NE(m.find("$.vehicles[1].initial_position_m: expected an array of 3 numbers"), std::string::npos) << m;
+}
+
+TEST(Scenario, BadValueIsNamed) {
+  auto j = figure_eight();
+  j["rho_schedule"][1]["rho"] = 1.5;
+  EXPECT_NE(load_error(j).find("$.rho_schedule[1].rho: must be inside (0, 1)"), std::string::npos);
+  auto k = figure_eight();
+  k["duration_s"] = -1;
+  EXPECT_NE(load_error(k).find("$.duration_s: value -1"), std::string::npos);
+}
+
+TEST(Scenario, InconsistentValuesAreNamed) {
+  auto j = figure_eight();
+  j["wind"]["windows"][0]["t_end_s"] = 10.0;  // before t_start_s = 37.5
+  EXPECT_NE(load_error(j).find("$.wind.windows[0].t_end_s: must be after t_start_s"), std::string::npos);
+}
+
+TEST(Scenario, CoreSectionErrorsNameTheSection) {
+  auto j = figure_eight();
+  j["controller"]["task2_distance"]["d_min_m"] = "three";
+  const auto m = load_error(j);
+  EXPECT_NE(m.find("$.controller"), std::string::npos) << m;
+  EXPECT_NE(m.find("d_min_m"), std::string::npos) << m;
+}
+
+TEST(Scenario, CableEnvironmentConflictIsNamed) {
+  auto j = figure_eight();
+  j["environment"]["gravity_m_s2"] = 9.81;  // table1.json says 9.7917
+  const auto m = load_error(j);
+  EXPECT_NE(m.find("$.cable.gravity_m_s2: differs from $.environment"), std::string::npos) << m;
+}
+
+TEST(Scenario, BadOverrideIsNamed) {
+  EXPECT_NE(load_error(figure_eight(), {"lockstep.windw_steps=3"}).find("has no key 'windw_steps'"), std::string::npos);
+  EXPECT_NE(load_error(figure_eight(), {"lockstep.window_steps=0"}).find("$.lockstep.window_steps: value 0"),
+            std::string::npos);
+}
+
+TEST(Scenario, InvalidJsonAndMissingFileAreNamed) {
+  const std::string path = kSrc + "/scenarios/.test-bad-" + std::to_string(::getpid()) + ".json";
+  std::ofstream(path) << "{ \"name\": \"x\", }";
+  try {
+    tandem::app::load_scenario(path);
+    FAIL() << "invalid JSON loaded";
+  } catch (const tandem::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": invalid JSON at byte"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+  EXPECT_THROW(tandem::app::load_scenario(path), tandem::config::ConfigError);
+}

@@ -1,0 +1,60 @@
+# Multi-process integration tests: real tandem processes on loopback, both vendors.
+set(it_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR}")
+set(it_dir ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(tandem_add_it name)
+  cmake_parse_arguments(I "" "TIMEOUT" "COMMAND;LABELS;FIXTURES_SETUP;FIXTURES_REQUIRED" ${ARGN})
+  add_test(NAME ${name} COMMAND ${I_COMMAND})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${it_env}" TIMEOUT ${I_TIMEOUT} LABELS "integration;${I_LABELS}")
+  if(I_FIXTURES_SETUP)
+    set_tests_properties(${name} PROPERTIES FIXTURES_SETUP ${I_FIXTURES_SETUP})
+  endif()
+  if(I_FIXTURES_REQUIRED)
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED ${I_FIXTURES_REQUIRED})
+  endif()
+endfunction()
+
+# Digest equality over the first 20 s of figure-eight.json: every component, every step, in
+# every placement and vendor, against the in-process run on the local transport.
+tandem_add_it(digest.reference_local TIMEOUT 300 COMMAND ${it_dir}/digest_run.sh reference run single-process.json local
+              FIXTURES_SETUP digest_ref)
+set(placements "")
+if(TANDEM_WITH_FASTDDS)
+  list(APPEND placements "single_fastdds:run:single-process.json:fastdds" "per_component_fastdds:launch:per-component.json:fastdds")
+endif()
+if(TANDEM_WITH_CYCLONEDDS)
+  list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds" "per_component_cyclonedds:launch:per-component.json:cyclonedds")
+endif()
+if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+  list(APPEND placements "mixed_vendor:launch:mixed-vendor.json:cyclonedds")
+endif()
+foreach(p IN LISTS placements)
+  string(REPLACE ":" ";" parts "${p}")
+  list(GET parts 0 pname)
+  list(GET parts 1 how)
+  list(GET parts 2 deploy)
+  list(GET parts 3 dds)
+  tandem_add_it(digest.${pname} TIMEOUT 600 COMMAND ${it_dir}/digest_run.sh ${pname} ${how} ${deploy} ${dds}
+                FIXTURES_REQUIRED digest_ref)
+endforeach()
+
+# Abort on kill -9 of one member, on each vendor; and the launcher's supervision.
+if(TANDEM_WITH_CYCLONEDDS)
+  tandem_add_it(abort.kill_member_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/kill_member.sh cyclonedds)
+  tandem_add_it(abort.launcher_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/launch_abort.sh cyclonedds)
+endif()
+if(TANDEM_WITH_FASTDDS)
+  tandem_add_it(abort.kill_member_fastdds TIMEOUT 120 COMMAND ${it_dir}/kill_member.sh fastdds)
+endif()
+
+# Smoke runs: the city for 20 s (500 wall points as obstacles), an asynchronous run of 10 s,
+# and the kinematic vehicles in place of the helicopters.
+tandem_add_it(smoke.city_20s TIMEOUT 300 COMMAND ${it_dir}/smoke.sh city.json 20 lockstep local)
+if(TANDEM_WITH_CYCLONEDDS)
+  tandem_add_it(smoke.async_10s_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/smoke.sh figure-eight.json 10 async cyclonedds)
+endif()
+tandem_add_it(smoke.kinematic_vehicles_20s TIMEOUT 300
+              COMMAND ${it_dir}/smoke.sh figure-eight.json 20 lockstep local kinematic-single-process.json)
+
+# The full 240 s figure-eight: long, so not in the default set (ctest -L soak runs it).
+tandem_add_it(soak.figure_eight_240s TIMEOUT 3600 LABELS soak COMMAND ${it_dir}/smoke.sh figure-eight.json 240 lockstep local)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# digest_run.sh NAME HOW DEPLOY DDS (HOW: run = one process, launch = tandem launch): runs the first DURATION (default 20) s of figure-eight.json
+# in lock-step with that placement and vendor, and compares every component's per-step digest
+# with the in-process reference run (local transport) made by the same script with DDS=local.
+source "$(dirname "$0")/lib.sh"
+name="$1" how="$2" deploy="$3" dds="$4"
+duration="${DURATION:-20}"
+ref_dir="${TANDEM_BINARY_DIR:?}/integration-runs/reference-local"
+acquire_domain
+run() {
+  local runs_dir="$1"
+  if [ "$how" = run ]; then
+    "$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --deploy "$SRC/deploy/$deploy" --dds "$dds" \
+      --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress
+  else
+    "$TANDEM" launch "$SRC/deploy/$deploy" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" \
+      --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress
+  fi
+}
+if [ "$name" = reference ]; then
+  rm -rf "$ref_dir"
+  run "$(dirname "$ref_dir")/tmp-ref" >"$WORK/out.txt" 2>&1 || { cat "$WORK/out.txt"; fail "reference run failed"; }
+  mv "$(dirname "$ref_dir")/tmp-ref/run" "$ref_dir"
+  rm -rf "$(dirname "$ref_dir")/tmp-ref"
+  ls "$ref_dir/digests"
+  exit 0
+fi
+[ -d "$ref_dir/digests" ] || fail "no reference run in $ref_dir"
+run "$WORK/runs" >"$WORK/out.txt" 2>&1 || { cat "$WORK/out.txt"; fail "$name run failed"; }
+grep -E "done:|real-time factor" "$WORK/out.txt" | head -3 || true
+compare_digests "$ref_dir" "$WORK/runs/run"

@@ -1,0 +1,59 @@
+# Shared helpers of the integration tests (sourced). Every test runs real processes of the
+# tandem executable on loopback, in a DDS domain no concurrently running test uses.
+set -euo pipefail
+
+TANDEM="${TANDEM:?set by ctest: path of the tandem executable}"
+SRC="${TANDEM_SOURCE_DIR:?set by ctest}"
+WORK="$(mktemp -d /tmp/tandem-it.XXXXXX)"
+PIDS=()
+
+cleanup() {
+  for p in "${PIDS[@]:-}"; do
+    [ -n "$p" ] && kill -9 "$p" 2>/dev/null || true
+  done
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+
+# The same lock files as tests/support/test_domain.cpp, so C++ and shell tests never share a
+# domain; the lock is held until this shell exits.
+acquire_domain() {
+  for d in $(seq 10 209); do
+    exec {lockfd}>"/tmp/tandem-test-domain-$d.lock"
+    if flock -n "$lockfd"; then
+      DOMAIN=$d
+      return 0
+    fi
+    exec {lockfd}>&-
+  done
+  echo "no free test domain" >&2
+  exit 1
+}
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# compare_digests DIR_A DIR_B: every component's per-step digest stream must be identical.
+compare_digests() {
+  local a="$1" b="$2" n=0
+  for f in "$a"/digests/*.u64; do
+    local name
+    name=$(basename "$f")
+    [ -f "$b/digests/$name" ] || fail "$b has no digest stream $name"
+    local sa sb
+    sa=$(stat -c %s "$f")
+    sb=$(stat -c %s "$b/digests/$name")
+    [ "$sa" -gt 0 ] || fail "$f is empty"
+    [ "$sa" = "$sb" ] || fail "$name: $((sa / 8)) steps in $a, $((sb / 8)) in $b"
+    if ! cmp -s "$f" "$b/digests/$name"; then
+      local off
+      off=$(cmp "$f" "$b/digests/$name" | awk '{print $5}' | tr -d ,)
+      fail "$name: digests differ first at step $(((off - 1) / 8))"
+    fi
+    n=$((n + 1))
+  done
+  [ "$n" -gt 0 ] || fail "no digest streams in $a"
+  echo "digests equal: $n components, $((sa / 8)) steps each"
+}
