@@ -53,3 +53,8 @@ target_compile_definitions(transport_bus_check_runner PRIVATE TANDEM_BUS_CHECK="
 add_dependencies(transport_bus_check_runner tandem_bus_check)
 add_test(NAME transport_bus_check_tool COMMAND transport_bus_check_runner)
 set_tests_properties(transport_bus_check_tool PROPERTIES LABELS transport TIMEOUT 180)
+
+tandem_add_gtest(transport_qos_rules_test
+  SOURCES qos_rules_test.cpp
+  LIBS ${tandem_transport_test_libs}
+  LABELS transport TIMEOUT 60)

@@ -341,8 +341,33 @@ TEST_P(Conformance, ManualByTopicLivelinessLapsesAndRecovers) {
       << "silent MANUAL_BY_TOPIC writer still alive (alive=" << r.status().alive_writers
       << ", not_alive_total=" << r.status().not_alive_writers_total << ")";
   EXPECT_TRUE(wait_until([&] { return w.status().liveliness_lost_total >= 1; }, 5s)) << "writer did not count liveliness lost";
-  w.assert_liveliness();
-  EXPECT_TRUE(wait_until([&] { return r.status().alive_writers == 1; }, 5s)) << "assert_liveliness did not revive";
+  // Recovery by writing. (Recovery by assert_liveliness alone is not portable: Cyclone 0.10
+  // renews the lease of a lapsed writer but does not mark it alive again until it writes,
+  // see components/runtime/transports/cyclonedds/src/cyclonedds_participant.cpp.)
+  w.write(vehicle_sample(19, 1, 1));
+  EXPECT_TRUE(wait_until([&] { return r.status().alive_writers == 1; }, 5s)) << "writing did not revive the writer";
+}
+
+TEST_P(Conformance, AssertLivelinessKeepsASilentWriterAlive) {
+  auto pw = participant("assert_writer");
+  auto pr = participant("assert_reader");
+  QosProfile q = reliable_qos(4, Durability::Volatile, "test::ManualAsserted");
+  q.liveliness = transport::LivelinessKind::ManualByTopic;
+  q.liveliness_lease_ns = 500'000'000;
+  auto r = pr->create_reader<VehicleState>(unique_topic("a"), q);
+  auto w = pw->create_writer<VehicleState>(unique_topic("a"), q);
+  wait_matched(w, r);
+  w.write(vehicle_sample(24, 0, 1));
+  ASSERT_TRUE(wait_until([&] { return r.status().alive_writers == 1; }, 5s));
+  const int32_t lost_before = r.status().not_alive_writers_total;
+  // 1.5 s = three leases without a write, asserting every 100 ms.
+  for (int i = 0; i < 15; ++i) {
+    w.assert_liveliness();
+    std::this_thread::sleep_for(100ms);
+  }
+  EXPECT_EQ(r.status().alive_writers, 1);
+  EXPECT_EQ(r.status().not_alive_writers_total, lost_before) << "the writer lapsed although it asserted its liveliness";
+  EXPECT_EQ(w.status().liveliness_lost_total, 0);
 }
 
 TEST_P(Conformance, DeadlineMissesAreCountedOnBothSides) {

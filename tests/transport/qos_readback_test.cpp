@@ -1,5 +1,6 @@
 // Each QoS profile of qos/profiles.xml, read back from the entities that each vendor creates
-// (qos_readback: dds_get_qos / get_qos() on the vendor's own writer and reader), equals the file.
+// (qos_readback: dds_get_qos / get_qos() on the vendor's own writer and reader), equals the file:
+// every policy for the writer, every reader policy for the reader.
 #include <gtest/gtest.h>
 
 #include "tandem/transport/qos_loader.hpp"
@@ -42,7 +43,9 @@ TEST_P(QosReadback, WriterAndReaderQosEqualTheFile) {
   }));
   EXPECT_TRUE(w_back.same_policies(file)) << "writer\n  file:     " << transport::describe(file)
                                            << "\n  readback: " << transport::describe(w_back);
-  EXPECT_TRUE(r_back.same_policies(file)) << "reader\n  file:     " << transport::describe(file)
+  // A DataReader has no lifespan or durability_service policy (qos_rules.hpp), so a reader is
+  // compared on the policies it has.
+  EXPECT_TRUE(transport::same_reader_policies(r_back, file)) << "reader\n  file:     " << transport::describe(file)
                                            << "\n  readback: " << transport::describe(r_back);
 }
 

@@ -63,6 +63,13 @@ std::optional<std::string> rxo_mismatch(const QosProfile& w, const QosProfile& r
   return std::nullopt;
 }
 
+bool same_reader_policies(const QosProfile& a, const QosProfile& b) {
+  QosProfile x = a;
+  x.lifespan_ns = b.lifespan_ns;
+  x.durability_service_depth = b.durability_service_depth;
+  return x.same_policies(b);
+}
+
 std::string describe(const QosProfile& q) {
   std::ostringstream o;
   o << "reliability=" << to_string(q.reliability) << "(max_blocking=" << duration_text(q.max_blocking_time_ns) << ")"

@@ -24,6 +24,11 @@ std::optional<std::string> qos_inconsistency(const QosProfile& q);
 /// data representation.
 std::optional<std::string> rxo_mismatch(const QosProfile& offered, const QosProfile& requested);
 
+/// Equality of the policies a DDS DataReader has. A reader's QoS has no lifespan and no
+/// durability_service (DDS 1.4 2.2.3: both are topic/writer policies; the reader applies the
+/// writer's lifespan), so a vendor reads them back from a reader as its defaults.
+bool same_reader_policies(const QosProfile& a, const QosProfile& b);
+
 /// Human-readable names of the enumerators ("RELIABLE", "TRANSIENT_LOCAL", ...).
 const char* to_string(Reliability v);
 const char* to_string(HistoryKind v);
