@@ -172,6 +172,11 @@ class CycloneWriter final : public ErasedWriter {
 
   QosProfile qos_readback() override { return cyclonedds::readback_qos(writer_, EntityRole::Writer, profile_name_); }
 
+  // dds_assert_liveliness renews the MANUAL_BY_TOPIC lease and sends a liveliness heartbeat.
+  // Cyclone 0.10 limitation: once the lease has expired, a heartbeat only renews the lease and
+  // does not make the writer alive again (q_receive.c handle_Heartbeat; the data path calls
+  // proxy_writer_set_alive_may_unlock); only the writer's next write does. Measured in-process
+  // and across processes (cyclonedds_qos_test, DeadlineMissesAndLivelinessChangesAreCounted).
   void assert_liveliness() override {
     const dds_return_t rc = dds_assert_liveliness(writer_);
     if (rc != DDS_RETCODE_OK) fail_rc(where(spec_), "dds_assert_liveliness", rc);
@@ -309,8 +314,8 @@ class CycloneParticipant final : public Participant {
     }
     const dds_entity_t t = dds_create_topic(participant_, type.descriptor, spec.name.c_str(), nullptr, nullptr);
     if (t == DDS_RETCODE_BAD_PARAMETER)
-      throw TransportError(where(spec) + ": dds_create_topic refused the topic name (Cyclone accepts letters, "
-                                         "digits, '_' and '/', not starting with a digit)");
+      throw TransportError(where(spec) + ": dds_create_topic failed: Bad Parameter (check the topic name: Cyclone "
+                                         "accepts letters, digits, '_' and '/', not starting with a digit)");
     if (t < 0) fail_rc(where(spec), "dds_create_topic", t);
     topics_[spec.name] = TopicEntry{t, spec.type_name};
     return t;
