@@ -9,6 +9,7 @@ tandem_add_gtest(test_controller_core
     test_degenerate.cpp
     test_errata.cpp
     test_determinism.cpp
+    test_allocation.cpp
   LIBS tandem_controller_core tandem_kinematic_core
   LABELS core
   TIMEOUT 120)
@@ -19,6 +20,6 @@ tandem_add_gtest(test_controller_closed_loop
   LABELS core
   TIMEOUT 120)
 
-#tandem_add_benchmark(bench_controller_tick
-#  SOURCES bench_controller_tick.cpp
-#  LIBS tandem_controller_core)
+tandem_add_benchmark(bench_controller_tick
+  SOURCES bench_controller_tick.cpp
+  LIBS tandem_controller_core)

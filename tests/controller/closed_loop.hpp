@@ -18,6 +18,7 @@ namespace tandem::test {
 using controller::ControllerInput;
 using controller::ControllerOutput;
 using controller::ControllerParams;
+using controller::ControllerTelemetry;
 using controller::FormationController;
 using controller::ObstacleInput;
 using controller::ReferenceSample;

@@ -187,7 +187,9 @@ TEST(NullSpace, ConflictMatricesHaveTheZeroPatternOfSection42) {
     EXPECT_LT(C14.tail<2>().norm(), 1e-15) << c;
     EXPECT_LT(C24.norm(), 1e-12) << c;
     EXPECT_LT(C34.bottomRows<2>().norm(), 1e-15) << c;
-    if (alpha == 0.0) EXPECT_LT(C23.norm(), 1e-12) << c;
+    if (alpha == 0.0) {
+      EXPECT_LT(C23.norm(), 1e-12) << c;
+    }
     if (alpha != 0.0 && C23.norm() > 1e-3) ++c23_nonzero;
     if (out.telemetry.active_obstacles > 0) {
       ++n_obs;

@@ -56,10 +56,8 @@ FormationController::FormationController(const ControllerParams& params) : param
   limits_.horizontal_min_m = params_.horizontal_min_m;
   limits_.coincident_m = params_.coincident_m;
   limits_.swing_min_m = params_.swing_min_m;
-  shape_.a_x = params_.potential_a_x;
-  shape_.a_y = params_.potential_a_y;
-  shape_.a_z = params_.potential_a_z;
-  shape_.n = params_.potential_n;
+  kernel_ = make_kernel(PotentialShape{params_.potential_a_x, params_.potential_a_y, params_.potential_a_z,
+                                        params_.potential_n});
   default_threshold_ = make_threshold(params_.varsigma);
   window_ = params_.force_window_samples;
   active_flags_.assign(static_cast<std::size_t>(params_.max_obstacles), 0);
@@ -113,13 +111,13 @@ void FormationController::validate_input(const ControllerInput& in) const {
                                 " entries, more than params.max_obstacles = " + std::to_string(active_flags_.size()));
   for (std::size_t i = 0; i < in.obstacles.size(); ++i) {
     const auto& o = in.obstacles[i];
-    const std::string name = "obstacles[" + std::to_string(i) + "]";
-    for (int k = 0; k < 3; ++k) {
-      if (!std::isfinite(o.p_world_m(k)) || !std::isfinite(o.v_world_m_s(k)))
-        throw std::invalid_argument("ControllerInput." + name + " position or velocity is not finite");
-    }
+    // Names are built only on the error path: tick() allocates nothing on good input.
+    if (!o.p_world_m.allFinite() || !o.v_world_m_s.allFinite())
+      throw std::invalid_argument("ControllerInput.obstacles[" + std::to_string(i) +
+                                  "] position or velocity is not finite");
     if (!(o.varsigma >= 0.0 && o.varsigma <= 1.0))
-      throw std::invalid_argument("ControllerInput." + name + ".varsigma is outside [0, 1] (0 = default)");
+      throw std::invalid_argument("ControllerInput.obstacles[" + std::to_string(i) +
+                                  "].varsigma is outside [0, 1] (0 = default)");
   }
 }
 
@@ -173,7 +171,7 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
       if (o.varsigma != custom.varsigma) custom = make_threshold(o.varsigma);
       thr = &custom;
     }
-    const ObstaclePotential op = obstacle_potential(xi_c, o.p_world_m, shape_, *thr);
+    const ObstaclePotential op = obstacle_potential(xi_c, o.p_world_m, kernel_, *thr);
     active_flags_[i] = op.active ? 1 : 0;
     if (!op.active) continue;
     V += op.V;

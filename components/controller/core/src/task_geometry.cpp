@@ -117,19 +117,29 @@ SwingMeasurement measure_swing(const Vector8& q, const Vector8& q_dot, const Vec
 }
 
 double raw_potential(const Vector3& xi_c_m, const Vector3& xi_o_m, const PotentialShape& shape) {
+  const PotentialKernel k = make_kernel(shape);
   const Vector3 delta = xi_c_m - xi_o_m;
-  const double s = int_power(delta.x(), shape.n) / shape.a_x + int_power(delta.y(), shape.n) / shape.a_y +
-                   int_power(delta.z(), shape.n) / shape.a_z;
+  const double s = int_power(delta.x(), k.n) * k.inv_a_x + int_power(delta.y(), k.n) * k.inv_a_y +
+                   int_power(delta.z(), k.n) * k.inv_a_z;
   return std::exp(-s);
 }
 
-ObstaclePotential obstacle_potential(const Vector3& xi_c_m, const Vector3& xi_o_m, const PotentialShape& shape,
+ObstaclePotential obstacle_potential(const Vector3& xi_c_m, const Vector3& xi_o_m, const PotentialKernel& k,
                                      const PotentialThreshold& threshold) {
   ObstaclePotential op;
   const Vector3 delta = xi_c_m - xi_o_m;
-  const double px = int_power(delta.x(), shape.n - 1), py = int_power(delta.y(), shape.n - 1),
-               pz = int_power(delta.z(), shape.n - 1);
-  const double s = px * delta.x() / shape.a_x + py * delta.y() / shape.a_y + pz * delta.z() / shape.a_z;
+  // (x_c - x_o)^(n-1); the same products as int_power(., n) once multiplied by delta.
+  double px, py, pz;
+  if (k.n == 2) {  // Section 6
+    px = 1.0 * delta.x();
+    py = 1.0 * delta.y();
+    pz = 1.0 * delta.z();
+  } else {
+    px = int_power(delta.x(), k.n - 1);
+    py = int_power(delta.y(), k.n - 1);
+    pz = int_power(delta.z(), k.n - 1);
+  }
+  const double s = px * delta.x() * k.inv_a_x + py * delta.y() * k.inv_a_y + pz * delta.z() * k.inv_a_z;
   // exp(-s) < varsigma <=> s > -ln(varsigma); the early exit skips exp() for far obstacles
   // (the 500-point walls) with a margin so that the decision is always exp()'s own.
   if (s > threshold.s_cutoff) return op;
@@ -137,8 +147,8 @@ ObstaclePotential obstacle_potential(const Vector3& xi_c_m, const Vector3& xi_o_
   if (!(V >= threshold.varsigma)) return op;  // erratum 7: V_i := 0 below the threshold
   op.V = V;
   op.active = true;
-  const double nV = static_cast<double>(shape.n) * V;
-  op.a = Vector3(nV * px / shape.a_x, nV * py / shape.a_y, nV * pz / shape.a_z);
+  const double nV = static_cast<double>(k.n) * V;
+  op.a = Vector3(nV * px * k.inv_a_x, nV * py * k.inv_a_y, nV * pz * k.inv_a_z);
   return op;
 }
 

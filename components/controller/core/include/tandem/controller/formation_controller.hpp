@@ -166,7 +166,7 @@ class FormationController {
 
   ControllerParams params_;
   GeometryLimits limits_;
-  PotentialShape shape_;
+  PotentialKernel kernel_;
   PotentialThreshold default_threshold_;
   int window_ = 60;
 

@@ -11,6 +11,7 @@
 // (damped least squares), and N = I - J^+ J is then no longer an exact projector.
 #pragma once
 #include <Eigen/Core>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "tandem/controller/types.hpp"
@@ -51,22 +52,34 @@ PinvResult<R> pseudo_inverse(const Eigen::Matrix<double, R, 8>& J, const PinvSet
     return out;
   } else {
     if ((J.array() == 0.0).all()) return out;
-    Eigen::JacobiSVD<Eigen::Matrix<double, R, 8>, Eigen::ColPivHouseholderQRPreconditioner> svd(
-        J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    // SVD through a QR of J^T: J^T = Q Rt (Q: 8 x R orthonormal, Rt: R x R upper triangular),
+    // Rt = U S V^T (Jacobi, R x R), so J = V S (Q U)^T, J^+ = (Q U) S^+ V^T and
+    // N = I - sum_i w_i w_i^T over the kept singular values, w_i = (Q U) e_i. The singular
+    // values of Rt are exactly those of J (Q is orthonormal); no J J^T is ever formed.
+    const Eigen::HouseholderQR<Eigen::Matrix<double, 8, R>> qr(J.transpose());
+    const Eigen::Matrix<double, R, R> Rt =
+        qr.matrixQR().template topRows<R>().template triangularView<Eigen::Upper>();
+    const Eigen::Matrix<double, 8, R> Q = qr.householderQ() * Eigen::Matrix<double, 8, R>::Identity();
+    // GCC 12 reports Eigen's fixed-size singular-value storage as maybe-uninitialized here; it
+    // is written by the SVD before any read.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+    const Eigen::JacobiSVD<Eigen::Matrix<double, R, R>> svd(Rt, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const auto& sv = svd.singularValues();
     out.sigma_max = sv(0);
     out.sigma_min = sv(R - 1);
     const double rel = s.rel_tolerance * out.sigma_max;
     const double tol = s.abs_tolerance > rel ? s.abs_tolerance : rel;
-    const auto& U = svd.matrixU();
+#pragma GCC diagnostic pop
+    const Eigen::Matrix<double, 8, R> W = Q * svd.matrixU();
     const auto& V = svd.matrixV();
     for (int i = 0; i < R; ++i) {
       const double sigma = sv(i);
       if (!(sigma > tol)) break;  // singular values are sorted in decreasing order
       const double inv = s.damping > 0.0 ? sigma / (sigma * sigma + s.damping * s.damping) : 1.0 / sigma;
       const double keep = s.damping > 0.0 ? sigma * sigma / (sigma * sigma + s.damping * s.damping) : 1.0;
-      out.pinv.noalias() += (V.col(i) * inv) * U.col(i).transpose();
-      out.projector.noalias() -= keep * (V.col(i) * V.col(i).transpose());
+      out.pinv.noalias() += (W.col(i) * inv) * V.col(i).transpose();
+      out.projector.noalias() -= keep * (W.col(i) * W.col(i).transpose());
       ++out.rank;
     }
     return out;

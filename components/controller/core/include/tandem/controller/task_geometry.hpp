@@ -82,6 +82,13 @@ struct PotentialShape {
   int n = 2;                               // even exponent (erratum 8)
 };
 
+/// PotentialShape with the reciprocals of a precomputed (the obstacle loop multiplies).
+struct PotentialKernel {
+  int n = 2;
+  double inv_a_x = 0.5, inv_a_y = 0.5, inv_a_z = 0.5;
+};
+inline PotentialKernel make_kernel(const PotentialShape& s) { return {s.n, 1.0 / s.a_x, 1.0 / s.a_y, 1.0 / s.a_z}; }
+
 /// One obstacle's potential V_i (eq. 6) at the formation centre xi_c, and the gradient factor
 /// a_i of eq. (7) (dV_i/dxi_c = -a_i). `active` is V_i >= varsigma (erratum 7); an inactive
 /// obstacle reports V = 0 and a = 0.
@@ -98,8 +105,12 @@ struct PotentialThreshold {
 };
 inline PotentialThreshold make_threshold(double varsigma) { return {varsigma, 1.0 - std::log(varsigma)}; }
 
-ObstaclePotential obstacle_potential(const Vector3& xi_c_m, const Vector3& xi_o_m, const PotentialShape& shape,
+ObstaclePotential obstacle_potential(const Vector3& xi_c_m, const Vector3& xi_o_m, const PotentialKernel& kernel,
                                      const PotentialThreshold& threshold);
+inline ObstaclePotential obstacle_potential(const Vector3& xi_c_m, const Vector3& xi_o_m, const PotentialShape& shape,
+                                            const PotentialThreshold& threshold) {
+  return obstacle_potential(xi_c_m, xi_o_m, make_kernel(shape), threshold);
+}
 
 /// The un-thresholded V_i of eq. (6) (for tests and for reporting).
 double raw_potential(const Vector3& xi_c_m, const Vector3& xi_o_m, const PotentialShape& shape);
