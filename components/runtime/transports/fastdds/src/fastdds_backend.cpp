@@ -139,6 +139,14 @@ namespace {
 
 class FastParticipant;
 
+// Shared by a participant and the writers/readers it made. The API requires entities to be
+// destroyed before their participant; if one outlives it anyway, the participant has already
+// deleted the vendor entity (delete_contained_entities), and the survivor must not touch it.
+struct Lifeline {
+  std::mutex mutex;
+  bool participant_alive = true;
+};
+
 // Listeners only count statuses and signal the participant's Notifier (transport contract).
 // Fast DDS hands each status to the listener by consuming its *_change fields, so the backend
 // never calls get_*_status for them and reads the counts kept here instead.
@@ -207,13 +215,17 @@ class WriterListener final : public dds::DataWriterListener {
 
 class FastWriter final : public ErasedWriter {
  public:
-  FastWriter(dds::Publisher* publisher, const TypeEntry* entry, std::string topic, std::string profile, Notifier& n)
-      : publisher_(publisher), entry_(entry), topic_(std::move(topic)), profile_(std::move(profile)), listener_(n),
-        fast_sample_(entry->new_fast()) {}
+  FastWriter(std::shared_ptr<Lifeline> life, dds::Publisher* publisher, const TypeEntry* entry, std::string topic,
+             std::string profile, Notifier& n)
+      : life_(std::move(life)), publisher_(publisher), entry_(entry), topic_(std::move(topic)),
+        profile_(std::move(profile)), listener_(n), fast_sample_(entry->new_fast()) {}
   ~FastWriter() override {
-    if (writer_ != nullptr) {
-      writer_->set_listener(nullptr);
-      publisher_->delete_datawriter(writer_);
+    {
+      std::lock_guard<std::mutex> lock(life_->mutex);
+      if (writer_ != nullptr && life_->participant_alive) {
+        writer_->set_listener(nullptr);
+        publisher_->delete_datawriter(writer_);
+      }
     }
     entry_->delete_fast(fast_sample_);
   }
@@ -249,6 +261,7 @@ class FastWriter final : public ErasedWriter {
   }
 
  private:
+  std::shared_ptr<Lifeline> life_;
   dds::Publisher* publisher_;
   const TypeEntry* entry_;
   std::string topic_, profile_;
@@ -260,13 +273,18 @@ class FastWriter final : public ErasedWriter {
 
 class FastReader final : public ErasedReader {
  public:
-  FastReader(dds::Subscriber* subscriber, const TypeEntry* entry, std::string topic, std::string profile, Notifier& n)
-      : subscriber_(subscriber), entry_(entry), topic_(std::move(topic)), profile_(std::move(profile)), listener_(n),
-        fast_sample_(entry->new_fast()), project_sample_(entry->new_project()) {}
+  FastReader(std::shared_ptr<Lifeline> life, dds::Subscriber* subscriber, const TypeEntry* entry, std::string topic,
+             std::string profile, Notifier& n)
+      : life_(std::move(life)), subscriber_(subscriber), entry_(entry), topic_(std::move(topic)),
+        profile_(std::move(profile)), listener_(n), fast_sample_(entry->new_fast()),
+        project_sample_(entry->new_project()) {}
   ~FastReader() override {
-    if (reader_ != nullptr) {
-      reader_->set_listener(nullptr);
-      subscriber_->delete_datareader(reader_);
+    {
+      std::lock_guard<std::mutex> lock(life_->mutex);
+      if (reader_ != nullptr && life_->participant_alive) {
+        reader_->set_listener(nullptr);
+        subscriber_->delete_datareader(reader_);
+      }
     }
     entry_->delete_fast(fast_sample_);
     entry_->delete_project(project_sample_);
@@ -318,6 +336,7 @@ class FastReader final : public ErasedReader {
   QosProfile qos_readback() override { return from_reader_qos(reader_->get_qos(), profile_); }
 
  private:
+  std::shared_ptr<Lifeline> life_;
   dds::Subscriber* subscriber_;
   const TypeEntry* entry_;
   std::string topic_, profile_;
@@ -422,7 +441,7 @@ class FastParticipant final : public Participant {
     dds::Topic* t = topic_for(topic, entry);
     const QosContext ctx{topic.name, topic.type_name, max_size_[entry->wire_name]};
     dds::DataWriterQos wq = to_writer_qos(qos, ctx);
-    auto w = std::make_unique<FastWriter>(publisher_, entry, topic.name, qos.name, notifier_);
+    auto w = std::make_unique<FastWriter>(life_, publisher_, entry, topic.name, qos.name, notifier_);
     dds::DataWriter* dw = publisher_->create_datawriter(t, wq, w->listener(), dds::StatusMask::all());
     if (dw == nullptr)
       throw TransportError("fastdds: create_datawriter failed for topic '" + topic.name + "' with QoS profile '" +
@@ -438,7 +457,7 @@ class FastParticipant final : public Participant {
     dds::Topic* t = topic_for(topic, entry);
     const QosContext ctx{topic.name, topic.type_name, max_size_[entry->wire_name]};
     dds::DataReaderQos rq = to_reader_qos(qos, ctx);
-    auto r = std::make_unique<FastReader>(subscriber_, entry, topic.name, qos.name, notifier_);
+    auto r = std::make_unique<FastReader>(life_, subscriber_, entry, topic.name, qos.name, notifier_);
     dds::DataReader* dr = subscriber_->create_datareader(t, rq, r->listener(), dds::StatusMask::all());
     if (dr == nullptr)
       throw TransportError("fastdds: create_datareader failed for topic '" + topic.name + "' with QoS profile '" +
@@ -478,6 +497,8 @@ class FastParticipant final : public Participant {
 
   void cleanup() {
     if (participant_ == nullptr) return;
+    std::lock_guard<std::mutex> lock(life_->mutex);
+    life_->participant_alive = false;
     // Writers and readers must be gone already (API contract); delete_contained_entities is
     // the safety net so the participant can always be deleted.
     participant_->delete_contained_entities();
@@ -487,6 +508,7 @@ class FastParticipant final : public Participant {
 
   uint32_t domain_;
   Notifier notifier_;
+  std::shared_ptr<Lifeline> life_ = std::make_shared<Lifeline>();
   std::mutex mutex_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
