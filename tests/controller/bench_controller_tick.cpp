@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -76,24 +77,46 @@ BENCHMARK(BM_Tick)
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const auto& r : runs)
-      if (r.run_type == Run::RT_Iteration) times_[r.benchmark_name()] = r.GetAdjustedRealTime();
+    // Plain runs, or the median of repetitions (--benchmark_repetitions=N).
+    for (const auto& r : runs) {
+      const std::string base = r.run_name.str();
+      if (r.run_type == Run::RT_Iteration && !median_seen_.count(base)) {
+        real_[base] = r.GetAdjustedRealTime();
+        cpu_[base] = r.GetAdjustedCPUTime();
+      } else if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        real_[base] = r.GetAdjustedRealTime();
+        cpu_[base] = r.GetAdjustedCPUTime();
+        median_seen_.insert(base);
+      }
+    }
     ConsoleReporter::ReportRuns(runs);
   }
   void PrintRatios() const {
-    auto t = [&](const char* name) {
-      auto it = times_.find(name);
-      return it == times_.end() ? NAN : it->second;
-    };
-    const double n0 = t("BM_Tick/obstacles:0/strict:0"), n2 = t("BM_Tick/obstacles:2/strict:0"),
-                 n500 = t("BM_Tick/obstacles:500/strict:0"), s2 = t("BM_Tick/obstacles:2/strict:1");
-    std::printf("ratios (same run): tick(2)/tick(0) = %.2f, tick(500)/tick(2) = %.2f, strict(2)/nested(2) = %.2f\n",
-                n2 / n0, n500 / n2, s2 / n2);
-    std::printf("goal tick(2 obstacles, nested) <= 5 us: %s (%.3f us)\n", n2 <= 5.0 ? "met" : "NOT met", n2);
+    for (const auto* table : {&real_, &cpu_}) {
+      auto t = [&](const char* name) {
+        auto it = table->find(name);
+        return it == table->end() ? NAN : it->second;
+      };
+      const char* what = table == &real_ ? "real" : "cpu";
+      const double n0 = t("BM_Tick/obstacles:0/strict:0"), n2 = t("BM_Tick/obstacles:2/strict:0"),
+                   n500 = t("BM_Tick/obstacles:500/strict:0"), s2 = t("BM_Tick/obstacles:2/strict:1");
+      std::printf("%s time, ratios (same run): tick(2)/tick(0) = %.2f, tick(500)/tick(2) = %.2f, "
+                  "strict(2)/nested(2) = %.2f\n",
+                  what, n2 / n0, n500 / n2, s2 / n2);
+      std::printf("%s time, goal tick(2 obstacles, nested) <= 5 us: %s (%.3f us)\n", what,
+                  n2 <= 5.0 ? "met" : "NOT met", n2);
+    }
+    std::ifstream load("/proc/loadavg");
+    std::string l1;
+    load >> l1;
+    std::printf("load average (1 min) at the end of the run: %s on %u cores; real > cpu time means the\n"
+                "benchmark thread waited for a core\n",
+                l1.c_str(), std::thread::hardware_concurrency());
   }
 
  private:
-  std::map<std::string, double> times_;
+  std::map<std::string, double> real_, cpu_;
+  std::set<std::string> median_seen_;
 };
 
 }  // namespace

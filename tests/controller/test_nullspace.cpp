@@ -104,6 +104,25 @@ TEST(NullSpace, PseudoInverseIsMoorePenroseAndRankAware) {
     EXPECT_LT((P.projector - (Matrix8::Identity() - X * J)).norm(), 1e-10) << c;
     EXPECT_TRUE(X.allFinite());
   }
+  // Exactly orthogonal rows take the closed-form path; it agrees with the general one.
+  for (int c = 0; c < 100; ++c) {
+    Eigen::Matrix<double, 3, 8> J = Eigen::Matrix<double, 3, 8>::Zero();
+    J(0, 0) = g(rng);
+    J(0, 1) = g(rng);
+    J(0, 4) = -J(0, 0);
+    J(0, 5) = -J(0, 1);
+    J(1, 3) = 1.0;
+    J(2, 7) = c % 10 == 0 ? 1e-13 : 1.0;  // every tenth: a row below the tolerance
+    const auto P = pseudo_inverse<3>(J, s);
+    Eigen::Matrix<double, 3, 8> Jp = J;
+    Jp(2, 6) = 1e-300;  // breaks exact orthogonality by nothing measurable: general path
+    const auto Q = pseudo_inverse<3>(Jp, s);
+    EXPECT_EQ(P.rank, c % 10 == 0 ? 2 : 3);
+    EXPECT_EQ(P.rank, Q.rank);
+    EXPECT_LT((P.pinv - Q.pinv).norm(), 1e-12 * (1.0 + Q.pinv.norm())) << c;
+    EXPECT_LT((P.projector - Q.projector).norm(), 1e-12) << c;
+    EXPECT_LT((J * P.pinv * J - J).norm(), 1e-12 * J.norm());
+  }
   // Zero matrix: pinv 0, projector I, no SVD of a singular J J^T anywhere.
   const auto Z = pseudo_inverse<3>(Eigen::Matrix<double, 3, 8>::Zero(), s);
   EXPECT_EQ(Z.rank, 0);

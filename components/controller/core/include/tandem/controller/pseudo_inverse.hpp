@@ -52,6 +52,33 @@ PinvResult<R> pseudo_inverse(const Eigen::Matrix<double, R, 8>& J, const PinvSet
     return out;
   } else {
     if ((J.array() == 0.0).all()) return out;
+    // Rows exactly orthogonal in floating point (task 4: J_gamma2 has no heading entries, and
+    // e4, e8): the SVD is known in closed form, sigma_i = |row_i|, v_i = row_i / sigma_i.
+    bool orthogonal_rows = true;
+    for (int i = 0; i < R && orthogonal_rows; ++i)
+      for (int k = i + 1; k < R; ++k)
+        if (J.row(i).dot(J.row(k)) != 0.0) {
+          orthogonal_rows = false;
+          break;
+        }
+    if (orthogonal_rows) {
+      Eigen::Matrix<double, R, 1> sigma;
+      for (int i = 0; i < R; ++i) sigma(i) = J.row(i).norm();
+      out.sigma_max = sigma.maxCoeff();
+      out.sigma_min = sigma.minCoeff();
+      const double rel = s.rel_tolerance * out.sigma_max;
+      const double tol = s.abs_tolerance > rel ? s.abs_tolerance : rel;
+      for (int i = 0; i < R; ++i) {
+        if (!(sigma(i) > tol)) continue;
+        const Vector8 v = J.row(i).transpose() / sigma(i);
+        const double inv = s.damping > 0.0 ? sigma(i) / (sigma(i) * sigma(i) + s.damping * s.damping) : 1.0 / sigma(i);
+        const double keep = s.damping > 0.0 ? sigma(i) * sigma(i) / (sigma(i) * sigma(i) + s.damping * s.damping) : 1.0;
+        out.pinv.col(i) = v * inv;
+        out.projector.noalias() -= keep * (v * v.transpose());
+        ++out.rank;
+      }
+      return out;
+    }
     // SVD through a QR of J^T: J^T = Q Rt (Q: 8 x R orthonormal, Rt: R x R upper triangular),
     // Rt = U S V^T (Jacobi, R x R), so J = V S (Q U)^T, J^+ = (Q U) S^+ V^T and
     // N = I - sum_i w_i w_i^T over the kept singular values, w_i = (Q U) e_i. The singular
