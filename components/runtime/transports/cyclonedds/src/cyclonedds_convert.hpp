@@ -173,7 +173,15 @@ inline void seq_to_c(const std::vector<P>& in, Seq& out, std::size_t bound, cons
 template <class Seq, class P>
 inline void seq_from_c(const Seq& in, std::vector<P>& out) {
   out.resize(in._length);
-  for (uint32_t i = 0; i < in._length; ++i) from_c(in._buffer[i], out[i]);
+  for (uint32_t i = 0; i < in._length; ++i) {
+    if constexpr (std::is_same_v<P, bool>) {
+      bool b;  // std::vector<bool> hands out proxies, not bool&
+      from_c(in._buffer[i], b);
+      out[i] = b;
+    } else {
+      from_c(in._buffer[i], out[i]);
+    }
+  }
 }
 template <class Seq>
 inline void seq_free(Seq& c) {
