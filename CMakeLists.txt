@@ -36,12 +36,16 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 include(cmake/TandemHelpers.cmake)
 
-add_subdirectory(idl)
-add_subdirectory(components)
-
+# Testing is enabled before the components, so backends may register tests of their own.
 if(TANDEM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+endif()
+
+add_subdirectory(idl)
+add_subdirectory(components)
+
+if(TANDEM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -55,7 +55,7 @@ TEST(Deployment, UnplacedAndDoublyPlacedComponentsAreNamed) {
   EXPECT_NE(error_of(j).find("component 'cable' is placed in no process"), std::string::npos);
   auto k = per_component();
   k["processes"][0]["components"].push_back("heli2");
-  EXPECT_NE(error_of(k).find("component 'heli2' is already placed in process 'heli2'"), std::string::npos);
+  EXPECT_NE(error_of(k).find("$.processes[1].components: component 'heli2' is already placed in process 'heli1'"), std::string::npos);
 }
 
 TEST(Deployment, UnknownVendorAndSplitLocalAreNamed) {

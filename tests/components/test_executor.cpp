@@ -73,7 +73,7 @@ class Consumer : public rt::Component {
   rt::Digest d_;
 };
 
-struct Run {
+struct Rig {
   std::unique_ptr<tr::Participant> participant = tr::make_participant({tr::Vendor::Local, 77});
   std::vector<rt::RosterMember> roster = {{1, "producer", "test"}, {2, "consumer", "test"}};
 };
@@ -82,7 +82,7 @@ struct Run {
 
 TEST(LockstepExecutor, HandsExactlyTheScheduledFrame) {
   for (uint64_t latency : {0u, 1u, 17u}) {
-    Run run;
+    Rig run;
     rt::RunOptions o;
     o.steps = 500;
     o.run_id = 42;
@@ -102,7 +102,7 @@ TEST(LockstepExecutor, HandsExactlyTheScheduledFrame) {
 }
 
 TEST(LockstepExecutor, DuplicateFrameAbortsNamingTheProducer) {
-  Run run;
+  Rig run;
   rt::RunOptions o;
   o.steps = 300;
   o.run_id = 43;
@@ -116,7 +116,7 @@ TEST(LockstepExecutor, DuplicateFrameAbortsNamingTheProducer) {
 }
 
 TEST(LockstepExecutor, MissingMemberIsNamedAtStart) {
-  Run run;
+  Rig run;
   run.roster.push_back({3, "ghost", "test"});
   rt::RunOptions o;
   o.steps = 10;
@@ -134,7 +134,7 @@ TEST(LockstepExecutor, MissingMemberIsNamedAtStart) {
 TEST(LockstepExecutor, SameInputsSameDigests) {
   std::vector<uint64_t> finals;
   for (int i = 0; i < 2; ++i) {
-    Run run;
+    Rig run;
     rt::RunOptions o;
     o.steps = 400;
     o.run_id = 45 + i;
