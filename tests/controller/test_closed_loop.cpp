@@ -106,7 +106,7 @@ TEST(ClosedLoop, Section6FigureEightWithBothObstacles) {
   int nonzero_band_cmd_before_obstacles = 0;
   double d_min_all = 1e9, d_max_all = 0.0, worst_band_clear = 0.0, worst_g2_clear = 0.0, worst_err_clear = 0.0;
   double worst_dz_before_190 = 0.0;
-  double dz_240 = 0.0, f_ratio_240 = 0.0;
+  double dz_240 = 0.0, f_ratio_240 = 0.0, worst_after_190_clear = 0.0, err_240 = 0.0;
   const double gap_s = 5.0;  // episodes closer than this are one encounter
   run_closed_loop(cfg, [&](const LoopSample& s) {
     const auto& tm = s.out.telemetry;
@@ -149,6 +149,8 @@ TEST(ClosedLoop, Section6FigureEightWithBothObstacles) {
       worst_g2_clear = std::max(worst_g2_clear, std::abs(tm.gamma2_error_rad));
       if (s.t_s < 190.0) worst_err_clear = std::max(worst_err_clear, max_abs_xyz_error(tm));
     }
+    if (clear && s.t_s >= 190.0) worst_after_190_clear = std::max(worst_after_190_clear, max_abs_xyz_error(tm));
+    err_240 = max_abs_xyz_error(tm);
     if (clear && s.t_s < 190.0) worst_dz_before_190 = std::max(worst_dz_before_190, std::abs(s.q(2) - s.q(6)));
     dz_240 = s.q(2) - s.q(6);
     f_ratio_240 = tm.f_filtered_n[0] / tm.f_filtered_n[1];
@@ -173,6 +175,8 @@ TEST(ClosedLoop, Section6FigureEightWithBothObstacles) {
   note("band_error_max_25s_clear_m", worst_band_clear);
   note("gamma2_error_max_25s_clear_rad", worst_g2_clear);
   note("xyz_error_max_25s_clear_before_190s_m", worst_err_clear);
+  note("xyz_error_max_25s_clear_after_190s_m", worst_after_190_clear);
+  note("xyz_error_at_240s_m", err_240);
   note("z1_minus_z2_max_before_190s_m", worst_dz_before_190);
   note("z1_minus_z2_at_240s_m", dz_240);
   note("f1_over_f2_at_240s", f_ratio_240);

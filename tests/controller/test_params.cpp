@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "tandem/controller/controller_params.hpp"
@@ -151,6 +152,15 @@ TEST(Params, FileErrorsNameTheFile) {
   }
   std::remove(good.c_str());
   std::remove(bad.c_str());
+}
+
+TEST(Params, CheckedInSection6FileMatchesTheDefaults) {
+  // components/controller/core/params/section6.json is what shells and scenarios load.
+  const char* src = std::getenv("TANDEM_SOURCE_DIR");
+  ASSERT_NE(src, nullptr) << "TANDEM_SOURCE_DIR is set by tandem_add_gtest";
+  const ControllerParams p =
+      ControllerParams::load_file(std::string(src) + "/components/controller/core/params/section6.json");
+  EXPECT_EQ(p.to_json(), ControllerParams::section6().to_json());
 }
 
 }  // namespace

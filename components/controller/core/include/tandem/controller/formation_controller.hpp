@@ -43,8 +43,9 @@ struct ObstacleInput {
 
 struct ControllerInput {
   Vector8 q = Vector8::Zero();      // [m, rad] configuration, W
-  Vector8 q_dot = Vector8::Zero();  // [m/s, rad/s] measured rates (vehicle velocities, W); used
-                                    // for the swing-angle rate alpha_dot
+  Vector8 q_dot = Vector8::Zero();  // [m/s, rad/s] measured rates: the vehicle velocities (W),
+                                    // e.g. VehicleState.v_world_m_s; they give alpha_dot (the
+                                    // heading entries 3 and 7 are not used)
   Vector3 payload_p_world_m = Vector3::Zero();    // measured payload position
   Vector3 payload_v_world_m_s = Vector3::Zero();  // measured payload velocity
   double f1_n = 0.0;  // [N] raw |F_1| (load on vehicle 1)
