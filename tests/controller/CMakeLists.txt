@@ -14,6 +14,9 @@ tandem_add_gtest(test_controller_core
   LABELS core
   TIMEOUT 120)
 
+# Fallback for running the binary outside ctest (which sets TANDEM_SOURCE_DIR).
+target_compile_definitions(test_controller_core PRIVATE TANDEM_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+
 tandem_add_gtest(test_controller_closed_loop
   SOURCES test_closed_loop.cpp
   LIBS tandem_controller_core tandem_kinematic_core

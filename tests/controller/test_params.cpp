@@ -156,8 +156,8 @@ TEST(Params, FileErrorsNameTheFile) {
 
 TEST(Params, CheckedInSection6FileMatchesTheDefaults) {
   // components/controller/core/params/section6.json is what shells and scenarios load.
-  const char* src = std::getenv("TANDEM_SOURCE_DIR");
-  ASSERT_NE(src, nullptr) << "TANDEM_SOURCE_DIR is set by tandem_add_gtest";
+  const char* src = std::getenv("TANDEM_SOURCE_DIR");  // set by tandem_add_gtest under ctest
+  if (src == nullptr) src = TANDEM_SOURCE_DIR_FALLBACK;
   const ControllerParams p =
       ControllerParams::load_file(std::string(src) + "/components/controller/core/params/section6.json");
   EXPECT_EQ(p.to_json(), ControllerParams::section6().to_json());
