@@ -5,7 +5,10 @@ set(it_dir ${CMAKE_CURRENT_SOURCE_DIR})
 function(tandem_add_it name)
   cmake_parse_arguments(I "" "TIMEOUT" "COMMAND;LABELS;FIXTURES_SETUP;FIXTURES_REQUIRED" ${ARGN})
   add_test(NAME ${name} COMMAND ${I_COMMAND})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${it_env}" TIMEOUT ${I_TIMEOUT} LABELS "integration;${I_LABELS}")
+  # RUN_SERIAL: each of these starts up to 9 processes; on 2 cores they must not compete with
+  # each other (the abort test measures a deadline).
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${it_env}" TIMEOUT ${I_TIMEOUT} LABELS "integration;${I_LABELS}"
+                                          RUN_SERIAL TRUE)
   if(I_FIXTURES_SETUP)
     set_tests_properties(${name} PROPERTIES FIXTURES_SETUP ${I_FIXTURES_SETUP})
   endif()

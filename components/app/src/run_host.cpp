@@ -48,7 +48,9 @@ bool owns_run_config(const Deployment& d, const ProcessSpec& p) {
 
 /// Every process checks that it runs the same configuration as the owner: a process started
 /// with another scenario file, overrides or duration must not join (it would diverge silently).
-void exchange_run_config(transport::Participant& participant, const runtime::QosResolver& qos, const Scenario& s,
+/// The owner's writer is returned: it must live as long as the run, so that processes that
+/// join later still get the transient-local RunConfig.
+transport::Writer<msg::RunConfig> exchange_run_config(transport::Participant& participant, const runtime::QosResolver& qos, const Scenario& s,
                          const Deployment& d, bool owner, uint64_t run_id, transport::RunMode mode,
                          std::chrono::milliseconds timeout) {
   const std::string topic = "tandem/run_config";
@@ -79,7 +81,7 @@ void exchange_run_config(transport::Participant& participant, const runtime::Qos
         throw runtime::RunError("configuration mismatch: the run is " + rc.mode + ", this process was started " +
                                 transport::to_string(mode));
       }
-      return;
+      return writer;
     }
     if (Clock::now() - t0 > timeout) {
       throw runtime::RunError("start: no RunConfig for run " + std::to_string(run_id) + " within " +
@@ -139,7 +141,7 @@ int run_here(const RunArgs& a) {
     ro.window_steps = scenario.window_steps;
     ro.realtime_factor = a.realtime_factor;
 
-    exchange_run_config(*participant, qos, scenario, deploy, owner, run_id, mode, ro.start_timeout);
+    auto run_config_writer = exchange_run_config(*participant, qos, scenario, deploy, owner, run_id, mode, ro.start_timeout);
 
     std::map<uint32_t, std::ofstream> digest_files;
     if (a.digests && mode == transport::RunMode::Lockstep) {
@@ -183,8 +185,11 @@ int run_here(const RunArgs& a) {
                                            << summary.dump(2) << "\n";
     }
     if (result.exit_code != 0) {
-      std::cerr << pfx << "run aborted: " << result.message << "\n";
-      return result.exit_code;
+      std::cerr << pfx << "run aborted: " << result.message << std::endl;
+      // Leave at once: the ABORT samples are out, and tearing down a participant whose peer
+      // died can take seconds; an abort must end within the lease plus 1 s.
+      std::cout.flush();
+      std::_Exit(result.exit_code);
     }
     std::cerr << pfx << "done: " << scenario.steps << " steps, real-time factor " << result.realtime_factor
               << ", final digest " << std::hex << result.final_digest << std::dec << "\n";

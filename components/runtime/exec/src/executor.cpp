@@ -102,6 +102,9 @@ struct Executor::Impl {
       if (p.header.run_id != opt.run_id) return;  // another run's leftovers
       auto it = members.find(p.component_id);
       if (it == members.end()) return;  // not in the roster: ignored (observers, strangers)
+      // Our own components' progress is known here first-hand; their samples come back over
+      // DDS later and would look like a regression.
+      if (is_local(p.component_id)) return;
       MemberStatus& m = it->second;
       if (m.heard && p.last_completed_step < m.last_completed_step) {
         abort("protocol error: " + member_name(p.component_id) + " progress regressed from step " +
@@ -113,7 +116,7 @@ struct Executor::Impl {
       m.digest = p.digest;
       m.reason = p.reason;
       last_heard[p.component_id] = Clock::now();
-      if (p.state == msg::ProgressState::PROGRESS_ABORT && !is_local(p.component_id)) {
+      if (p.state == msg::ProgressState::PROGRESS_ABORT) {
         abort("aborted by " + member_name(p.component_id) + ": " + p.reason);
       }
     });
@@ -272,7 +275,7 @@ struct Executor::Impl {
       r.message = abort_reason;
       for (auto& l : locals) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, msg::ProgressState::PROGRESS_ABORT, abort_reason);
       // Give the ABORT samples a moment to leave before the writers are destroyed.
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     return r;
   }

@@ -55,7 +55,11 @@ std::string network_config_xml(const NetworkConfig& net) {
   const char* mc = net.multicast_on_interface ? "true" : "false";
   std::string x = "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><General><Interfaces>";
   x += "<NetworkInterface address=\"" + net.interface_address + "\" multicast=\"" + mc + "\"/>";
-  x += "</Interfaces><AllowMulticast>" + std::string(mc) + "</AllowMulticast></General>";
+  // Multicast (when allowed) carries participant discovery only; endpoints and data go unicast.
+  // Advertising multicast data locators made Fast DDS 2.9.1 peers hit an assertion in their
+  // statistics traffic manager (OutputTrafficManager.hpp:87) in mixed-vendor runs.
+  const char* allow = net.multicast_on_interface ? "spdp" : "false";
+  x += "</Interfaces><AllowMulticast>" + std::string(allow) + "</AllowMulticast></General>";
   x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
        std::to_string(kMaxAutoParticipantIndex) + "</MaxAutoParticipantIndex>";
   if (!net.peers.empty()) {
