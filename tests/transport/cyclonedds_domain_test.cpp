@@ -63,7 +63,8 @@ TEST(CycloneDomain, DefaultConfigurationIsPinnedToLoopback) {
   ASSERT_FALSE(trace.empty());
   EXPECT_TRUE(has_line(trace, "Domain/General/Interfaces/NetworkInterface[@address]: 127.0.0.1")) << trace;
   EXPECT_TRUE(has_line(trace, "Domain/General/Interfaces/NetworkInterface[@multicast]: true"));
-  EXPECT_TRUE(has_line(trace, "Domain/General/AllowMulticast/#text: true"));
+  // Multicast carries participant discovery only (spdp); data goes unicast (see cyclonedds_domain.cpp).
+  EXPECT_TRUE(has_line(trace, "Domain/General/AllowMulticast/#text: spdp")) << trace;
   EXPECT_TRUE(has_line(trace, "Domain/Discovery/Peers/Peer[@Address]: 127.0.0.1"));
   EXPECT_TRUE(has_line(trace, "Domain/Discovery/ParticipantIndex/#text: auto"));
   EXPECT_TRUE(has_line(trace, "Domain/Discovery/MaxAutoParticipantIndex/#text: " +
