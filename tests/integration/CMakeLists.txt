@@ -3,11 +3,11 @@ set(it_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
 set(it_dir ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(tandem_add_it name)
-  cmake_parse_arguments(I "" "TIMEOUT" "COMMAND;LABELS;FIXTURES_SETUP;FIXTURES_REQUIRED" ${ARGN})
+  cmake_parse_arguments(I "" "TIMEOUT;ENV" "COMMAND;LABELS;FIXTURES_SETUP;FIXTURES_REQUIRED" ${ARGN})
   add_test(NAME ${name} COMMAND ${I_COMMAND})
   # RUN_SERIAL: each of these starts up to 9 processes; on 2 cores they must not compete with
   # each other (the abort test measures a deadline).
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${it_env}" TIMEOUT ${I_TIMEOUT} LABELS "integration;${I_LABELS}"
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${it_env};${I_ENV}" TIMEOUT ${I_TIMEOUT} LABELS "integration;${I_LABELS}"
                                           RUN_SERIAL TRUE)
   if(I_FIXTURES_SETUP)
     set_tests_properties(${name} PROPERTIES FIXTURES_SETUP ${I_FIXTURES_SETUP})
@@ -17,28 +17,38 @@ function(tandem_add_it name)
   endif()
 endfunction()
 
-# Digest equality over the first 20 s of figure-eight.json: every component, every step, in
-# every placement and vendor, against the in-process run on the local transport.
-tandem_add_it(digest.reference_local TIMEOUT 300 COMMAND ${it_dir}/digest_run.sh reference run single-process.json local
-              FIXTURES_SETUP digest_ref)
-set(placements "")
-if(TANDEM_WITH_FASTDDS)
-  list(APPEND placements "single_fastdds:run:single-process.json:fastdds" "per_component_fastdds:launch:per-component.json:fastdds")
-endif()
-if(TANDEM_WITH_CYCLONEDDS)
-  list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds" "per_component_cyclonedds:launch:per-component.json:cyclonedds")
-endif()
-if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
-  list(APPEND placements "mixed_vendor:launch:mixed-vendor.json:cyclonedds")
-endif()
-foreach(p IN LISTS placements)
-  string(REPLACE ":" ";" parts "${p}")
-  list(GET parts 0 pname)
-  list(GET parts 1 how)
-  list(GET parts 2 deploy)
-  list(GET parts 3 dds)
-  tandem_add_it(digest.${pname} TIMEOUT 600 COMMAND ${it_dir}/digest_run.sh ${pname} ${how} ${deploy} ${dds}
-                FIXTURES_REQUIRED digest_ref)
+# Digest equality over the first seconds of figure-eight.json: every component, every step, in
+# every placement and vendor, against the in-process run on the local transport. The default
+# set compares 5 s (5000 steps); the 20 s comparison is labelled soak (ctest -L soak), because a
+# single-process Fast DDS run was seen at a real-time factor of 0.05 (see the closing note).
+foreach(seconds 5 20)
+  if(seconds EQUAL 5)
+    set(extra_label "")
+  else()
+    set(extra_label soak)
+  endif()
+  set(dur_env "DURATION=${seconds}")
+  tandem_add_it(digest${seconds}s.reference_local TIMEOUT 300 LABELS "${extra_label}" ENV ${dur_env}
+                COMMAND ${it_dir}/digest_run.sh reference run single-process.json local FIXTURES_SETUP digest_ref_${seconds})
+  set(placements "")
+  if(TANDEM_WITH_FASTDDS)
+    list(APPEND placements "single_fastdds:run:single-process.json:fastdds" "per_component_fastdds:launch:per-component.json:fastdds")
+  endif()
+  if(TANDEM_WITH_CYCLONEDDS)
+    list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds" "per_component_cyclonedds:launch:per-component.json:cyclonedds")
+  endif()
+  if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+    list(APPEND placements "mixed_vendor:launch:mixed-vendor.json:cyclonedds")
+  endif()
+  foreach(p IN LISTS placements)
+    string(REPLACE ":" ";" parts "${p}")
+    list(GET parts 0 pname)
+    list(GET parts 1 how)
+    list(GET parts 2 deploy)
+    list(GET parts 3 dds)
+    tandem_add_it(digest${seconds}s.${pname} TIMEOUT 900 LABELS "${extra_label}" ENV ${dur_env}
+                  COMMAND ${it_dir}/digest_run.sh ${pname} ${how} ${deploy} ${dds} FIXTURES_REQUIRED digest_ref_${seconds})
+  endforeach()
 endforeach()
 
 # Abort on kill -9 of one member, on each vendor; and the launcher's supervision.

@@ -5,7 +5,7 @@
 source "$(dirname "$0")/lib.sh"
 name="$1" how="$2" deploy="$3" dds="$4"
 duration="${DURATION:-20}"
-ref_dir="${TANDEM_BINARY_DIR:?}/integration-runs/reference-local"
+ref_dir="${TANDEM_BINARY_DIR:?}/integration-runs/reference-local-${duration}s"
 acquire_domain
 run() {
   local runs_dir="$1"
