@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -298,6 +299,7 @@ struct Executor::Impl {
 
   void wait_all_done() {
     const auto t0 = Clock::now();
+    std::optional<Clock::time_point> done_seen_at;
     for (;;) {
       const uint64_t gen = participant.notifier().generation();
       poll_progress();
@@ -306,7 +308,12 @@ struct Executor::Impl {
       const bool all_done = std::all_of(members.begin(), members.end(), [](const auto& kv) {
         return kv.second.state == msg::ProgressState::PROGRESS_DONE;
       });
-      if (all_done) return;
+      if (all_done) {
+        // Linger for half a lease, re-announcing DONE: a member that left at once could take
+        // its last, not yet acknowledged DONE sample with it, and the others would count it lost.
+        if (!done_seen_at) done_seen_at = Clock::now();
+        if (Clock::now() - *done_seen_at > lease / 2) return;
+      }
       check_silence();
       if (Clock::now() - t0 > opt.done_timeout) {
         std::string waiting;
