@@ -95,6 +95,10 @@ void Monitor::step(runtime::StepIO& io) {
   }
   // Formation centre (xi_1 + xi_2 + xi_l) / 3, paper Section 3.3.
   const Eigen::Vector3d centre = (p1 + p2 + pp) / 3.0;
+  // One pass over the tracks: per-track closest approach, and the track nearest now (to which
+  // a detection at this instant is attributed).
+  double nearest = 1e300;
+  std::pair<uint32_t, uint32_t> nearest_track{0, 0};
   for (const auto& h : tracks_) {
     const auto* set = io.get(h);
     if (!set) continue;
@@ -107,26 +111,16 @@ void Monitor::step(runtime::StepIO& io) {
         rec.min_distance_m = dist;
         rec.t_min_s = t;
       }
+      if (dist < nearest) {
+        nearest = dist;
+        nearest_track = {tr.source_id, tr.track_id};
+      }
     }
   }
   const bool active = tm && tm->active_obstacles > 0;
   if (active && !obstacle_active_) {
-    // Attribute the detection to the track nearest the formation centre at that instant.
-    double best = 1e300;
-    std::pair<uint32_t, uint32_t> which{0, 0};
-    for (const auto& h : tracks_) {
-      const auto* set = io.get(h);
-      if (!set) continue;
-      for (const auto& tr : set->tracks) {
-        const double dt = static_cast<double>(io.t_ns() - tr.stamp_ns) * 1e-9;
-        const double dist = (centre - (to_eigen(tr.p_world_m) + to_eigen(tr.v_world_m_s) * dt)).norm();
-        if (dist < best) {
-          best = dist;
-          which = {tr.source_id, tr.track_id};
-        }
-      }
-    }
-    detections_.push_back({{"t_s", t}, {"source_id", which.first}, {"track_id", which.second}, {"distance_m", best}});
+    detections_.push_back({{"t_s", t}, {"source_id", nearest_track.first}, {"track_id", nearest_track.second},
+                           {"distance_m", nearest}});
   }
   obstacle_active_ = active;
   csv_ << t << ',' << ref->p_m[0] << ',' << ref->p_m[1] << ',' << ref->p_m[2] << ',' << pp.x() << ',' << pp.y() << ','

@@ -179,12 +179,17 @@ struct Executor::Impl {
     }
   }
 
+  /// The wait rule's s*: the latest frame of the slot's schedule at or before k - L.
+  static std::optional<Step> frame_for(const InputSlot& slot, Step k) {
+    return slot.options.frames.latest_at_or_before(static_cast<int64_t>(k) -
+                                                   static_cast<int64_t>(slot.options.latency_steps));
+  }
+
   /// The wait rule for iteration k. Fills `missing` with what is not there yet.
   bool inputs_ready(Local& l, Step k, std::string* missing) {
     for (auto& slot : l.ports->slots()) {
       if (!slot.options.needed_at.contains(k)) continue;
-      const auto s = slot.options.frames.latest_at_or_before(static_cast<int64_t>(k) -
-                                                              static_cast<int64_t>(slot.options.latency_steps));
+      const auto s = frame_for(slot, k);
       if (!s) continue;  // the schedule names no frame yet: the component starts from its configuration
       if (!slot.buffered.count(*s)) {
         if (missing) {
@@ -201,8 +206,7 @@ struct Executor::Impl {
   void resolve_inputs(Local& l, Step k) {
     for (auto& slot : l.ports->slots()) {
       if (!slot.options.needed_at.contains(k)) continue;
-      const auto s = slot.options.frames.latest_at_or_before(static_cast<int64_t>(k) -
-                                                              static_cast<int64_t>(slot.options.latency_steps));
+      const auto s = frame_for(slot, k);
       if (!s) {
         slot.current.reset();
         continue;
