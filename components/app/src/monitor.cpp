@@ -14,12 +14,16 @@ namespace {
 using runtime::to_eigen;
 /// Figures "after settling" leave out the take-off and the initial spreading of the formation.
 constexpr double kSettleS = 20.0;
+/// A re-activation of task 1 within this time of the last active sample continues the same
+/// detection: the potential crosses zero repeatedly while the formation skims the boundary.
+constexpr double kDetectionGapS = 1.0;
 }  // namespace
 
 Monitor::Monitor(const runtime::ComponentContext& ctx)
     : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
       run_dir_(ctx.settings.value("run_dir", std::string("."))),
-      samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)) {
+      samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)),
+      detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz) {
   for (std::size_t i = 0; i < scenario_.rho_schedule.size(); ++i) {
     Phase p;
     p.t_start_s = scenario_.rho_schedule[i].t_s;
@@ -117,12 +121,7 @@ void Monitor::step(runtime::StepIO& io) {
       }
     }
   }
-  const bool active = tm && tm->active_obstacles > 0;
-  if (active && !obstacle_active_) {
-    detections_.push_back({{"t_s", t}, {"source_id", nearest_track.first}, {"track_id", nearest_track.second},
-                           {"distance_m", nearest}});
-  }
-  obstacle_active_ = active;
+  detections_.observe(t, tm && tm->active_obstacles > 0, nearest, nearest_track.first, nearest_track.second);
   csv_ << t << ',' << ref->p_m[0] << ',' << ref->p_m[1] << ',' << ref->p_m[2] << ',' << pp.x() << ',' << pp.y() << ','
        << pp.z() << ',' << err.x() << ',' << err.y() << ',' << err.z() << ',' << p1.x() << ',' << p1.y() << ',' << p1.z()
        << ',' << v1->psi_rad << ',' << v1->v_world_m_s[0] << ',' << v1->v_world_m_s[1] << ',' << v1->v_world_m_s[2] << ','
@@ -179,7 +178,7 @@ nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const st
     obstacles.push_back(o);
   }
   s["obstacle_min_distance_to_formation_centre"] = obstacles;
-  s["obstacle_detections"] = detections_;
+  s["obstacle_detections"] = detections_.to_json();
   s["real_time_factor"] = result.realtime_factor;
   s["wall_s"] = result.wall_s;
   std::ostringstream hex;
@@ -188,6 +187,27 @@ nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const st
   s["exit"] = result.exit_code == 0 ? "done" : "aborted: " + result.message;
   std::ofstream(std::filesystem::path(run_dir_) / "summary.json") << s.dump(2) << "\n";
   return s;
+}
+
+void DetectionLog::observe(double t_s, bool active, double distance_m, uint32_t source_id, uint32_t track_id) {
+  if (!active) return;
+  if (detections_.empty() || t_s - detections_.back().t_last_active_s > gap_s_)
+    detections_.push_back({.t_s = t_s, .distance_m = distance_m, .source_id = source_id, .track_id = track_id});
+  detections_.back().t_last_active_s = t_s;
+  detections_.back().active_s += period_s_;
+}
+
+nlohmann::json DetectionLog::to_json() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& d : detections_) {
+    out.push_back(nlohmann::json{{"t_s", d.t_s},
+                   {"t_last_active_s", d.t_last_active_s},
+                   {"active_s", d.active_s},
+                   {"source_id", d.source_id},
+                   {"track_id", d.track_id},
+                   {"distance_m", d.distance_m}});
+  }
+  return out;
 }
 
 void register_monitor_component(runtime::ComponentRegistry& reg) {

@@ -17,6 +17,28 @@
 
 namespace tandem::app {
 
+/// Obstacle detections of a run: activations of task 1 separated by less than `gap_s` form one
+/// detection, so a formation grazing the activation radius reports one detection, not dozens.
+class DetectionLog {
+ public:
+  struct Detection {
+    double t_s = 0;              // first active sample
+    double t_last_active_s = 0;  // last active sample
+    double active_s = 0;         // active samples times the sample period
+    double distance_m = 0;       // formation centre to the nearest track at t_s
+    uint32_t source_id = 0, track_id = 0;
+  };
+  DetectionLog(double gap_s, double sample_period_s) : gap_s_(gap_s), period_s_(sample_period_s) {}
+  /// One sample, in time order; the track is the one nearest the formation centre now.
+  void observe(double t_s, bool active, double distance_m, uint32_t source_id, uint32_t track_id);
+  const std::vector<Detection>& detections() const { return detections_; }
+  nlohmann::json to_json() const;
+
+ private:
+  double gap_s_, period_s_;
+  std::vector<Detection> detections_;
+};
+
 class Monitor final : public runtime::Component {
  public:
   explicit Monitor(const runtime::ComponentContext& ctx);
@@ -57,8 +79,7 @@ class Monitor final : public runtime::Component {
   double d_min_ = 1e300, d_max_ = -1e300, d_min_settled_ = 1e300, d_max_settled_ = -1e300;
   std::vector<Phase> phases_;
   std::map<std::pair<uint32_t, uint32_t>, Track> obstacle_distance_;
-  std::vector<nlohmann::json> detections_;
-  bool obstacle_active_ = false;
+  DetectionLog detections_;
   uint64_t digest_ = 0;
 };
 
