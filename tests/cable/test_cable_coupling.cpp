@@ -142,5 +142,80 @@ TEST(CableCoupling, ReportedStartForceEqualsVehicleSideStageOneForceBitForBit) {
   }
 }
 
+// Sequential (Gauss-Seidel) coupling: the mass steps first from the exchanged hooks, then the
+// cable steps with the joints known at both ends of the step. It must track the monolithic
+// reference as the Jacobi exchange does, and its end-of-step joint force is exactly the force
+// the mass side sees next (no extrapolation error left).
+TEST(CableCoupling, SequentialCouplingTracksMonolithicReferenceAndReportsTheTrueEndForce) {
+  CableModel model(table1());
+  const CoupledStart st = coupled_start(model);
+  const WindField wind = paper_wind_window();
+  RigidMassState mass = st.mass_state;
+  CableState cable = st.cable;
+  std::array<PointState, kCableCount> hooks = {cable.point(cable.node_index(0, 1)), cable.point(cable.node_index(1, 1))};
+  RigidMassState mass_m = st.mass_state;
+  CableState cable_m = st.cable;
+  const MonolithicRigidMassCable mono(model, st.mass);
+  double max_payload_err = 0.0, payload_travel = 0.0;
+  const Eigen::Vector3d payload0 = st.cable.p_world_m(st.cable.payload_index());
+  for (int k = 0; k < 60000; ++k) {
+    const int64_t t_ns = k * kDtNs;
+    const JointStates joints_at_t = joints_of(st.mass, mass);
+    mass = step_rigid_mass(st.mass, model.spring(), mass, hooks, 1e-3);
+    const JointStates joints_next = joints_of(st.mass, mass);
+    const StepOutputs out = model.step_sequential(cable, joints_at_t, joints_next, wind, t_ns, kDtNs);
+    hooks = out.hook;
+    mono.step(mass_m, cable_m, wind, t_ns, kDtNs);
+    ASSERT_TRUE(cable.flat.allFinite()) << "step " << k;
+    for (int c = 0; c < kCableCount; ++c) {
+      const JointForce truth = model.joint_force(cable, c, joints_next[c], out.t_ns);
+      for (int d = 0; d < 3; ++d) ASSERT_EQ(out.joint_force_at_end[c].f_world_n[d], truth.f_world_n[d]) << "step " << k;
+    }
+    const Eigen::Vector3d pm = cable_m.p_world_m(cable_m.payload_index());
+    max_payload_err = std::max(max_payload_err, (out.payload.p_world_m - pm).norm());
+    payload_travel = std::max(payload_travel, (pm - payload0).norm());
+  }
+  std::printf("[coupling, sequential] 60 s: max |payload - monolithic| = %.3g m; payload moved up to %.3f m\n",
+              max_payload_err, payload_travel);
+  EXPECT_LT(max_payload_err, 0.01);
+  EXPECT_GT(payload_travel, 0.2);
+}
+
+// A joint moving at constant velocity is its own extrapolation: the sequential step with the
+// exact end state agrees with the Jacobi step to rounding.
+TEST(CableCoupling, SequentialStepEqualsJacobiStepForConstantVelocityJoints) {
+  CableModel model(table1());
+  const CoupledStart st = coupled_start(model);
+  CableState a = st.cable, b = st.cable;
+  const WindField calm;
+  for (int k = 0; k < 200; ++k) {
+    JointStates j0, j1;
+    for (int c = 0; c < kCableCount; ++c) {
+      const Eigen::Vector3d v(0.4, -0.2 + 0.1 * c, 0.3);
+      j0[c] = {st.mass_state.p_world_m + st.mass.joint_offsets_m[c] + v * (k * 1e-3), v};
+      j1[c] = {st.mass_state.p_world_m + st.mass.joint_offsets_m[c] + v * ((k + 1) * 1e-3), v};
+    }
+    model.step(a, j0, calm, k * kDtNs, kDtNs);
+    model.step_sequential(b, j0, j1, calm, k * kDtNs, kDtNs);
+  }
+  EXPECT_LT((a.flat - b.flat).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT((a.flat - st.cable.flat).cwiseAbs().maxCoeff(), 1e-3);  // it did move
+}
+
+TEST(CableCoupling, SequentialStepRejectsANonFiniteNextJoint) {
+  CableModel model(table1());
+  const CoupledStart st = coupled_start(model);
+  CableState cable = st.cable;
+  JointStates j0 = joints_of(st.mass, st.mass_state), j1 = j0;
+  j1[1].v_world_m_s.x() = std::nan("");
+  try {
+    model.step_sequential(cable, j0, j1, WindField{}, 0, kDtNs);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the next joint 1 state is not finite"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(cable.flat, st.cable.flat);  // untouched
+}
+
 }  // namespace
 }  // namespace tandem::cable::test

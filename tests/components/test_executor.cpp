@@ -53,7 +53,7 @@ class Producer : public rt::Component {
 /// Needs the reference at every step with latency L; records which frame it was handed.
 class Consumer : public rt::Component {
  public:
-  explicit Consumer(uint64_t latency) : latency_(latency) {}
+  explicit Consumer(int64_t latency) : latency_(latency) {}
   void declare_ports(rt::PortSet& p) override {
     in_ = p.input<msg::Reference>("tandem/reference", {.frames = rt::Schedule::at_rate(60), .latency_steps = latency_});
   }
@@ -61,14 +61,16 @@ class Consumer : public rt::Component {
   void step(rt::StepIO& io) override {
     const msg::Reference* r = io.get(in_);
     seen.push_back(r ? static_cast<int64_t>(r->header.step) : -1);
-    if (r) EXPECT_EQ(r->rho, static_cast<double>(r->header.step));
+    if (r) {
+      EXPECT_EQ(r->rho, static_cast<double>(r->header.step));
+    }
     d_.u64(seen.back());
   }
   uint64_t digest() const override { return d_.value(); }
   std::vector<int64_t> seen;
 
  private:
-  uint64_t latency_;
+  int64_t latency_;
   rt::InputHandle<msg::Reference> in_;
   rt::Digest d_;
 };
@@ -81,7 +83,8 @@ struct Rig {
 }  // namespace
 
 TEST(LockstepExecutor, HandsExactlyTheScheduledFrame) {
-  for (uint64_t latency : {0u, 1u, 17u}) {
+  // -1: the frame the producer publishes in the same iteration (Gauss-Seidel order).
+  for (int64_t latency : {-1, 0, 1, 17}) {
     Rig run;
     rt::RunOptions o;
     o.steps = 500;
@@ -95,7 +98,7 @@ TEST(LockstepExecutor, HandsExactlyTheScheduledFrame) {
     ASSERT_EQ(r.exit_code, 0) << r.message;
     ASSERT_EQ(c->seen.size(), 500u);
     for (int64_t k = 0; k < 500; ++k) {
-      const auto want = rt::Schedule::at_rate(60).latest_at_or_before(k - static_cast<int64_t>(latency));
+      const auto want = rt::Schedule::at_rate(60).latest_at_or_before(k - latency);
       EXPECT_EQ(c->seen[k], want ? static_cast<int64_t>(*want) : -1) << "k " << k << " latency " << latency;
     }
   }
@@ -146,4 +149,79 @@ TEST(LockstepExecutor, SameInputsSameDigests) {
     finals.push_back(r.final_digest);
   }
   EXPECT_EQ(finals[0], finals[1]);
+}
+
+namespace {
+/// Publishes a VelocityCommand with its key every step and needs the other's with latency L.
+class Echo : public rt::Component {
+ public:
+  Echo(uint32_t me, uint32_t other, int64_t latency) : me_(me), other_(other), latency_(latency) {}
+  void declare_ports(rt::PortSet& p) override {
+    out_ = p.output<msg::VelocityCommand>("tandem/velocity_command", rt::Schedule::every_step());
+    in_ = p.input<msg::VelocityCommand>("tandem/velocity_command", {.key = other_, .latency_steps = latency_});
+  }
+  void initialize(rt::StepIO& io) override { send(io); }
+  void step(rt::StepIO& io) override {
+    if (const auto* c = io.get(in_)) seen.push_back(static_cast<int64_t>(c->header.step));
+    send(io);
+  }
+  uint64_t digest() const override { return seen.size(); }
+  std::vector<int64_t> seen;
+
+ private:
+  void send(rt::StepIO& io) {
+    msg::VelocityCommand c;
+    c.vehicle_id = me_;
+    io.publish(out_, c);
+  }
+  uint32_t me_, other_;
+  int64_t latency_;
+  rt::OutputHandle<msg::VelocityCommand> out_;
+  rt::InputHandle<msg::VelocityCommand> in_;
+};
+}  // namespace
+
+TEST(LockstepExecutor, GaussSeidelOrderOneWayRuns) {
+  // 1 reads 2's frame of the previous iteration (latency 0), 2 reads 1's frame of this
+  // iteration (latency -1): 2 always waits for 1, and each sees exactly the named frame.
+  Rig run;
+  rt::RunOptions o;
+  o.steps = 200;
+  o.run_id = 50;
+  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  auto a = std::make_unique<Echo>(1, 2, 0), b = std::make_unique<Echo>(2, 1, -1);
+  Echo *pa = a.get(), *pb = b.get();
+  exec.add(run.roster[0], std::move(a));
+  exec.add(run.roster[1], std::move(b));
+  const rt::RunResult r = exec.run();
+  ASSERT_EQ(r.exit_code, 0) << r.message;
+  ASSERT_EQ(pa->seen.size(), 200u);
+  ASSERT_EQ(pb->seen.size(), 200u);
+  for (int64_t k = 0; k < 200; ++k) {
+    EXPECT_EQ(pa->seen[k], k);
+    EXPECT_EQ(pb->seen[k], k + 1);
+  }
+}
+
+TEST(LockstepExecutor, SameIterationCycleAbortsAsAStallNamingTheWaits) {
+  // Both read the other's frame of the same iteration: nobody can start step 0.
+  Rig run;
+  rt::RunOptions o;
+  o.steps = 50;
+  o.run_id = 51;
+  o.stall_timeout = std::chrono::milliseconds(300);
+  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  exec.add(run.roster[0], std::make_unique<Echo>(1, 2, -1));
+  exec.add(run.roster[1], std::make_unique<Echo>(2, 1, -1));
+  const rt::RunResult r = exec.run();
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.message.find("stalled"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("producer at step 0 waits for tandem/velocity_command key 2 step 1"), std::string::npos)
+      << r.message;
+}
+
+TEST(PortSet, LatencyBelowMinusOneIsRejected) {
+  auto participant = tr::make_participant({tr::Vendor::Local, 78});
+  rt::PortSet ports(*participant, lockstep_qos(), tr::RunMode::Lockstep);
+  EXPECT_THROW(ports.input<msg::Reference>("tandem/reference", {.latency_steps = -2}), std::logic_error);
 }

@@ -3,7 +3,7 @@ set(it_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
 set(it_dir ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(tandem_add_it name)
-  cmake_parse_arguments(I "" "TIMEOUT;ENV" "COMMAND;LABELS;FIXTURES_SETUP;FIXTURES_REQUIRED" ${ARGN})
+  cmake_parse_arguments(I "" "TIMEOUT" "COMMAND;LABELS;ENV;FIXTURES_SETUP;FIXTURES_REQUIRED" ${ARGN})
   add_test(NAME ${name} COMMAND ${I_COMMAND})
   # RUN_SERIAL: each of these starts up to 9 processes; on 2 cores they must not compete with
   # each other (the abort test measures a deadline).
@@ -50,6 +50,15 @@ foreach(seconds 5 20)
                   COMMAND ${it_dir}/digest_run.sh ${pname} ${how} ${deploy} ${dds} FIXTURES_REQUIRED digest_ref_${seconds})
   endforeach()
 endforeach()
+
+# Gauss-Seidel coupling (the cable waits for the vehicles' step): the same digests in-process
+# and one process per component, with the helicopters on Fast DDS and the rest on Cyclone.
+tandem_add_it(digest5s.gauss_seidel_reference_local TIMEOUT 300 ENV DURATION=5 COUPLING=gauss_seidel
+              COMMAND ${it_dir}/digest_run.sh reference run single-process.json local FIXTURES_SETUP digest_ref_gs)
+if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+  tandem_add_it(digest5s.gauss_seidel_mixed_vendor TIMEOUT 900 ENV DURATION=5 COUPLING=gauss_seidel
+                COMMAND ${it_dir}/digest_run.sh mixed_vendor launch mixed-vendor.json cyclonedds FIXTURES_REQUIRED digest_ref_gs)
+endif()
 
 # Abort on kill -9 of one member, on each vendor; and the launcher's supervision.
 if(TANDEM_WITH_CYCLONEDDS)

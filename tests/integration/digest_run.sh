@@ -2,19 +2,23 @@
 # digest_run.sh NAME HOW DEPLOY DDS (HOW: run = one process, launch = tandem launch): runs the first DURATION (default 20) s of figure-eight.json
 # in lock-step with that placement and vendor, and compares every component's per-step digest
 # with the in-process reference run (local transport) made by the same script with DDS=local.
+# COUPLING (default jacobi) sets lockstep.coupling; each coupling has its own reference.
 source "$(dirname "$0")/lib.sh"
 name="$1" how="$2" deploy="$3" dds="$4"
 duration="${DURATION:-20}"
-ref_dir="${TANDEM_BINARY_DIR:?}/integration-runs/reference-local-${duration}s"
+coupling="${COUPLING:-jacobi}"
+ref_dir="${TANDEM_BINARY_DIR:?}/integration-runs/reference-local-${coupling}-${duration}s"
 acquire_domain
 run() {
   local runs_dir="$1"
   if [ "$how" = run ]; then
     "$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --deploy "$SRC/deploy/$deploy" --dds "$dds" \
-      --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress
+      --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress \
+      --set "lockstep.coupling=$coupling"
   else
     "$TANDEM" launch "$SRC/deploy/$deploy" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" \
-      --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress
+      --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress \
+      --set "lockstep.coupling=$coupling"
   fi
 }
 if [ "$name" = reference ]; then

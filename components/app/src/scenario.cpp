@@ -324,9 +324,9 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source) {
     auto l = r.child("lockstep");
     s.window_steps = static_cast<uint32_t>(l.integer_in("window_steps", 1, 1000));
     s.command_latency_steps = static_cast<uint32_t>(l.integer_in("command_latency_steps", 0, 1000));
-    l.one_of("coupling", {"jacobi"});
+    s.coupling = l.one_of("coupling", {"jacobi", "gauss_seidel"});
     l.done();
-    eff["lockstep"] = {{"window_steps", s.window_steps}, {"command_latency_steps", s.command_latency_steps}, {"coupling", "jacobi"}};
+    eff["lockstep"] = {{"window_steps", s.window_steps}, {"command_latency_steps", s.command_latency_steps}, {"coupling", s.coupling}};
   }
   {
     auto m = r.child("monitor");

@@ -1,7 +1,9 @@
 // cable component: the two cables and the payload (tandem::cable core).
 //
-// Consumes: tandem/vehicle_state key 1 and 2, every step, latency 0 (Jacobi: the joints'
-//           states at t_k); tandem/wind_field, once at step 0.
+// Consumes: tandem/vehicle_state key 1 and 2, every step, latency 0 (the joints' states at
+//           t_k) and, with lockstep.coupling = gauss_seidel, also latency -1 (their states at
+//           t_{k+1}, which the vehicles publish in the same iteration); tandem/wind_field, once
+//           at step 0.
 // Produces: tandem/hook_state key 1, 2 (node 1 of each cable), tandem/load_force key 1, 2 and
 //           tandem/payload_state at every step; tandem/cable_shape at 20 Hz.
 #include <cmath>
@@ -29,6 +31,7 @@ class CableComponent final : public runtime::Component {
   void declare_ports(runtime::PortSet& ports) override {
     for (uint32_t id = 1; id <= 2; ++id) {
       vehicle_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id});
+      if (sequential()) vehicle_next_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id, .latency_steps = -1});
     }
     wind_in_ = ports.input<msg::WindField>("tandem/wind_field", {.frames = runtime::Schedule::once_at(0)});
     hook_out_ = ports.output<msg::HookState>("tandem/hook_state", runtime::Schedule::every_step());
@@ -57,19 +60,14 @@ class CableComponent final : public runtime::Component {
   }
 
   void step(runtime::StepIO& io) override {
-    cable::JointStates joints;
-    for (int c = 0; c < 2; ++c) {
-      const msg::VehicleState* v = io.get(vehicle_[c]);
-      if (v) {
-        joints[c] = {to_eigen(v->p_joint_world_m), to_eigen(v->v_joint_world_m_s)};
-        last_joints_[c] = joints[c];
-      } else {
-        joints[c] = last_joints_[c];  // async: hold the last known joint state
-      }
-    }
+    const cable::JointStates joints = read_joints(io, vehicle_, last_joints_);
     if (const msg::WindField* w = io.get(wind_in_)) wind_ = wind_from_msg(*w);
-    const cable::StepOutputs out = model_.step(state_, joints, wind_, io.t_ns(), runtime::kStepNs);
-    publish(io, out, joints);
+    if (sequential()) {
+      const cable::JointStates joints_next = read_joints(io, vehicle_next_, last_joints_next_);
+      publish(io, model_.step_sequential(state_, joints, joints_next, wind_, io.t_ns(), runtime::kStepNs), joints_next);
+    } else {
+      publish(io, model_.step(state_, joints, wind_, io.t_ns(), runtime::kStepNs), joints);
+    }
   }
 
   uint64_t digest() const override { return cable::digest(state_); }
@@ -84,6 +82,17 @@ class CableComponent final : public runtime::Component {
     return cable::CableModel(cable::load_cable_params(block, "effective configuration: $.cable"));
   }
 
+  bool sequential() const { return scenario_.coupling == "gauss_seidel"; }
+
+  /// The joints from the vehicles' frames; async runs hold the last known state of a missing one.
+  static cable::JointStates read_joints(runtime::StepIO& io, const runtime::InputHandle<msg::VehicleState> (&in)[2],
+                                        cable::JointStates& last) {
+    for (int c = 0; c < 2; ++c) {
+      if (const msg::VehicleState* v = io.get(in[c])) last[c] = {to_eigen(v->p_joint_world_m), to_eigen(v->v_joint_world_m_s)};
+    }
+    return last;
+  }
+
   /// The joints at t = 0: 0.2 m (the helicopter's l_joint) below each level CG.
   cable::JointStates initial_joints() {
     const double l_joint =
@@ -91,7 +100,7 @@ class CableComponent final : public runtime::Component {
     cable::JointStates j;
     for (int c = 0; c < 2; ++c) {
       j[c].p_world_m = scenario_.vehicles[c].p_world_m - Eigen::Vector3d(0, 0, l_joint);
-      last_joints_[c] = j[c];
+      last_joints_[c] = last_joints_next_[c] = j[c];
     }
     return j;
   }
@@ -130,8 +139,8 @@ class CableComponent final : public runtime::Component {
   cable::CableModel model_;
   cable::CableState state_;
   physics::WindField wind_;
-  cable::JointStates last_joints_;
-  runtime::InputHandle<msg::VehicleState> vehicle_[2];
+  cable::JointStates last_joints_, last_joints_next_;
+  runtime::InputHandle<msg::VehicleState> vehicle_[2], vehicle_next_[2];
   runtime::InputHandle<msg::WindField> wind_in_;
   runtime::OutputHandle<msg::HookState> hook_out_;
   runtime::OutputHandle<msg::LoadForce> force_out_;

@@ -94,19 +94,56 @@ void CableModel::accelerations(const double* p_world_m, const double* v_world_m_
   }
 }
 
+namespace {
+void check_joints(const JointStates& joints, int64_t t_ns, const char* which) {
+  for (int c = 0; c < kCableCount; ++c) {
+    if (!joints[c].p_world_m.allFinite() || !joints[c].v_world_m_s.allFinite()) {
+      throw std::invalid_argument("CableModel::step at t_ns=" + std::to_string(t_ns) + ": " + which + " joint " +
+                                  std::to_string(c) + " state is not finite");
+    }
+  }
+}
+
+/// Cubic Hermite midpoint of a joint between its states at t and t + h: the exact midpoint of
+/// any trajectory that is a cubic over the step.
+PointState hermite_midpoint(const PointState& a, const PointState& b, double h_s) {
+  return {0.5 * (a.p_world_m + b.p_world_m) + (h_s / 8.0) * (a.v_world_m_s - b.v_world_m_s),
+          (1.5 / h_s) * (b.p_world_m - a.p_world_m) - 0.25 * (a.v_world_m_s + b.v_world_m_s)};
+}
+}  // namespace
+
 StepOutputs CableModel::step(CableState& state, const JointStates& joints_at_t, const WindField& wind, int64_t t_ns,
                              int64_t dt_ns) {
+  check_step(state, dt_ns);
+  check_joints(joints_at_t, t_ns, "the");
+  const double h_s = static_cast<double>(dt_ns) / 1e9;
+  const double half_s = static_cast<double>(dt_ns / 2) / 1e9;
+  const JointStates joints_half = {extrapolate(joints_at_t[0], half_s), extrapolate(joints_at_t[1], half_s)};
+  const JointStates joints_end = {extrapolate(joints_at_t[0], h_s), extrapolate(joints_at_t[1], h_s)};
+  return rk4(state, joints_at_t, joints_half, joints_end, wind, t_ns, dt_ns);
+}
+
+StepOutputs CableModel::step_sequential(CableState& state, const JointStates& joints_at_t,
+                                        const JointStates& joints_at_t_next, const WindField& wind, int64_t t_ns,
+                                        int64_t dt_ns) {
+  check_step(state, dt_ns);
+  check_joints(joints_at_t, t_ns, "the");
+  check_joints(joints_at_t_next, t_ns, "the next");
+  const double h_s = static_cast<double>(dt_ns) / 1e9;
+  const JointStates joints_half = {hermite_midpoint(joints_at_t[0], joints_at_t_next[0], h_s),
+                                   hermite_midpoint(joints_at_t[1], joints_at_t_next[1], h_s)};
+  return rk4(state, joints_at_t, joints_half, joints_at_t_next, wind, t_ns, dt_ns);
+}
+
+void CableModel::check_step(const CableState& state, int64_t dt_ns) const {
   check_state(state, "CableModel::step");
   if (dt_ns <= 0 || dt_ns % 2 != 0) {
     throw std::invalid_argument("CableModel::step: dt_ns must be positive and even, got " + std::to_string(dt_ns));
   }
-  for (int c = 0; c < kCableCount; ++c) {
-    if (!joints_at_t[c].p_world_m.allFinite() || !joints_at_t[c].v_world_m_s.allFinite()) {
-      throw std::invalid_argument("CableModel::step at t_ns=" + std::to_string(t_ns) + ": joint " +
-                                  std::to_string(c) + " state is not finite");
-    }
-  }
+}
 
+StepOutputs CableModel::rk4(CableState& state, const JointStates& joints_at_t, const JointStates& joints_half,
+                            const JointStates& joints_end, const WindField& wind, int64_t t_ns, int64_t dt_ns) {
   const Eigen::Index n3 = 3 * derived_.mass_count;
   const int64_t half_ns = dt_ns / 2;
   const double h_s = static_cast<double>(dt_ns) / 1e9;
@@ -118,8 +155,6 @@ StepOutputs CableModel::step(CableState& state, const JointStates& joints_at_t, 
     dy.head(n3) = y.tail(n3);
     accelerations(y.data(), y.data() + n3, joints, wind, t_stage_ns, dy.data() + n3, f_joint);
   };
-  const JointStates joints_half = {extrapolate(joints_at_t[0], half_s), extrapolate(joints_at_t[1], half_s)};
-  const JointStates joints_end = {extrapolate(joints_at_t[0], h_s), extrapolate(joints_at_t[1], h_s)};
 
   StepOutputs out;
   std::array<Eigen::Vector3d, kCableCount> f_start;

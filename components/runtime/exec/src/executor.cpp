@@ -181,8 +181,7 @@ struct Executor::Impl {
 
   /// The wait rule's s*: the latest frame of the slot's schedule at or before k - L.
   static std::optional<Step> frame_for(const InputSlot& slot, Step k) {
-    return slot.options.frames.latest_at_or_before(static_cast<int64_t>(k) -
-                                                   static_cast<int64_t>(slot.options.latency_steps));
+    return slot.options.frames.latest_at_or_before(static_cast<int64_t>(k) - slot.options.latency_steps);
   }
 
   /// The wait rule for iteration k. Fills `missing` with what is not there yet.

@@ -83,6 +83,10 @@ struct Scenario {
   std::vector<ObstacleSource> obstacles;
   uint32_t window_steps = 16;                 // lock-step flow-control window W
   uint32_t command_latency_steps = 0;         // extra latency of the velocity commands (0 = next step)
+  /// Vehicle-cable coupling in lock-step: "jacobi" (both step from the states exchanged at t_k,
+  /// in parallel) or "gauss_seidel" (the vehicles step first; the cable takes their states at
+  /// t_k and t_{k+1}, so the two run one after the other).
+  std::string coupling = "jacobi";
   uint32_t csv_rate_hz = 60;
 
   nlohmann::json effective;                   // what components read

@@ -18,7 +18,9 @@
 // Coupling (dds-runtime.md B.1.3, "jacobi_state"): inside RK4 stage s (offset tau_s = 0,
 // dt/2, dt/2, dt) the joint is taken as extrapolate(joint(t_k), tau_s) = p + v tau_s with v
 // held -- never a held force. The vehicle side evaluates the same law against node 1's
-// exchanged state (StepOutputs::hook) extrapolated the same way.
+// exchanged state (StepOutputs::hook) extrapolated the same way. With sequential
+// (Gauss-Seidel) coupling the vehicles step first and step_sequential() takes the joints at
+// t_k and t_{k+1}.
 //
 // FORCE-REPORTING CONVENTION. The force "on joint i" is always
 //     F_i = spring_damper_force_on_a(spring_params(prm), p_joint, v_joint, p_node1, v_node1)
@@ -103,6 +105,12 @@ class CableModel {
   /// std::runtime_error if the new state is not finite.
   StepOutputs step(CableState& state, const JointStates& joints_at_t, const WindField& wind, int64_t t_ns,
                    int64_t dt_ns);
+  /// The same step for sequential (Gauss-Seidel) coupling, where the vehicles have already
+  /// stepped: the joints are known at both ends of the step, so stage 4 uses joints_at_t_next
+  /// and the mid stages their cubic Hermite midpoint instead of an extrapolation.
+  /// joint_force_at_end is then the force the vehicle will see at the start of step k+1.
+  StepOutputs step_sequential(CableState& state, const JointStates& joints_at_t, const JointStates& joints_at_t_next,
+                              const WindField& wind, int64_t t_ns, int64_t dt_ns);
 
   /// F_i with the chain state and joint state of the same instant t_ns (the convention above).
   JointForce joint_force(const CableState& state, int cable, const PointState& joint, int64_t t_ns) const;
@@ -115,6 +123,10 @@ class CableModel {
 
  private:
   void check_state(const CableState& state, const char* who) const;
+  void check_step(const CableState& state, int64_t dt_ns) const;
+  /// Classic RK4 with the joints given at the stage times t, t + dt/2 (stages 2 and 3), t + dt.
+  StepOutputs rk4(CableState& state, const JointStates& joints_at_t, const JointStates& joints_half,
+                  const JointStates& joints_end, const WindField& wind, int64_t t_ns, int64_t dt_ns);
 
   CableParams prm_;
   DerivedConstants derived_;

@@ -10,7 +10,9 @@
 // `needed_at` schedule contains k, the executor hands the component exactly the frame
 // (key, s*) with s* = the latest step of the port's frame schedule at or before k - latency,
 // never "the latest that arrived". Frames published during iteration k carry step k + 1
-// (step 0 during initialize()).
+// (step 0 during initialize()). Latency -1 names the frame the producer publishes in the same
+// iteration k (step k + 1): a sequential dependency, as in Gauss-Seidel coupling; the consumer
+// then waits for the producer's iteration k.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -18,6 +20,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -63,7 +66,7 @@ struct InputOptions {
   std::optional<uint32_t> key;                   // instance (vehicle_id, source_id, ...); none = unkeyed
   Schedule frames = Schedule::every_step();      // steps at which the producer publishes frames
   Schedule needed_at = Schedule::every_step();   // iterations at which this component needs it
-  uint64_t latency_steps = 0;                    // L: use the frame for k - L
+  int64_t latency_steps = 0;                     // L >= -1: use the frame for k - L
   std::optional<int64_t> max_age_ns;             // async runs: older frames count as missing
                                                  // (default: the topic profile's deadline)
 };
@@ -164,6 +167,9 @@ class PortSet {
 
   template <FramedMessage T>
   InputHandle<T> input(const std::string& topic, InputOptions options) {
+    if (options.latency_steps < -1)
+      throw std::logic_error("input " + topic + ": latency_steps " + std::to_string(options.latency_steps) +
+                             " is below -1 (a frame the producer has not computed yet)");
     auto it = topic_inputs_.find(topic);
     const transport::QosProfile profile = qos_(topic);
     if (it == topic_inputs_.end()) {
