@@ -1,7 +1,9 @@
 // Adaptation stage unit tests (helicopter-model.md Section 8.2-8.5), one sample at a time
 // against fixed measurements: bumpless start, the sign of every channel, the heading-frame
-// rotation, saturations and anti-windup.
+// rotation, saturations and anti-windup, the world-frame horizontal integral.
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "heli_test_util.hpp"
 
@@ -126,4 +128,56 @@ TEST(HeliAdaptation, LandedModeOnTheSkids) {
   const ServoInputs lift = ad.update(climb, y);
   EXPECT_FALSE(ad.landed());
   EXPECT_GT(lift.d_col_rad, f.trim.inputs.d_col_rad);
+}
+
+TEST(HeliAdaptation, HorizontalIntegralIsHeldInTheWorldFrame) {
+  // Build up the velocity integral with the measurements held at heading 0: a world command of
+  // 1 m/s along +x_W (forward) for 5 s, so Int(e) = 5 m along +x_W. Then, with the same
+  // integrator state and a zero error, the stage sees the vehicle at heading 0 and at heading
+  // 90 deg. Held in W, the integral still asks for acceleration along +x_W, which at heading
+  // 90 deg is to the vehicle's right: roll right (d_lat up), no pitch. A heading-frame integral
+  // would ask for "forward" at either heading and give the same servo commands at both.
+  Fixture f;
+  AdaptationStage ad(params(), gains(), f.ff);
+  VelocityCommand c;
+  c.v_world_m_s = Eigen::Vector3d(1.0, 0, 0);
+  const Outputs y0 = f.hover_at(0.0), y90 = f.hover_at(90 * kDeg);
+  for (int i = 0; i < 2500; ++i) ad.update(c, y0);
+  const std::vector<double> I = ad.to_vector();
+  EXPECT_NEAR(I[0], 5.0, 1e-9);  // [I_x, I_y] in W
+  EXPECT_NEAR(I[1], 0.0, 1e-9);
+  AdaptationStage at0 = ad, at90 = ad;  // the same integrators, rate loops included
+  const ServoInputs u0 = at0.update(VelocityCommand{}, y0);
+  const ServoInputs u90 = at90.update(VelocityCommand{}, y90);
+  // Kvi * 5 m = 0.5 m/s^2 -> 2.9 deg of attitude -> Kpp / Kpq * Kphi / Ktheta * 0.051 rad ~ 4e-3 rad
+  std::printf("integral 5 m along +x_W: heading 0: d_lat %.5f d_lon %.5f; heading 90 deg: d_lat %.5f d_lon %.5f rad\n",
+              u0.d_lat_rad, u0.d_lon_rad, u90.d_lat_rad, u90.d_lon_rad);
+  EXPECT_GT(u90.d_lat_rad - u0.d_lat_rad, 2e-3);  // heading 90: roll right (towards +x_W); heading 0: none
+  EXPECT_GT(u90.d_lon_rad - u0.d_lon_rad, 2e-3);  // heading 0: nose down (d_lon < 0); heading 90: none
+  // A heading change alone leaves the stored integral unchanged (it is a world vector).
+  EXPECT_NEAR(at90.to_vector()[0], I[0], 1e-9);
+  EXPECT_NEAR(at90.to_vector()[1], I[1], 1e-9);
+}
+
+TEST(HeliAdaptation, AntiWindupFreezesOnlyTheSaturatedHeadingAxis) {
+  // At heading 45 deg, a 10 m/s forward command clamps a_f from the first sample while a
+  // 0.5 m/s lateral command does not clamp a_l. The integral is held in W, but the freeze acts
+  // on its heading-frame component along the clamped axis: the forward component stays 0, the
+  // left one integrates 0.5 m/s * t, and both world components move.
+  Fixture f;
+  const double psi = 45 * kDeg;
+  const Outputs y = f.hover_at(psi);
+  AdaptationStage ad(params(), gains(), f.ff);
+  VelocityCommand c;
+  const Eigen::Vector2d fwd(std::cos(psi), std::sin(psi)), left(-std::sin(psi), std::cos(psi));
+  c.v_world_m_s << 10.0 * fwd + 0.5 * left, 0.0;
+  for (int i = 0; i < 5000; ++i) ad.update(c, y);  // 10 s, measurements held
+  const std::vector<double> I = ad.to_vector();
+  const Eigen::Vector2d Iw(I[0], I[1]);
+  std::printf("45 deg, forward clamped: I_W [%.6f, %.6f] m, forward component %.3e m, left component %.6f m\n", Iw.x(), Iw.y(),
+              fwd.dot(Iw), left.dot(Iw));
+  EXPECT_NEAR(fwd.dot(Iw), 0.0, 1e-9);
+  EXPECT_NEAR(left.dot(Iw), 0.5 * 10.0, 1e-6);
+  EXPECT_LT(Iw.x(), -3.0);  // -sin(45 deg) * 5 m
+  EXPECT_GT(Iw.y(), 3.0);   //  cos(45 deg) * 5 m
 }

@@ -413,6 +413,91 @@ TEST(HeliClosedLoop, HoverWith1kgLoadOnHookSpringIn55msCrosswind) {
 }
 
 // ------------------------------------------------------------------------------------------
+namespace {
+/// Hover under a constant world yaw-rate command (zero translational command) with a steady
+/// world-frame disturbance: wind, or a constant world-frame pull `pull_world_n` at the joint
+/// (a hook spring to a "node" that rides along with the joint at a fixed world offset, so the
+/// spring force is k * offset, like a cable to a distant payload). After `settle_s` it records,
+/// over `window_s`, the horizontal ground speed, the excursion from p(settle_s) and the mean
+/// horizontal velocity (net displacement / window: the drift rate).
+struct YawingHoverResult {
+  double heading_turned_rad = 0;     // unwrapped, whole run
+  double max_speed_settled = 0;      // max horizontal ground speed in the window [m/s]
+  double max_excursion_settled = 0;  // max horizontal distance from p(settle_s) in the window [m]
+  double mean_speed_settled = 0;     // |p(end) - p(settle_s)| / window_s [m/s]
+  double max_drift_total = 0;        // max horizontal distance from the start [m]
+};
+YawingHoverResult yawing_hover(const Eigen::Vector3d& wind_world, const Eigen::Vector3d& pull_world_n, double psi_dot,
+                               double settle_s, double window_s) {
+  const Environment calm = project_env();
+  Environment env = calm;
+  env.wind_world_m_s = wind_world;
+  const InitialCondition ic = initial_state_hover_trim(params(), calm, Eigen::Vector3d(0, 0, 30), 0.0);
+  ClosedLoop cl(env, ic, ff_hover(calm));  // the controller knows neither the wind nor the pull
+  const physics::SpringDamperParams spring{1000.0, 0.0, 0.0, false};
+  const Eigen::Vector3d offset = pull_world_n / spring.k_n_m;
+  if (pull_world_n.squaredNorm() > 0) {
+    cl.hook_at = [&](int64_t, const State& s) {
+      physics::PointState node = joint_state_world(params(), s);
+      node.p_world_m += offset;
+      return HookInput{true, node, spring};
+    };
+  }
+  VelocityCommand cmd;
+  cmd.psi_dot_rad_s = psi_dot;
+  YawingHoverResult r;
+  const Eigen::Vector2d p0 = cl.outputs().p_world_m.head<2>();
+  Eigen::Vector2d p_settle = p0, p = p0;
+  double psi_prev = cl.outputs().psi_rad;
+  const int64_t k_settle = static_cast<int64_t>(settle_s * 1000.0 + 0.5);
+  const int64_t n = k_settle + static_cast<int64_t>(window_s * 1000.0 + 0.5);
+  for (int64_t k = 0; k <= n; ++k) {
+    const Outputs y = cl.advance(cmd);
+    EXPECT_TRUE(y.p_world_m.allFinite()) << "k " << k;
+    double dpsi = y.psi_rad - psi_prev;
+    dpsi -= 2 * kPi * std::round(dpsi / (2 * kPi));
+    r.heading_turned_rad += dpsi;
+    psi_prev = y.psi_rad;
+    p = y.p_world_m.head<2>();
+    r.max_drift_total = std::max(r.max_drift_total, (p - p0).norm());
+    if (k == k_settle) p_settle = p;
+    if (k >= k_settle) {
+      r.max_speed_settled = std::max(r.max_speed_settled, y.v_world_m_s.head<2>().norm());
+      r.max_excursion_settled = std::max(r.max_excursion_settled, (p - p_settle).norm());
+    }
+  }
+  r.mean_speed_settled = (p - p_settle).norm() / window_s;
+  return r;
+}
+}  // namespace
+
+TEST(HeliClosedLoop, YawingHoverRejectsWorldFixedWindAndPull) {
+  // The disturbances of the formation flight (wind, the cable's pull) are fixed in W while the
+  // helicopters yaw. Hover with a constant 0.3 rad/s yaw-rate command and a zero translational
+  // command in 4 m/s wind along +x_W, and in calm air with a 3 N pull along -y_W: once the
+  // integral has built up (30 s), the vehicle must stay put over the next two revolutions of
+  // the heading. An integrator held in the heading frame cannot: the disturbance rotates at
+  // -psi_dot in that frame, faster than the integral can follow, which leaves a steady
+  // world-frame velocity error of about a_d / |Kv - j Kvi / psi_dot| (measured with that
+  // integrator: mean drift 0.29-0.49 m/s, 12-20 m in the window). With the integral held in W
+  // only the heading-dependent part of the aerodynamics is left (drag and fin forces change
+  // with the relative wind direction), a bounded ripple at the yaw frequency.
+  const double psi_dot = 0.3, settle = 30.0, window = 2 * (2 * kPi / psi_dot);
+  const YawingHoverResult wind = yawing_hover(Eigen::Vector3d(4.0, 0, 0), Eigen::Vector3d::Zero(), psi_dot, settle, window);
+  const YawingHoverResult pull = yawing_hover(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, -3.0, -5.0), psi_dot, settle, window);
+  for (const auto& [name, r] : {std::pair{"4 m/s wind along +x_W", wind}, std::pair{"3 N pull along -y_W, 5 N down", pull}}) {
+    std::printf("yawing hover 0.3 rad/s (%.1f rad turned), %s: in the %.1f s after %.0f s mean drift %.4f m/s, max speed %.4f m/s,"
+                " max excursion %.4f m; max drift from the start %.3f m\n",
+                r.heading_turned_rad, name, window, settle, r.mean_speed_settled, r.max_speed_settled, r.max_excursion_settled,
+                r.max_drift_total);
+    EXPECT_GT(r.heading_turned_rad, 0.95 * psi_dot * (settle + window)) << name;  // it did yaw, CCW
+    EXPECT_LT(r.mean_speed_settled, 0.02) << name;
+    EXPECT_LT(r.max_speed_settled, 0.25) << name;
+    EXPECT_LT(r.max_excursion_settled, 1.0) << name;
+  }
+}
+
+// ------------------------------------------------------------------------------------------
 TEST(HeliClosedLoop, SixtySecondsOfGentleManoeuvres) {
   const Params& P = params();
   const Environment env = project_env();

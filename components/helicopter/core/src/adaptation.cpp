@@ -107,11 +107,37 @@ AdaptationStage::AdaptationStage(const Params& plant, const AdaptationGains& gai
 }
 
 void AdaptationStage::reset() {
-  I_f_ = I_l_ = I_up_ = I_p_ = I_q_ = I_r_ = I_Omega_ = I_Omega_landed_ = 0.0;
+  I_x_ = I_y_ = I_up_ = I_p_ = I_q_ = I_r_ = I_Omega_ = I_Omega_landed_ = 0.0;
   last_ = saturate(plant_, ServoInputs{ff_.d_col0_rad, ff_.d_lat0_rad, ff_.d_lon0_rad, ff_.d_r0_rad, ff_.d_t0});
 }
 
-std::vector<double> AdaptationStage::to_vector() const { return {I_f_, I_l_, I_up_, I_p_, I_q_, I_r_, I_Omega_, I_Omega_landed_}; }
+std::vector<double> AdaptationStage::to_vector() const { return {I_x_, I_y_, I_up_, I_p_, I_q_, I_r_, I_Omega_, I_Omega_landed_}; }
+
+// Conditional integration of the world-frame horizontal integral. The clamps act per heading-frame
+// axis (a_f, theta_d; a_l, phi_d), so the freeze does too: the increment of a sample is split
+// into its forward and left parts (e_f dt, e_l dt, which rotated back to W are exactly e_W dt),
+// the part along a saturated axis whose error would deepen that clamp is dropped, and the rest
+// is rotated to W and added. That freezes precisely the component of the integral that feeds
+// the saturated output, while the free axis keeps integrating: a long forward acceleration at
+// a_max (forward clamp active) must not stop the lateral integral from cancelling a crosswind,
+// which "freeze both when either saturates" would do. The contribution bound of Section 8.5
+// (|Kvi I| <= a_max on each axis) is applied as a disc, |Kvi I_W| <= a_max: it is invariant
+// under yaw (a turn never clips or changes the integral) and still bounds both heading-frame
+// components by a_max.
+void AdaptationStage::integrate_horizontal(double c, double s, double e_f, double e_l, double dt, int sat_f, int sat_l) {
+  const auto deepens = [](int sat, double err) { return (sat > 0 && err > 0) || (sat < 0 && err < 0); };
+  const double dI_f = deepens(sat_f, e_f) ? 0.0 : e_f * dt;
+  const double dI_l = deepens(sat_l, e_l) ? 0.0 : e_l * dt;
+  I_x_ += c * dI_f - s * dI_l;
+  I_y_ += s * dI_f + c * dI_l;
+  if (k_.Kvi_1_s2 > 0) {
+    const double I_max = k_.a_max_m_s2 / k_.Kvi_1_s2, n = std::hypot(I_x_, I_y_);
+    if (n > I_max) {
+      I_x_ *= I_max / n;
+      I_y_ *= I_max / n;
+    }
+  }
+}
 
 ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y) {
   const double dt = k_.controller_period_s;
@@ -157,15 +183,20 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
     return out;
   }
 
-  // 1. Horizontal velocity PI -> acceleration -> attitude.
-  const double a_f_u = k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f_;
+  // 1. Horizontal velocity PI -> acceleration -> attitude. The integral is held in W (I_x_,
+  // I_y_: the integral of the world-frame velocity error), because the disturbances it has to
+  // cancel (wind drag, cable pull) are fixed in W while the vehicle yaws; an integral held in
+  // the heading frame would point the wrong way after a turn and have to rebuild. Its
+  // heading-frame components enter the PI, so the loop is unchanged at constant heading.
+  const double I_f = c * I_x_ + s * I_y_, I_l = -s * I_x_ + c * I_y_;
+  const double a_f_u = k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f;
   const double a_f = clampd(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2);
   const double theta_d_u = -std::atan(a_f / g);
   const double theta_d = clampd(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
   // a positive forward error raises a_f and lowers theta_d: "high" means a_f clamped high or
   // theta_d clamped low.
   const int sat_f = sat_of(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
-  const double a_l_u = k_.Kv_1_s * e_l + k_.Kvi_1_s2 * I_l_;
+  const double a_l_u = k_.Kv_1_s * e_l + k_.Kvi_1_s2 * I_l;
   const double a_l = clampd(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2);
   const double phi_d_u = std::atan(-a_l / g) + ff_.phi0_rad;
   const double phi_d = clampd(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
@@ -202,8 +233,7 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
 
   // Integrator updates (after the outputs: forward Euler), with anti-windup (8.5).
   if (!hold) {
-    integrate(I_f_, e_f, dt, sat_f, 1.0, k_.Kvi_1_s2, k_.a_max_m_s2);
-    integrate(I_l_, e_l, dt, sat_l, 1.0, k_.Kvi_1_s2, k_.a_max_m_s2);
+    integrate_horizontal(c, s, e_f, e_l, dt, sat_f, sat_l);
     integrate(I_p_, e_p, dt, sat_of(d_lat_u, -plant_.d_lat_max_rad, plant_.d_lat_max_rad), 1.0, k_.Kip, plant_.d_lat_max_rad);
     integrate(I_q_, e_q, dt, sat_of(d_lon_u, -plant_.d_lon_max_rad, plant_.d_lon_max_rad), 1.0, k_.Kiq, plant_.d_lon_max_rad);
     integrate(I_r_, e_r, dt, sat_of(d_r_u, -plant_.d_r_cmd_max_rad, plant_.d_r_cmd_max_rad), 1.0, k_.Kir,

@@ -2,7 +2,9 @@
 // velocity commands [x_dot, y_dot, z_dot, psi_dot] -> the five servo commands, at 500 Hz.
 //   1. rotation of command and measured velocity into the heading frame (8.2);
 //   2. cascaded PI velocity -> attitude (P with yaw-rate kinematic feed-forward) -> PI rates;
-//      PI climb rate -> collective; PI + feed-forward governor -> throttle (8.3);
+//      PI climb rate -> collective; PI + feed-forward governor -> throttle (8.3); the horizontal
+//      velocity integral is held in W and enters through its heading-frame components
+//      (project choice, core README: the disturbances are fixed in W while the vehicle yaws);
 //   3. saturations, conditional-integration anti-windup, integral clamps (8.5);
 //   4. a landed mode (project addition): weight on skids and z_dot command <= the take-off
 //      threshold -> flat collective, zero cyclic, heading-rate loops and integrators held, the
@@ -72,7 +74,8 @@ class AdaptationStage {
   /// Integrators to zero (bumpless start at the feed-forwards, Section 8.5).
   void reset();
   const ServoInputs& last_output() const { return last_; }
-  /// Integrator values, for digests: [I_f, I_l, I_up, I_p, I_q, I_r, I_Omega, I_Omega_landed].
+  /// Integrator values, for digests: [I_x, I_y, I_up, I_p, I_q, I_r, I_Omega, I_Omega_landed].
+  /// I_x, I_y: the horizontal velocity integral, held in W (x, y of NWU), see update().
   std::vector<double> to_vector() const;
   /// True if the last update ran in landed mode.
   bool landed() const { return landed_; }
@@ -82,7 +85,9 @@ class AdaptationStage {
   AdaptationGains k_;
   Feedforward ff_;
   double Omega_c_rad_s_;
-  double I_f_ = 0, I_l_ = 0, I_up_ = 0, I_p_ = 0, I_q_ = 0, I_r_ = 0, I_Omega_ = 0, I_Omega_landed_ = 0;
+  void integrate_horizontal(double c, double s, double e_f, double e_l, double dt, int sat_f, int sat_l);
+
+  double I_x_ = 0, I_y_ = 0, I_up_ = 0, I_p_ = 0, I_q_ = 0, I_r_ = 0, I_Omega_ = 0, I_Omega_landed_ = 0;
   ServoInputs last_;
   bool landed_ = false;
 };
