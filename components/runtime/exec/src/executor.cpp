@@ -118,9 +118,29 @@ struct Executor::Impl {
       m.reason = p.reason;
       last_heard[p.component_id] = Clock::now();
       if (p.state == msg::ProgressState::PROGRESS_ABORT) {
-        abort("aborted by " + member_name(p.component_id) + ": " + p.reason);
+        // What this process was waiting for goes with it: in a stall, the member that notices
+        // first is rarely the one whose frame is missing.
+        const std::string here = opt.mode == RunMode::Lockstep ? local_waits() : std::string();
+        abort("aborted by " + member_name(p.component_id) + ": " + p.reason + (here.empty() ? "" : "; here:" + here));
       }
     });
+  }
+
+  /// " NAME at step K waits for WHAT;" for every local component not done (lock-step).
+  std::string local_waits() {
+    std::string what;
+    for (auto& l : locals) {
+      if (l->done) continue;
+      std::string missing;
+      if (!window_open(l->next_k)) {
+        missing = "the flow-control window (slowest member behind step " +
+                  std::to_string(static_cast<int64_t>(l->next_k) - 1 - static_cast<int64_t>(opt.window_steps)) + ")";
+      } else if (inputs_ready(*l, l->next_k, &missing)) {
+        missing = "nothing (ready)";
+      }
+      what += " " + l->member.name + " at step " + std::to_string(l->next_k) + " waits for " + missing + ";";
+    }
+    return what;
   }
 
   bool is_local(uint32_t id) const {
@@ -184,6 +204,12 @@ struct Executor::Impl {
     return slot.options.frames.latest_at_or_before(static_cast<int64_t>(k) - slot.options.latency_steps);
   }
 
+  static std::string buffered_range(const InputSlot& slot) {
+    if (slot.buffered.empty()) return "none";
+    return "steps " + std::to_string(slot.buffered.begin()->first) + ".." + std::to_string(slot.buffered.rbegin()->first) +
+           " (" + std::to_string(slot.buffered.size()) + ")";
+  }
+
   /// The wait rule for iteration k. Fills `missing` with what is not there yet.
   bool inputs_ready(Local& l, Step k, std::string* missing) {
     for (auto& slot : l.ports->slots()) {
@@ -192,8 +218,12 @@ struct Executor::Impl {
       if (!s) continue;  // the schedule names no frame yet: the component starts from its configuration
       if (!slot.buffered.count(*s)) {
         if (missing) {
+          // What the reader itself knows, so a stall says whether the transport lost the frame.
+          const transport::ReaderStatus rs = l.ports->topic_input(slot.topic).status();
           *missing = slot.topic + (slot.options.key ? " key " + std::to_string(*slot.options.key) : "") + " step " +
-                     std::to_string(*s);
+                     std::to_string(*s) + " (reader: " + std::to_string(rs.matched_writers) + " matched writers, " +
+                     std::to_string(rs.samples_lost_total) + " samples lost, " +
+                     std::to_string(rs.samples_rejected_total) + " rejected; buffered " + buffered_range(slot) + ")";
         }
         return false;
       }
@@ -369,18 +399,7 @@ struct Executor::Impl {
       check_silence();
       heartbeat_if_due();
       if (now - last_progress > opt.stall_timeout) {
-        std::string what = "stalled for " + std::to_string(opt.stall_timeout.count() / 1000) + " s:";
-        for (auto& l : locals) {
-          if (l->done) continue;
-          std::string missing;
-          if (!window_open(l->next_k)) {
-            missing = "the flow-control window (slowest member behind step " +
-                      std::to_string(static_cast<int64_t>(l->next_k) - 1 - static_cast<int64_t>(opt.window_steps)) + ")";
-          } else if (!inputs_ready(*l, l->next_k, &missing)) {
-          }
-          what += " " + l->member.name + " at step " + std::to_string(l->next_k) + " waits for " + missing + ";";
-        }
-        abort(what);
+        abort("stalled for " + std::to_string(opt.stall_timeout.count() / 1000) + " s:" + local_waits());
         break;
       }
       participant.notifier().wait_for(gen, std::chrono::milliseconds(20));

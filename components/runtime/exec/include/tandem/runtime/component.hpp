@@ -109,6 +109,7 @@ class TopicInputBase {
  public:
   virtual ~TopicInputBase() = default;
   virtual void poll(const std::function<void(ReceivedFrame&&)>& sink) = 0;
+  virtual transport::ReaderStatus status() = 0;
 };
 
 template <FramedMessage T>
@@ -121,6 +122,7 @@ class TopicInput final : public TopicInputBase {
                          std::make_shared<const T>(m)});
     });
   }
+  transport::ReaderStatus status() override { return reader_.status(); }
 
  private:
   transport::Reader<T> reader_;
@@ -198,6 +200,7 @@ class PortSet {
   std::vector<InputSlot>& slots() { return slots_; }
   std::vector<std::unique_ptr<OutputBase>>& outputs() { return outputs_; }
   /// Topic readers in the order the component declared them (a fixed poll order).
+  TopicInputBase& topic_input(const std::string& topic) { return *topic_inputs_.at(topic); }
   std::vector<std::pair<std::string, TopicInputBase*>> topic_inputs() {
     std::vector<std::pair<std::string, TopicInputBase*>> v;
     for (const auto& t : topic_order_) v.emplace_back(t, topic_inputs_.at(t).get());
