@@ -18,35 +18,40 @@ function(tandem_add_it name)
 endfunction()
 
 # Digest equality over the first seconds of figure-eight.json: every component, every step, in
-# every placement and vendor, against the in-process run on the local transport. The default
-# set compares 5 s (5000 steps); the 20 s comparison is labelled soak (ctest -L soak), because a
-# single-process Fast DDS run was seen at a real-time factor of 0.05 (see the closing note).
+# every placement and vendor, against the in-process run on the local transport. 5 s (take-off)
+# in every placement; 20 s (the payload lifts off at about 8 s) on the local transport and
+# Cyclone DDS. The 20 s runs with helicopters on Fast DDS in their own processes are labelled
+# soak: under CPU contention Fast DDS 2.9.1 was seen to stop delivering a reliable stream (the
+# writer wrote, no packet was dropped by the kernel, no repair came: the run stalls and aborts
+# naming the missing frame; see the closing note of issue 6).
+set(placements "")
+if(TANDEM_WITH_FASTDDS)
+  list(APPEND placements "single_fastdds:run:single-process.json:fastdds:"
+                         "per_component_fastdds:launch:per-component.json:fastdds:soak")
+endif()
+if(TANDEM_WITH_CYCLONEDDS)
+  list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds:"
+                         "per_component_cyclonedds:launch:per-component.json:cyclonedds:")
+endif()
+if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+  list(APPEND placements "mixed_vendor:launch:mixed-vendor.json:cyclonedds:soak")
+endif()
 foreach(seconds 5 20)
-  if(seconds EQUAL 5)
-    set(extra_label "")
-  else()
-    set(extra_label soak)
-  endif()
   set(dur_env "DURATION=${seconds}")
-  tandem_add_it(digest${seconds}s.reference_local TIMEOUT 300 LABELS "${extra_label}" ENV ${dur_env}
+  tandem_add_it(digest${seconds}s.reference_local TIMEOUT 300 ENV ${dur_env}
                 COMMAND ${it_dir}/digest_run.sh reference run single-process.json local FIXTURES_SETUP digest_ref_${seconds})
-  set(placements "")
-  if(TANDEM_WITH_FASTDDS)
-    list(APPEND placements "single_fastdds:run:single-process.json:fastdds" "per_component_fastdds:launch:per-component.json:fastdds")
-  endif()
-  if(TANDEM_WITH_CYCLONEDDS)
-    list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds" "per_component_cyclonedds:launch:per-component.json:cyclonedds")
-  endif()
-  if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
-    list(APPEND placements "mixed_vendor:launch:mixed-vendor.json:cyclonedds")
-  endif()
   foreach(p IN LISTS placements)
     string(REPLACE ":" ";" parts "${p}")
     list(GET parts 0 pname)
     list(GET parts 1 how)
     list(GET parts 2 deploy)
     list(GET parts 3 dds)
-    tandem_add_it(digest${seconds}s.${pname} TIMEOUT 900 LABELS "${extra_label}" ENV ${dur_env}
+    list(LENGTH parts n)
+    set(label "")
+    if(seconds EQUAL 20 AND n GREATER 4)
+      list(GET parts 4 label)
+    endif()
+    tandem_add_it(digest${seconds}s.${pname} TIMEOUT 900 LABELS "${label}" ENV ${dur_env}
                   COMMAND ${it_dir}/digest_run.sh ${pname} ${how} ${deploy} ${dds} FIXTURES_REQUIRED digest_ref_${seconds})
   endforeach()
 endforeach()
