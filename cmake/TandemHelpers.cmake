@@ -31,7 +31,7 @@ function(tandem_add_benchmark name)
   cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
   find_package(benchmark REQUIRED)
   add_executable(${name} ${B_SOURCES})
-  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(${name} PRIVATE ${B_LIBS} tandem_test_support benchmark::benchmark benchmark::benchmark_main)
 endfunction()
 
 # tandem_dir_selected(DIR OUT): true when TANDEM_ONLY is empty, DIR is always needed (common,

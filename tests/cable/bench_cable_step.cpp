@@ -2,6 +2,7 @@
 // with its parts: one derivative evaluation (4 per step), a step with a wind field (one
 // window, one shelter box) and the static-equilibrium solve. The context prints the machine.
 #include <benchmark/benchmark.h>
+#include "bench_machine.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -9,7 +10,6 @@
 #include <tandem/cable/cable_initial_states.hpp>
 #include <tandem/cable/cable_model.hpp>
 #include <tandem/cable/cable_params.hpp>
-#include <sched.h>
 
 namespace {
 
@@ -18,25 +18,6 @@ using namespace tandem::cable;
 std::string params_path() {
   const char* d = std::getenv("TANDEM_SOURCE_DIR");
   return std::string(d ? d : TANDEM_CABLE_SOURCE_DIR) + "/components/cable/core/params/table1.json";
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      return colon == std::string::npos ? line : line.substr(colon + 2);
-    }
-  }
-  return "unknown";
-}
-
-// What `nproc` prints: the CPUs this process may run on.
-int online_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  return sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : -1;
 }
 
 const std::array<Eigen::Vector3d, kCableCount> kJoints = {Eigen::Vector3d(2.0, 0.0, 6.0),
@@ -111,8 +92,7 @@ BENCHMARK(BM_CableHangingEquilibriumSolve)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 int main(int argc, char** argv) {
-  benchmark::AddCustomContext("cpu_model", cpu_model());
-  benchmark::AddCustomContext("nproc", std::to_string(online_cpus()));
+  tandem::test::add_machine_context();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();

@@ -1,6 +1,7 @@
 // One FormationController::tick with 0, 2 and 500 obstacles (goal: <= 5 us with 2), for both
 // combinations. Prints the machine and, after the run, the ratios measured in this same run.
 #include <benchmark/benchmark.h>
+#include "bench_machine.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -16,14 +17,6 @@
 namespace {
 
 using namespace tandem::controller;
-
-std::string cpu_model() {
-  std::ifstream f("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
 
 // A mid-flight input: the formation of Section 6 near the static obstacle (active), the
 // moving one out of range; the 500 case is a 25 x 20 wall of points 3 m ahead.
@@ -124,8 +117,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::AddCustomContext("cpu_model", cpu_model());
-  benchmark::AddCustomContext("nproc", std::to_string(std::thread::hardware_concurrency()));
+  tandem::test::add_machine_context();
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   reporter.PrintRatios();

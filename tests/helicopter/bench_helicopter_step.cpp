@@ -4,6 +4,7 @@
 // branches are those of real flight. BM_SideBySide times both variants in one loop and prints
 // their ratio. The machine (cpu model name, nproc) is printed in the benchmark context.
 #include <benchmark/benchmark.h>
+#include "bench_machine.hpp"
 
 #include <chrono>
 #include <fstream>
@@ -63,20 +64,8 @@ const std::vector<Sample>& recorded() {
   return rec;
 }
 
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto pos = line.find(':');
-      return pos == std::string::npos ? line : line.substr(pos + 2);
-    }
-  }
-  return "unknown";
-}
 const bool kContext = [] {
-  benchmark::AddCustomContext("cpu_model_name", cpu_model());
-  benchmark::AddCustomContext("nproc", std::to_string(std::thread::hardware_concurrency()));
+  tandem::test::add_machine_context();
   benchmark::AddCustomContext("build", "Release -O3, -ffp-contract=off");
   return true;
 }();
