@@ -27,6 +27,12 @@ inline const AdaptationGains& gains() {
   static const AdaptationGains g = load_adaptation_gains(default_adaptation_gains_path());
   return g;
 }
+/// The shipped gains with the load-force feed-forward switched on or off (gain and filter as shipped).
+inline AdaptationGains gains_with_load_ff(bool enabled) {
+  AdaptationGains g = gains();
+  g.load_ff_enabled = enabled;
+  return g;
+}
 inline Environment sea_level() { return Environment{1.225, 9.81, Eigen::Vector3d::Zero()}; }
 inline Environment project_env() { return Environment{1.151, 9.7917, Eigen::Vector3d::Zero()}; }
 
@@ -59,8 +65,8 @@ struct ClosedLoop {
   Eigen::Vector3d last_load = Eigen::Vector3d::Zero();
   std::function<HookInput(int64_t, const State&)> hook_at;
 
-  ClosedLoop(const Environment& e, const InitialCondition& ic, const Feedforward& ff)
-      : env(e), state(ic.state), ad(params(), gains(), ff), u(ic.inputs) {}
+  ClosedLoop(const Environment& e, const InitialCondition& ic, const Feedforward& ff, const AdaptationGains& g = gains())
+      : env(e), state(ic.state), ad(params(), g, ff), u(ic.inputs) {}
 
   Outputs outputs() const { return world_outputs(P, state, last_load); }
 

@@ -181,3 +181,101 @@ TEST(HeliAdaptation, AntiWindupFreezesOnlyTheSaturatedHeadingAxis) {
   EXPECT_LT(Iw.x(), -3.0);  // -sin(45 deg) * 5 m
   EXPECT_GT(Iw.y(), 3.0);   //  cos(45 deg) * 5 m
 }
+
+namespace {
+AdaptationGains load_ff_gains(bool enabled, double gain, double tau_s) {
+  AdaptationGains g = gains();
+  g.load_ff_enabled = enabled;
+  g.load_ff_gain = gain;
+  g.load_ff_filter_time_constant_s = tau_s;
+  return g;
+}
+}  // namespace
+
+TEST(HeliAdaptation, LoadForceFeedforwardChannels) {
+  // Unfiltered feed-forward, one sample at the hover trim (zero errors, integrators at 0): the
+  // measured load force F (world, on the vehicle) adds a = -gain F / m. Its vertical part goes
+  // through the collective law (and k_ct, k_cr), its horizontal part, rotated into the heading
+  // frame, through theta_d = -atan(a_f / g), phi_d = atan(-a_l / g) + phi_0 and the P paths.
+  Fixture f;
+  const AdaptationGains& g = gains();
+  const double m = params().m_kg, G = f.ff.g_m_s2;
+  for (double psi : {0.0, 90 * kDeg, -135 * kDeg}) {
+    const Outputs y = f.hover_at(psi);
+    auto first = [&](const AdaptationGains& k, const Eigen::Vector3d& F) {
+      Outputs yf = y;
+      yf.load_force_world_n = F;
+      AdaptationStage ad(params(), k, f.ff);
+      return ad.update(VelocityCommand{}, yf);
+    };
+    const AdaptationGains on = load_ff_gains(true, 1.0, 0.0), half = load_ff_gains(true, 0.5, 0.0);
+    const ServoInputs base = first(on, Eigen::Vector3d::Zero());
+    // disabled: the measured force is ignored
+    const ServoInputs off = first(load_ff_gains(false, 1.0, 0.0), Eigen::Vector3d(3, -2, -19.6));
+    EXPECT_EQ(off.d_col_rad, base.d_col_rad);
+    EXPECT_EQ(off.d_lat_rad, base.d_lat_rad);
+    EXPECT_EQ(off.d_lon_rad, base.d_lon_rad);
+    // vertical: a 2 kg load's weight
+    const Eigen::Vector3d Fz(0, 0, -2.0 * G);
+    const ServoInputs up = first(on, Fz);
+    const double dcol = (2.0 * G / m) / (g.Z_col_m_s2_rad * std::cos(y.phi_rad) * std::cos(y.theta_rad));
+    EXPECT_NEAR(up.d_col_rad - base.d_col_rad, dcol, 1e-12) << psi;
+    EXPECT_NEAR(up.d_t - base.d_t, g.k_ct_1_rad * dcol, 1e-12) << psi;
+    EXPECT_NEAR(up.d_r_cmd_rad - base.d_r_cmd_rad, g.k_cr * dcol, 1e-12) << psi;
+    EXPECT_NEAR(up.d_lat_rad, base.d_lat_rad, 1e-12) << psi;
+    EXPECT_NEAR(up.d_lon_rad, base.d_lon_rad, 1e-12) << psi;
+    EXPECT_NEAR(first(half, Fz).d_col_rad - base.d_col_rad, 0.5 * dcol, 1e-12) << psi;
+    // horizontal: a 3 N pull along -y_W asks for 3 N / m along +y_W
+    const ServoInputs pull = first(on, Eigen::Vector3d(0, -3.0, 0));
+    const double a = 3.0 / m, a_f = std::sin(psi) * a, a_l = std::cos(psi) * a;
+    EXPECT_NEAR(pull.d_lon_rad - base.d_lon_rad, g.Kpq * g.Ktheta_1_s * -std::atan(a_f / G), 1e-12) << psi;
+    EXPECT_NEAR(pull.d_lat_rad - base.d_lat_rad, g.Kpp * g.Kphi_1_s * std::atan(-a_l / G), 1e-12) << psi;
+    EXPECT_NEAR(pull.d_col_rad, base.d_col_rad, 1e-12) << psi;
+    if (psi == 0.0) {
+      EXPECT_LT(pull.d_lat_rad, base.d_lat_rad - 1e-3);  // towards +y_W = left: roll left
+    }
+  }
+}
+
+TEST(HeliAdaptation, LoadForceFilterStateIsDigestedAndReset) {
+  // First-order low-pass, exact at the controller period: after n samples of a constant force
+  // the filtered force is F (1 - exp(-n dt / tau)). It is entries 8-10 of to_vector(), reset()
+  // zeroes it, it runs in landed mode (without acting), and it is never touched while disabled.
+  Fixture f;
+  const double tau = 0.2, dt = gains().controller_period_s;
+  const Eigen::Vector3d F(2.0, -3.0, -10.0);
+  Outputs y = f.hover_at(0.3);
+  y.load_force_world_n = F;
+  AdaptationStage ad(params(), load_ff_gains(true, 1.0, tau), f.ff);
+  AdaptationStage unfiltered(params(), load_ff_gains(true, 1.0, 0.0), f.ff);
+  const ServoInputs u1 = ad.update(VelocityCommand{}, y), u1_raw = unfiltered.update(VelocityCommand{}, y);
+  AdaptationStage none(params(), load_ff_gains(true, 1.0, 0.0), f.ff);
+  Outputs y0 = y;
+  y0.load_force_world_n.setZero();
+  const ServoInputs u1_none = none.update(VelocityCommand{}, y0);
+  // one sample: the collective moves by the filter's first step, alpha = 1 - exp(-dt / tau), of the raw one
+  EXPECT_NEAR((u1.d_col_rad - u1_none.d_col_rad) / (u1_raw.d_col_rad - u1_none.d_col_rad), -std::expm1(-dt / tau), 1e-9);
+  for (int n = 2; n <= 100; ++n) ad.update(VelocityCommand{}, y);
+  const std::vector<double> v = ad.to_vector();
+  ASSERT_EQ(v.size(), 11u);
+  const double frac = -std::expm1(-100 * dt / tau);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(v[8 + i], F[i] * frac, 1e-12 * F.norm()) << i;
+    EXPECT_EQ(v[8 + i], ad.filtered_load_force_world_n()[i]);
+  }
+  ad.reset();
+  for (double x : ad.to_vector()) EXPECT_EQ(x, 0.0);
+  // landed: the filter runs, the parked outputs do not change
+  const Outputs ground = world_outputs(params(), initial_state_on_ground(params(), f.env, 0, 0, 0).state, F);
+  ASSERT_TRUE(ground.weight_on_skids);
+  const ServoInputs parked = ad.update(VelocityCommand{}, ground);
+  EXPECT_TRUE(ad.landed());
+  EXPECT_EQ(parked.d_col_rad, gains().d_col_landed_rad);
+  EXPECT_EQ(parked.d_lat_rad, 0.0);
+  EXPECT_EQ(parked.d_lon_rad, 0.0);
+  EXPECT_NEAR(ad.to_vector()[10], F.z() * -std::expm1(-dt / tau), 1e-12);
+  // disabled: the filter state stays zero under a load
+  AdaptationStage off(params(), load_ff_gains(false, 1.0, tau), f.ff);
+  for (int n = 0; n < 10; ++n) off.update(VelocityCommand{}, y);
+  for (int i = 8; i < 11; ++i) EXPECT_EQ(off.to_vector()[i], 0.0);
+}

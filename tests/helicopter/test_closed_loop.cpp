@@ -346,14 +346,20 @@ TEST(HeliClosedLoop, DescendsAndStaysLanded) {
 }
 
 // ------------------------------------------------------------------------------------------
-TEST(HeliClosedLoop, HoverWith1kgLoadOnHookSpringIn55msCrosswind) {
-  // The load is a 1 kg point mass integrated here by RK4, coupled by exchanged states: at each
-  // step both sides take the partner's state at t_k and extrapolate it inside their stages.
+namespace {
+/// Hover (zero command) with a 1 kg point-mass load on the hook spring in 5.5 m/s crosswind,
+/// 40 s. The load is integrated here by RK4, coupled by exchanged states: at each step both
+/// sides take the partner's state at t_k and extrapolate it inside their stages. The controller
+/// knows neither the load nor the wind (trim of the unloaded vehicle in calm air).
+struct HookLoadHoverResult {
+  double drift = 0, vmax = 0, tilt = 0, rmax = 0, late_v = 0, tension = 0, static_tension = 0;
+};
+HookLoadHoverResult hook_load_hover(const AdaptationGains& gains_used) {
   const Environment calm = project_env();
   Environment env = calm;
   env.wind_world_m_s = Eigen::Vector3d(0, 5.5, 0);  // crosswind (heading 0: from the right side)
   const InitialCondition ic = initial_state_hover_trim(params(), calm, Eigen::Vector3d(0, 0, 20), 0.0);
-  ClosedLoop cl(env, ic, ff_hover(calm));  // the controller knows neither the load nor the wind
+  ClosedLoop cl(env, ic, ff_hover(calm), gains_used);
   const physics::SpringDamperParams spring{10000.0, 0.2, 0.1, false};
   const double m_load = 1.0, g = env.g_m_s2;
   const double cdA = 1.05 * 0.04;  // a 0.2 m cube, as the project's payload
@@ -372,8 +378,9 @@ TEST(HeliClosedLoop, HoverWith1kgLoadOnHookSpringIn55msCrosswind) {
     const Eigen::Vector3d drag = -0.5 * env.rho_kg_m3 * cdA * v_rel.norm() * v_rel;
     return Eigen::Vector3d((-F_joint + drag) / m_load + Eigen::Vector3d(0, 0, -g));
   };
+  HookLoadHoverResult r;
   const Eigen::Vector3d p0 = cl.outputs().p_world_m;
-  double drift = 0, vmax = 0, tilt = 0, rmax = 0, late_v = 0, tension_sum = 0;
+  double tension_sum = 0;
   int n_late = 0;
   const double dt = cl.dt;
   for (int k = 0; k < 40000; ++k) {
@@ -388,28 +395,43 @@ TEST(HeliClosedLoop, HoverWith1kgLoadOnHookSpringIn55msCrosswind) {
     const Eigen::Vector3d k4v = load_acc(l3, dt), k4p = l3.v_world_m_s;
     load.p_world_m = l0.p_world_m + dt / 6 * (k1p + 2 * k2p + 2 * k3p + k4p);
     load.v_world_m_s = l0.v_world_m_s + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
-    ASSERT_TRUE(y.p_world_m.allFinite() && load.p_world_m.allFinite()) << "k " << k;
-    drift = std::max(drift, (y.p_world_m - p0).norm());
-    vmax = std::max(vmax, y.v_world_m_s.norm());
-    tilt = std::max(tilt, std::max(std::fabs(y.phi_rad), std::fabs(y.theta_rad)));
-    rmax = std::max(rmax, (y.joint_p_world_m - load.p_world_m).norm());
+    EXPECT_TRUE(y.p_world_m.allFinite() && load.p_world_m.allFinite()) << "k " << k;
+    if (!(y.p_world_m.allFinite() && load.p_world_m.allFinite())) return r;
+    r.drift = std::max(r.drift, (y.p_world_m - p0).norm());
+    r.vmax = std::max(r.vmax, y.v_world_m_s.norm());
+    r.tilt = std::max(r.tilt, std::max(std::fabs(y.phi_rad), std::fabs(y.theta_rad)));
+    r.rmax = std::max(r.rmax, (y.joint_p_world_m - load.p_world_m).norm());
     if (k >= 30000) {
-      late_v = std::max(late_v, y.v_world_m_s.norm());
+      r.late_v = std::max(r.late_v, y.v_world_m_s.norm());
       tension_sum += cl.last_load.norm();
       ++n_late;
     }
   }
-  const double tension = tension_sum / n_late;
+  r.tension = tension_sum / n_late;
   const double drag_ss = 0.5 * env.rho_kg_m3 * cdA * 5.5 * 5.5;
-  std::printf("1 kg load on the hook spring, 5.5 m/s crosswind, 40 s: max drift %.3f m, max |v| %.3f m/s, max tilt %.2f deg,"
-              " max hook length %.4f m, max |v| in the last 10 s %.4f m/s, mean hook force there %.3f N (static %.3f N)\n",
-              drift, vmax, tilt / kDeg, rmax, late_v, tension, std::hypot(m_load * g, drag_ss));
-  EXPECT_LT(drift, 6.0);  // velocity loop only: no position hold here (the kinematic controller's job)
-  EXPECT_LT(vmax, 2.0);
-  EXPECT_LT(tilt, 15 * kDeg);
-  EXPECT_LT(rmax, 0.105);        // no runaway stretch of the 10 kN/m spring
-  EXPECT_LT(late_v, 0.05);       // settled, holding the hover
-  EXPECT_NEAR(tension, std::hypot(m_load * g, drag_ss), 0.05);
+  r.static_tension = std::hypot(m_load * g, drag_ss);
+  return r;
+}
+}  // namespace
+
+TEST(HeliClosedLoop, HoverWith1kgLoadOnHookSpringIn55msCrosswind) {
+  // The same bounds with the load-force feed-forward off and on (shipped gain and filter): the
+  // hook spring (10 kN/m, 1 kg: a bounce near 100 rad/s) puts fast content into the measured
+  // force that the feed-forward passes on to the attitude loops.
+  for (const bool ff_on : {false, true}) {
+    const HookLoadHoverResult r = hook_load_hover(gains_with_load_ff(ff_on));
+    const char* name = ff_on ? "on" : "off";
+    std::printf("1 kg load on the hook spring, 5.5 m/s crosswind, 40 s, load feed-forward %s: max drift %.3f m, max |v| %.3f m/s,"
+                " max tilt %.2f deg, max hook length %.4f m, max |v| in the last 10 s %.4f m/s, mean hook force there %.3f N"
+                " (static %.3f N)\n",
+                name, r.drift, r.vmax, r.tilt / kDeg, r.rmax, r.late_v, r.tension, r.static_tension);
+    EXPECT_LT(r.drift, 6.0) << name;  // velocity loop only: no position hold here (the kinematic controller's job)
+    EXPECT_LT(r.vmax, 2.0) << name;
+    EXPECT_LT(r.tilt, 15 * kDeg) << name;
+    EXPECT_LT(r.rmax, 0.105) << name;   // no runaway stretch of the 10 kN/m spring
+    EXPECT_LT(r.late_v, 0.05) << name;  // settled, holding the hover
+    EXPECT_NEAR(r.tension, r.static_tension, 0.05) << name;
+  }
 }
 
 // ------------------------------------------------------------------------------------------
@@ -495,6 +517,107 @@ TEST(HeliClosedLoop, YawingHoverRejectsWorldFixedWindAndPull) {
     EXPECT_LT(r.max_speed_settled, 0.25) << name;
     EXPECT_LT(r.max_excursion_settled, 1.0) << name;
   }
+}
+
+// ------------------------------------------------------------------------------------------
+namespace {
+/// Hover (zero command, heading 30 deg, calm air) with a constant world-frame force switched on
+/// suddenly at the joint at t_on: a hook spring (no rest length, no damping) to a "node" that
+/// rides along with the joint at the fixed world offset F / k, so the force is F throughout
+/// (like the static pull of a cable). Records the excursion from the position at t_on.
+struct SuddenForceResult {
+  double max_horizontal_m = 0;  // max horizontal distance from p(t_on)
+  double max_sink_m = 0;        // max of z(t_on) - z
+  double max_rise_m = 0;        // max of z - z(t_on)
+  double final_speed_m_s = 0;   // |v| at the end
+  double max_tilt_change_rad = 0;  // max |phi - phi(t_on)| + |theta - theta(t_on)|
+};
+SuddenForceResult hover_under_sudden_force(const AdaptationGains& gains_used, const Eigen::Vector3d& force_world_n,
+                                           double t_on_s, double T_s) {
+  const Environment env = project_env();
+  const InitialCondition ic = initial_state_hover_trim(params(), env, Eigen::Vector3d(0, 0, 30), 30 * kDeg);
+  ClosedLoop cl(env, ic, ff_hover(env), gains_used);  // the trim knows nothing of the force
+  const physics::SpringDamperParams spring{1000.0, 0.0, 0.0, false};
+  const Eigen::Vector3d offset = force_world_n / spring.k_n_m;
+  const int64_t k_on = static_cast<int64_t>(t_on_s * 1000.0 + 0.5);
+  cl.hook_at = [&](int64_t k, const State& s) {
+    if (k < k_on) return HookInput{};
+    physics::PointState node = joint_state_world(params(), s);
+    node.p_world_m += offset;
+    return HookInput{true, node, spring};
+  };
+  SuddenForceResult r;
+  Outputs y_on;
+  const int64_t n = static_cast<int64_t>(T_s * 1000.0 + 0.5);
+  for (int64_t k = 0; k < n; ++k) {
+    const Outputs y = cl.advance(VelocityCommand{});
+    EXPECT_TRUE(y.p_world_m.allFinite()) << "k " << k;
+    if (!y.p_world_m.allFinite()) return r;
+    if (k == k_on) y_on = y;
+    if (k >= k_on) {
+      const Eigen::Vector3d d = y.p_world_m - y_on.p_world_m;
+      r.max_horizontal_m = std::max(r.max_horizontal_m, d.head<2>().norm());
+      r.max_sink_m = std::max(r.max_sink_m, -d.z());
+      r.max_rise_m = std::max(r.max_rise_m, d.z());
+      r.max_tilt_change_rad =
+          std::max(r.max_tilt_change_rad, std::fabs(y.phi_rad - y_on.phi_rad) + std::fabs(y.theta_rad - y_on.theta_rad));
+    }
+  }
+  r.final_speed_m_s = cl.outputs().v_world_m_s.norm();
+  return r;
+}
+}  // namespace
+
+TEST(HeliClosedLoop, LoadForceFeedforwardCutsTheDriftUnderASuddenLoad) {
+  // Spec 8.6 row "2 kg load applied at t = 0" (its weight, 2 g N down, as a constant force), and
+  // a 3 N horizontal pull along -y_W at heading 30 deg, each switched on at t = 1 s; 30 s.
+  // Without the feed-forward only the PI velocity loops reject it (the integrals take ~10 s);
+  // with it the measured force is cancelled after the filter's lag.
+  const double g = project_env().g_m_s2;
+  const std::pair<const char*, Eigen::Vector3d> cases[] = {{"2 kg load (19.58 N down)", Eigen::Vector3d(0, 0, -2.0 * g)},
+                                                           {"3 N pull along -y_W", Eigen::Vector3d(0, -3.0, 0)}};
+  for (const auto& [name, F] : cases) {
+    const SuddenForceResult off = hover_under_sudden_force(gains_with_load_ff(false), F, 1.0, 31.0);
+    const SuddenForceResult on = hover_under_sudden_force(gains_with_load_ff(true), F, 1.0, 31.0);
+    for (const auto& [mode, r] : {std::pair{"off", off}, std::pair{"on ", on}}) {
+      std::printf("sudden %s, feed-forward %s: max horizontal drift %.4f m, max sink %.4f m, max rise %.4f m,"
+                  " max tilt change %.3f deg, |v| at 30 s %.5f m/s\n",
+                  name, mode, r.max_horizontal_m, r.max_sink_m, r.max_rise_m, r.max_tilt_change_rad / kDeg, r.final_speed_m_s);
+      EXPECT_LT(r.final_speed_m_s, 0.02) << name << ", " << mode;  // recovers (velocity loop: no position hold)
+    }
+    if (F.z() < 0) {
+      // 2 kg load: the spec's 8.6 band (sink < 2.5 m) with and without; measured 2.470 m off,
+      // 0.2005 m on.
+      EXPECT_LT(off.max_sink_m, 2.5) << name;
+      EXPECT_LT(on.max_sink_m, 0.3) << name;
+      EXPECT_LT(on.max_sink_m, 0.15 * off.max_sink_m) << name;
+    } else {
+      // 3 N pull: measured 4.435 m off, 0.809 m on.
+      EXPECT_LT(on.max_horizontal_m, 1.2) << name;
+      EXPECT_LT(on.max_horizontal_m, 0.3 * off.max_horizontal_m) << name;
+    }
+  }
+}
+
+TEST(HeliClosedLoop, LoadForceFeedforwardIsInertWithoutALoad) {
+  // No hook: the measured load force is exactly zero, so switching the feed-forward on must not
+  // change a single bit of the spec 8.6 forward step (the acceptance tests run without a load).
+  const Environment env = sea_level();
+  auto run = [&](bool enabled) {
+    const InitialCondition ic = initial_state_hover_trim(params(), env, Eigen::Vector3d(0, 0, 50), 0.4);
+    ClosedLoop cl(env, ic, ff_hover(env), gains_with_load_ff(enabled));
+    VelocityCommand cmd;
+    cmd.v_world_m_s = Eigen::Vector3d(2.0, -1.0, 0.5);
+    cmd.psi_dot_rad_s = 0.3;
+    for (int k = 0; k < 8000; ++k) cl.advance(cmd);
+    std::vector<double> v = cl.state.to_vector();
+    const std::vector<double> i = cl.ad.to_vector();
+    v.insert(v.end(), i.begin(), i.end());
+    return v;
+  };
+  const std::vector<double> off = run(false), on = run(true);
+  ASSERT_EQ(off.size(), on.size());
+  EXPECT_EQ(std::memcmp(off.data(), on.data(), off.size() * sizeof(double)), 0);
 }
 
 // ------------------------------------------------------------------------------------------

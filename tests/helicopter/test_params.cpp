@@ -160,6 +160,9 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
   EXPECT_EQ(g.Kir, 0.25);
   EXPECT_EQ(g.k_ct_1_rad, 3.7);
   EXPECT_NEAR(g.att_max_rad, 25 * kDeg, 1e-15);
+  EXPECT_TRUE(g.load_ff_enabled);
+  EXPECT_EQ(g.load_ff_gain, 1.0);
+  EXPECT_EQ(g.load_ff_filter_time_constant_s, 0.2);
   const nlohmann::json base = read_json_file(default_adaptation_gains_path());
   nlohmann::json j = base;
   j["rate"]["Kpp"] = 0.005;
@@ -171,4 +174,37 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
   j["velocity"]["att_max_deg"] = 90;
   EXPECT_NE(gains_error_of(j).find("velocity.att_max_deg"), std::string::npos);
   EXPECT_NE(gains_error_of(j).find("gains.json"), std::string::npos);
+  // load_feedforward block (project addition): every key required, typed and in range
+  j = base;
+  j.erase("load_feedforward");
+  EXPECT_NE(gains_error_of(j).find("gains.json: key 'load_feedforward' is missing"), std::string::npos) << gains_error_of(j);
+  for (const char* key : {"enabled", "gain", "filter_time_constant_s"}) {
+    j = base;
+    j["load_feedforward"].erase(key);
+    EXPECT_NE(gains_error_of(j).find("key 'load_feedforward." + std::string(key) + "' is missing"), std::string::npos)
+        << gains_error_of(j);
+  }
+  j = base;
+  j["load_feedforward"]["tau_s"] = 0.2;
+  EXPECT_NE(gains_error_of(j).find("load_feedforward.tau_s' is unknown"), std::string::npos) << gains_error_of(j);
+  j = base;
+  j["load_feedforward"]["enabled"] = 1;
+  EXPECT_NE(gains_error_of(j).find("load_feedforward.enabled' must be true or false"), std::string::npos) << gains_error_of(j);
+  j = base;
+  j["load_feedforward"]["gain"] = 1.5;
+  EXPECT_NE(gains_error_of(j).find("load_feedforward.gain' value 1.5 out of range [0, 1]"), std::string::npos)
+      << gains_error_of(j);
+  j = base;
+  j["load_feedforward"]["gain"] = "1";
+  EXPECT_NE(gains_error_of(j).find("load_feedforward.gain' must be a number"), std::string::npos) << gains_error_of(j);
+  j = base;
+  j["load_feedforward"]["filter_time_constant_s"] = -0.1;
+  EXPECT_NE(gains_error_of(j).find("load_feedforward.filter_time_constant_s' value -0.1 out of range"), std::string::npos)
+      << gains_error_of(j);
+  j = base;
+  j["load_feedforward"] = true;
+  EXPECT_NE(gains_error_of(j).find("load_feedforward' must be a JSON object"), std::string::npos) << gains_error_of(j);
+  j = base;
+  j["load_feedforward"] = {{"enabled", false}, {"gain", 0.0}, {"filter_time_constant_s", 0.0}};  // the range ends are valid
+  EXPECT_EQ(gains_error_of(j), "");
 }

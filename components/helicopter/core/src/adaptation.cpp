@@ -85,6 +85,13 @@ AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::s
     k.d_col_landed_rad = s.number("d_col_landed_rad", -0.2, 0.2);
     s.finish();
   }
+  {
+    Section s = root.section("load_feedforward");
+    k.load_ff_enabled = s.boolean("enabled");
+    k.load_ff_gain = s.number("gain", 0, 1);
+    k.load_ff_filter_time_constant_s = s.number("filter_time_constant_s", 0, 10);
+    s.finish();
+  }
   root.finish();
   return k;
 }
@@ -108,10 +115,13 @@ AdaptationStage::AdaptationStage(const Params& plant, const AdaptationGains& gai
 
 void AdaptationStage::reset() {
   I_x_ = I_y_ = I_up_ = I_p_ = I_q_ = I_r_ = I_Omega_ = I_Omega_landed_ = 0.0;
+  F_lp_.setZero();
   last_ = saturate(plant_, ServoInputs{ff_.d_col0_rad, ff_.d_lat0_rad, ff_.d_lon0_rad, ff_.d_r0_rad, ff_.d_t0});
 }
 
-std::vector<double> AdaptationStage::to_vector() const { return {I_x_, I_y_, I_up_, I_p_, I_q_, I_r_, I_Omega_, I_Omega_landed_}; }
+std::vector<double> AdaptationStage::to_vector() const {
+  return {I_x_, I_y_, I_up_, I_p_, I_q_, I_r_, I_Omega_, I_Omega_landed_, F_lp_.x(), F_lp_.y(), F_lp_.z()};
+}
 
 // Conditional integration of the world-frame horizontal integral. The clamps act per heading-frame
 // axis (a_f, theta_d; a_l, phi_d), so the freeze does too: the increment of a sample is split
@@ -158,6 +168,21 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
   const double e_f = vH_cmd.x() - vH.x(), e_l = vH_cmd.y() - vH.y(), e_up = vH_cmd.z() - vH.z();
   const double psi_dot_N = -cmd.psi_dot_rad_s;
 
+  // Load-force feed-forward (project addition, README). The measured cable force at the joint
+  // is low-pass filtered (first order, exact discretisation at the controller period: fed
+  // straight through, the chain's and the pick-up's fast force changes raised the attitude-rate
+  // activity in the figure-eight, README) and runs in every sample, landed mode included, so
+  // that it is settled when it is applied. Its acceleration -gain F / m cancels the pull: the
+  // horizontal part enters a_f, a_l before the clamp, the vertical part the collective law.
+  Eigen::Vector3d a_ff_world = Eigen::Vector3d::Zero();
+  if (k_.load_ff_enabled) {
+    const double tau = k_.load_ff_filter_time_constant_s;
+    const double alpha = tau > 0 ? -std::expm1(-dt / tau) : 1.0;
+    F_lp_ += alpha * (y.load_force_world_n - F_lp_);
+    a_ff_world = -k_.load_ff_gain * F_lp_ / plant_.m_kg;
+  }
+  const double a_ff_f = c * a_ff_world.x() + s * a_ff_world.y(), a_ff_l = -s * a_ff_world.x() + c * a_ff_world.y();
+
   // On the skids the horizontal, attitude and rate integrators cannot act on the motion:
   // freeze them (project addition, README) so that lift-off starts from the feed-forwards.
   const bool hold = y.weight_on_skids;
@@ -189,21 +214,21 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
   // the heading frame would point the wrong way after a turn and have to rebuild. Its
   // heading-frame components enter the PI, so the loop is unchanged at constant heading.
   const double I_f = c * I_x_ + s * I_y_, I_l = -s * I_x_ + c * I_y_;
-  const double a_f_u = k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f;
+  const double a_f_u = k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f + a_ff_f;
   const double a_f = clampd(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2);
   const double theta_d_u = -std::atan(a_f / g);
   const double theta_d = clampd(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
   // a positive forward error raises a_f and lowers theta_d: "high" means a_f clamped high or
   // theta_d clamped low.
   const int sat_f = sat_of(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
-  const double a_l_u = k_.Kv_1_s * e_l + k_.Kvi_1_s2 * I_l;
+  const double a_l_u = k_.Kv_1_s * e_l + k_.Kvi_1_s2 * I_l + a_ff_l;
   const double a_l = clampd(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2);
   const double phi_d_u = std::atan(-a_l / g) + ff_.phi0_rad;
   const double phi_d = clampd(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
   const int sat_l = sat_of(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
 
-  // 2. Climb rate PI -> collective.
-  const double a_up = k_.Kz_1_s * e_up + k_.Kzi_1_s2 * I_up_;
+  // 2. Climb rate PI (+ the load feed-forward) -> collective.
+  const double a_up = k_.Kz_1_s * e_up + k_.Kzi_1_s2 * I_up_ + a_ff_world.z();
   const double cosprod = std::fmax(std::cos(phi) * std::cos(theta), k_.cos_floor);
   const double d_col_u = ff_.d_col0_rad + a_up / (k_.Z_col_m_s2_rad * cosprod);
   const double d_col = clampd(d_col_u, -plant_.d_col_max_rad, plant_.d_col_max_rad);

@@ -6,7 +6,10 @@
 //      velocity integral is held in W and enters through its heading-frame components
 //      (project choice, core README: the disturbances are fixed in W while the vehicle yaws);
 //   3. saturations, conditional-integration anti-windup, integral clamps (8.5);
-//   4. a landed mode (project addition): weight on skids and z_dot command <= the take-off
+//   4. an optional feed-forward of the measured load force (project addition, README): the
+//      filtered cable force, -F / m, added to the horizontal acceleration command and to the
+//      collective law's vertical acceleration;
+//   5. a landed mode (project addition): weight on skids and z_dot command <= the take-off
 //      threshold -> flat collective, zero cyclic, heading-rate loops and integrators held, the
 //      governor still running; so a vehicle parked with a zero command stays parked, and a
 //      climb command lifts it off from the feed-forwards.
@@ -38,6 +41,13 @@ struct AdaptationGains {
   // Landed mode (project addition, README): on the skids with a commanded climb rate at or
   // below the threshold the stage holds flat collective and zero cyclic.
   double takeoff_climb_rate_m_s = 0.05, d_col_landed_rad = 0.0;
+  // Load-force feed-forward (project addition, README): the measured force of the cable on the
+  // vehicle (Outputs::load_force_world_n), low-pass filtered with time constant `tau` (0: no
+  // filter), scaled by `gain` and divided by the vehicle mass, enters the horizontal loop as an
+  // acceleration (-F_xy / m, before the a_max clamp) and the collective law as a vertical
+  // acceleration (-F_z / m).
+  bool load_ff_enabled = false;
+  double load_ff_gain = 1.0, load_ff_filter_time_constant_s = 0.0;
 };
 AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::string& source_name);
 AdaptationGains load_adaptation_gains(const std::string& path);
@@ -74,9 +84,13 @@ class AdaptationStage {
   /// Integrators to zero (bumpless start at the feed-forwards, Section 8.5).
   void reset();
   const ServoInputs& last_output() const { return last_; }
-  /// Integrator values, for digests: [I_x, I_y, I_up, I_p, I_q, I_r, I_Omega, I_Omega_landed].
-  /// I_x, I_y: the horizontal velocity integral, held in W (x, y of NWU), see update().
+  /// Controller state, for digests: [I_x, I_y, I_up, I_p, I_q, I_r, I_Omega, I_Omega_landed,
+  /// F_x, F_y, F_z]. I_x, I_y: the horizontal velocity integral, held in W (x, y of NWU), see
+  /// update(); F: the low-pass filtered load force of the feed-forward (W, N; zero while the
+  /// feed-forward is disabled).
   std::vector<double> to_vector() const;
+  /// The filtered load force the feed-forward uses (W, N), as of the last update.
+  const Eigen::Vector3d& filtered_load_force_world_n() const { return F_lp_; }
   /// True if the last update ran in landed mode.
   bool landed() const { return landed_; }
 
@@ -88,6 +102,7 @@ class AdaptationStage {
   void integrate_horizontal(double c, double s, double e_f, double e_l, double dt, int sat_f, int sat_l);
 
   double I_x_ = 0, I_y_ = 0, I_up_ = 0, I_p_ = 0, I_q_ = 0, I_r_ = 0, I_Omega_ = 0, I_Omega_landed_ = 0;
+  Eigen::Vector3d F_lp_ = Eigen::Vector3d::Zero();  // filtered load force (feed-forward), W, N
   ServoInputs last_;
   bool landed_ = false;
 };
