@@ -20,13 +20,13 @@ endfunction()
 # Digest equality over the first seconds of figure-eight.json: every component, every step, in
 # every placement and vendor, against the in-process run on the local transport. 5 s (take-off)
 # in every placement; 20 s (the payload lifts off at about 8 s) on the local transport and
-# Cyclone DDS. The 20 s runs with helicopters on Fast DDS in their own processes are labelled
-# soak: under CPU contention Fast DDS 2.9.1 was seen to stop delivering a reliable stream (the
-# writer wrote, no packet was dropped by the kernel, no repair came: the run stalls and aborts
-# naming the missing frame; see the closing note of issue 6).
+# Cyclone DDS. The 20 s runs with any component on Fast DDS are labelled soak: under CPU
+# contention Fast DDS 2.9.1 was seen to stop delivering reliable streams in one and in several
+# processes (the writer wrote, the kernel dropped no packet, no repair came: the run stalls and
+# aborts naming the missing frame; see the closing note of issue 6).
 set(placements "")
 if(TANDEM_WITH_FASTDDS)
-  list(APPEND placements "single_fastdds:run:single-process.json:fastdds:"
+  list(APPEND placements "single_fastdds:run:single-process.json:fastdds:soak"
                          "per_component_fastdds:launch:per-component.json:fastdds:soak")
 endif()
 if(TANDEM_WITH_CYCLONEDDS)
