@@ -45,7 +45,7 @@ for row in "${rows[@]}"; do
     cmd=("$tandem" launch "$repo/deploy/$deploy" "${args[@]}")
   fi
   if ! "${cmd[@]}" >"$work/out.txt" 2>&1; then
-    printf '%-42s %s\n' "$name" "FAILED: $(tail -n 1 "$work/out.txt")"
+    printf '%-42s %s\n' "$name" "FAILED: $(grep -v "^\s*$" "$work/out.txt" | tail -n 1)"
     continue
   fi
   read -r rtf wall digest < <(python3 -c '
