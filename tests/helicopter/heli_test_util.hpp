@@ -82,6 +82,13 @@ struct ClosedLoop {
     return y;
   }
   double t() const { return static_cast<double>(k) * dt; }
+  /// Every number of the loop's state: the plant's, then the adaptation stage's.
+  std::vector<double> full_state() const {
+    std::vector<double> v = state.to_vector();
+    const std::vector<double> i = ad.to_vector();
+    v.insert(v.end(), i.begin(), i.end());
+    return v;
+  }
 };
 
 inline Feedforward ff_hover(const Environment& env) { return feedforward_from_trim(solve_trim(params(), env, {}), env.g_m_s2); }

@@ -610,10 +610,7 @@ TEST(HeliClosedLoop, LoadForceFeedforwardIsInertWithoutALoad) {
     cmd.v_world_m_s = Eigen::Vector3d(2.0, -1.0, 0.5);
     cmd.psi_dot_rad_s = 0.3;
     for (int k = 0; k < 8000; ++k) cl.advance(cmd);
-    std::vector<double> v = cl.state.to_vector();
-    const std::vector<double> i = cl.ad.to_vector();
-    v.insert(v.end(), i.begin(), i.end());
-    return v;
+    return cl.full_state();
   };
   const std::vector<double> off = run(false), on = run(true);
   ASSERT_EQ(off.size(), on.size());
@@ -740,10 +737,7 @@ TEST(HeliClosedLoop, DeterministicBitIdenticalRuns) {
     cmd.v_world_m_s = Eigen::Vector3d(0.5, 0.2, 1.0);
     cmd.psi_dot_rad_s = 0.2;
     for (int k = 0; k < 4000; ++k) cl.advance(cmd);
-    std::vector<double> v = cl.state.to_vector();
-    const std::vector<double> i = cl.ad.to_vector();
-    v.insert(v.end(), i.begin(), i.end());
-    return v;
+    return cl.full_state();
   };
   const std::vector<double> a = run(), b = run();
   ASSERT_EQ(a.size(), b.size());
