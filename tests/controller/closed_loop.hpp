@@ -46,6 +46,21 @@ inline void section6_obstacles(double t_s, std::vector<ObstacleInput>* out, doub
   (*out)[1].v_world_m_s = Vector3(-r2 * w * std::sin(w * t_s), r2 * w * std::cos(w * t_s), 0.0);
 }
 
+/// The controller's input from the kinematic plant's measured state at one tick.
+inline ControllerInput measured_input(const KinematicFormation& plant, const PayloadState& pay,
+                                      const std::vector<ObstacleInput>& obstacles, const ReferenceSample& reference) {
+  ControllerInput in;
+  in.q = plant.q();
+  in.q_dot = plant.q_dot();
+  in.payload_p_world_m = pay.p_world_m;
+  in.payload_v_world_m_s = pay.v_world_m_s;
+  in.f1_n = pay.f1_n;
+  in.f2_n = pay.f2_n;
+  in.obstacles = obstacles;
+  in.reference = reference;
+  return in;
+}
+
 struct LoopSample {
   int64_t j = 0;
   double t_s = 0.0;
@@ -85,15 +100,7 @@ inline int64_t run_closed_loop(const LoopConfig& cfg, const std::function<void(c
     const PayloadState pay = plant.payload();
     obstacles.clear();
     if (cfg.obstacles) cfg.obstacles(t, &obstacles);
-    ControllerInput in;
-    in.q = plant.q();
-    in.q_dot = plant.q_dot();
-    in.payload_p_world_m = pay.p_world_m;
-    in.payload_v_world_m_s = pay.v_world_m_s;
-    in.f1_n = pay.f1_n;
-    in.f2_n = pay.f2_n;
-    in.obstacles = obstacles;
-    in.reference = cfg.reference(t);
+    const ControllerInput in = measured_input(plant, pay, obstacles, cfg.reference(t));
     s.j = j;
     s.t_s = t;
     s.q = plant.q();

@@ -340,15 +340,7 @@ TEST(ClosedLoop, ImperfectVelocityTrackingKeepsVWithinTheSection43Bound) {
     const double t = k * 1e-3;
     if (t > 150.0) break;
     const PayloadState pay = plant.payload();
-    ControllerInput in;
-    in.q = plant.q();
-    in.q_dot = plant.q_dot();
-    in.payload_p_world_m = pay.p_world_m;
-    in.payload_v_world_m_s = pay.v_world_m_s;
-    in.f1_n = pay.f1_n;
-    in.f2_n = pay.f2_n;
-    in.obstacles = obs;
-    in.reference = straight(t, p0, Vector3(0.4, 0, 0));
+    const ControllerInput in = measured_input(plant, pay, obs, straight(t, p0, Vector3(0.4, 0, 0)));
     TaskSet ts;
     const ControllerOutput out = ctrl.tick(in, &ts);
     const Vector8 q_dot = 0.8 * out.v_c + bias;
