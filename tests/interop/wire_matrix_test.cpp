@@ -6,8 +6,9 @@
 // WireMatrix.Row/<row>: one ctest entry per expanded row. The driver starts the subscriber
 // probe, then the publisher probe, relays the subscriber's "MATCHED" to the publisher as "go"
 // (dds-runtime.md A.2.1: the reader side matches up to ~1 s after the writer side across
-// vendors, so nothing is written before both sides have matched), and closes the publisher's
-// stdin once the subscriber has finished. Every row has a bounded time; on timeout both
+// vendors, so nothing is written before both sides have matched) and its "SYNCED" as
+// "synced" (a sync sample got through, so the reliable session is up: tandem_wire_probe.cpp),
+// and closes the publisher's stdin once the subscriber has finished. Every row has a bounded time; on timeout both
 // children are killed.
 #include <fcntl.h>
 #include <poll.h>
@@ -311,7 +312,7 @@ TEST_P(WireMatrix, Row) {
   Child sub, pub;
   spawn(sub, probe_args(r, "sub", domain), false);
   spawn(pub, probe_args(r, "pub", domain), true);
-  bool go_sent = false;
+  bool go_sent = false, synced_sent = false;
   bool timed_out = false;
   while (!(sub.reap() && pub.reap())) {
     if (std::chrono::steady_clock::now() > deadline) {
@@ -324,6 +325,9 @@ TEST_P(WireMatrix, Row) {
     pub.drain();
     if (!go_sent && sub.out.find("MATCHED\n") != std::string::npos && pub.stdin_fd >= 0) {
       go_sent = ::write(pub.stdin_fd, "go\n", 3) == 3;
+    }
+    if (go_sent && !synced_sent && sub.out.find("SYNCED\n") != std::string::npos && pub.stdin_fd >= 0) {
+      synced_sent = ::write(pub.stdin_fd, "synced\n", 7) == 7;
     }
     if (sub.reap()) pub.close_stdin();  // the reader is done: the writer may leave
   }

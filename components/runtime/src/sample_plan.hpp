@@ -61,6 +61,14 @@ T make_sample(uint64_t seed, std::size_t index, std::size_t instances) {
   return s;
 }
 
+/// The sample a publisher repeats before its planned stream, until the reader confirms one
+/// arrived (tandem_wire_probe --handshake). It comes from another stream of the same seed, so it
+/// equals no planned sample, and it carries instance 1, so it takes no instance of its own.
+template <class T>
+T make_sync_sample(uint64_t seed) {
+  return make_sample<T>(seed ^ 0x53594e4353594e43ull, 0, 1);  // "SYNCSYNC"
+}
+
 /// Consumes received samples of one run and says whether exactly the planned samples
 /// arrived, each bit-equal to the one sent, in order per instance.
 template <class T>

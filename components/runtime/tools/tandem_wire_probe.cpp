@@ -13,8 +13,14 @@
 // Start-up race (dds-runtime.md A.2.1-2.2: across vendors the reader side matches up to ~1 s
 // after the writer side, and a volatile writer's samples in that window are lost):
 // - with --handshake, the subscriber prints "MATCHED" once its reader has matched, and the
-//   publisher writes only after its writer has matched AND it has read "go" on stdin (the
-//   test driver relays one to the other); it then stays until stdin closes;
+//   publisher starts only after its writer has matched AND it has read "go" on stdin (the
+//   test driver relays one to the other). A match is not enough: a Cyclone volatile reader
+//   drops a Fast writer's samples until Fast's first HEARTBEAT has reached it (A.2.5; seen in
+//   CI as samples 0-5 of 8 lost with both sides matched). So the publisher then repeats a sync
+//   sample (make_sync_sample) every 50 ms until it reads "synced", which the driver relays
+//   from the subscriber's "SYNCED" on the first sync sample it receives: from then on the
+//   pair is in a reliable session and the planned stream is checked exactly. The subscriber
+//   ignores sync samples. The publisher stays until stdin closes;
 // - without it, the publisher waits for its writer match plus --settle-ms (default 2000 ms),
 //   then stays until the reader leaves or the timeout passes.
 //
@@ -97,11 +103,29 @@ int run_pub(const Args& a, Participant& p, const TopicInfo& topic, const QosProf
     }
   }
   std::string failure;
-  std::size_t sent = 0;
+  std::size_t sent = 0, sync_sent = 0;
   if (matched && go) {
-    if (!a.handshake) std::this_thread::sleep_for(std::chrono::milliseconds(a.settle_ms));
     try {
-      for (std::size_t i = 0; i < plan.count; ++i, ++sent) w.write(detail::make_sample<T>(a.seed, i, plan.instances));
+      if (a.handshake) {
+        const T sync = detail::make_sync_sample<T>(a.seed);
+        bool synced = false;
+        auto next_write = Clock::now();
+        while (!synced && Clock::now() < deadline) {
+          if (Clock::now() >= next_write) {
+            w.write(sync);
+            ++sync_sent;
+            next_write += std::chrono::milliseconds(50);
+          }
+          auto line = poll_stdin_line(10, buffer, eof);
+          if (!line) break;  // the driver gave up
+          synced = *line == "synced";
+        }
+        if (!synced) failure = "the reader confirmed none of " + std::to_string(sync_sent) + " sync samples";
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(a.settle_ms));
+      }
+      for (std::size_t i = 0; failure.empty() && i < plan.count; ++i, ++sent)
+        w.write(detail::make_sample<T>(a.seed, i, plan.instances));
     } catch (const std::exception& e) {
       failure = e.what();
     }
@@ -117,8 +141,8 @@ int run_pub(const Args& a, Participant& p, const TopicInfo& topic, const QosProf
   const WriterStatus st = w.status();
   const std::string outcome = !failure.empty() ? "failed" : matched ? "published" : "no_match";
   const bool pass = a.expect == "no_match" ? outcome == "no_match" : outcome == "published";
-  std::printf("RESULT pub writer=%s topic=%s profile=%s sent=%zu/%zu matched=%s incompatible_qos=%d outcome=%s expect=%s%s%s: %s\n",
-              a.dds.c_str(), topic.name.c_str(), qos.name.c_str(), sent, plan.count, matched ? "yes" : "no",
+  std::printf("RESULT pub writer=%s topic=%s profile=%s sent=%zu/%zu sync_samples=%zu matched=%s incompatible_qos=%d outcome=%s expect=%s%s%s: %s\n",
+              a.dds.c_str(), topic.name.c_str(), qos.name.c_str(), sent, plan.count, sync_sent, matched ? "yes" : "no",
               st.incompatible_qos_total, outcome.c_str(), a.expect.c_str(), failure.empty() ? "" : " error=",
               failure.c_str(), pass ? "PASS" : "FAIL");
   std::fflush(stdout);
@@ -131,7 +155,8 @@ int run_sub(const Args& a, Participant& p, const TopicInfo& topic, const QosProf
   detail::SampleChecker<T> checker(a.seed, plan);
   const auto start = Clock::now();
   const auto deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(a.timeout_s));
-  bool matched = false;
+  const T sync = detail::make_sync_sample<T>(a.seed);
+  bool matched = false, synced = false;
   std::optional<Clock::time_point> incompatible_at, complete_at;
   uint64_t gen = p.notifier().generation();
   while (Clock::now() < deadline) {
@@ -141,7 +166,15 @@ int run_sub(const Args& a, Participant& p, const TopicInfo& topic, const QosProf
       std::printf("MATCHED\n");
       std::fflush(stdout);
     }
-    r.take_each([&](const T& s) { checker.consume(s); });
+    r.take_each([&](const T& s) {
+      if (!tandem::test::bit_equal(s, sync)) {
+        checker.consume(s);
+      } else if (!synced) {
+        synced = true;
+        std::printf("SYNCED\n");
+        std::fflush(stdout);
+      }
+    });
     const auto now = Clock::now();
     if (checker.complete() && !complete_at) complete_at = now;
     // A short grace after the last sample, so duplicates show up.
