@@ -61,20 +61,25 @@ T make_sample(uint64_t seed, std::size_t index, std::size_t instances) {
   return s;
 }
 
-/// The sample a publisher repeats before its planned stream, until the reader confirms one
-/// arrived (tandem_wire_probe --handshake). It comes from another stream of the same seed, so it
-/// equals no planned sample, and it carries instance 1, so it takes no instance of its own.
+/// The sample a writer repeats before its planned stream until the reader has one. A match on
+/// both sides is not enough: a Cyclone volatile reader drops a Fast writer's samples until
+/// Fast's first HEARTBEAT has reached it (dds-runtime.md A.2.5; CI lost samples 0-5 of 8 with
+/// both sides matched). Once a sync sample is through, the reliable session is up. It comes from
+/// another stream of the same seed, so it equals no planned sample, and it carries instance 1,
+/// so it takes no instance of its own.
 template <class T>
 T make_sync_sample(uint64_t seed) {
   return make_sample<T>(seed ^ 0x53594e4353594e43ull, 0, 1);  // "SYNCSYNC"
 }
 
 /// Consumes received samples of one run and says whether exactly the planned samples
-/// arrived, each bit-equal to the one sent, in order per instance.
+/// arrived, each bit-equal to the one sent, in order per instance. Sync samples are noted
+/// (synced()) and are not part of the run.
 template <class T>
 class SampleChecker {
  public:
-  SampleChecker(uint64_t seed, SamplePlan plan) : plan_(plan), key_(TypeOps::of<T>().key) {
+  SampleChecker(uint64_t seed, SamplePlan plan)
+      : plan_(plan), key_(TypeOps::of<T>().key), sync_(make_sync_sample<T>(seed)) {
     for (std::size_t i = 0; i < plan.count; ++i) {
       T s = make_sample<T>(seed, i, plan.instances);
       auto& q = pending_[key_(&s)];
@@ -83,6 +88,10 @@ class SampleChecker {
   }
 
   void consume(const T& got) {
+    if (test::bit_equal(got, sync_)) {
+      synced_ = true;
+      return;
+    }
     ++received_;
     const std::string k = key_(&got);
     auto it = pending_.find(k);
@@ -112,6 +121,7 @@ class SampleChecker {
   std::size_t valid() const { return valid_; }
   bool complete() const { return valid_ == plan_.count; }
   bool exact() const { return complete() && received_ == plan_.count; }
+  bool synced() const { return synced_; }
   const std::string& first_error() const { return first_error_; }
 
  private:
@@ -124,6 +134,8 @@ class SampleChecker {
   }
   SamplePlan plan_;
   std::string (*key_)(const void*);
+  T sync_;
+  bool synced_ = false;
   std::map<std::string, std::deque<Expected>> pending_;
   std::size_t received_ = 0;
   std::size_t valid_ = 0;

@@ -21,6 +21,8 @@ class TopicRun {
  public:
   virtual ~TopicRun() = default;
   virtual bool matched() = 0;
+  virtual void write_sync() = 0;
+  virtual bool synced() const = 0;
   virtual void publish() = 0;
   virtual void poll() = 0;
   virtual bool complete() const = 0;
@@ -45,6 +47,14 @@ class TypedRun final : public TopicRun {
     if (!matched_) matched_ = writer_.status().matched_readers > 0 && reader_.status().matched_writers > 0;
     return matched_;
   }
+  void write_sync() override {
+    try {
+      writer_.write(detail::make_sync_sample<T>(seed_));
+    } catch (const std::exception& e) {
+      row_.error = std::string("write failed: ") + e.what();
+    }
+  }
+  bool synced() const override { return checker_.synced(); }
   void publish() override {
     try {
       for (std::size_t i = 0; i < plan_.count; ++i) writer_.write(detail::make_sample<T>(seed_, i, plan_.instances));
@@ -64,6 +74,7 @@ class TypedRun final : public TopicRun {
     r.valid = checker_.valid();
     if (r.error.empty() && !checker_.first_error().empty()) r.error = checker_.first_error();
     if (r.error.empty() && !matched_) r.error = "writer and reader did not match";
+    if (r.error.empty() && !checker_.synced()) r.error = "no sync sample arrived: the planned samples were not sent";
     if (r.error.empty() && !checker_.exact())
       r.error = "received " + std::to_string(r.received) + " of " + std::to_string(r.sent);
     return r;
@@ -120,17 +131,31 @@ void check_pair(Vendor wv, Vendor rv, const SelfCheckOptions& o, const TopicTabl
     return;
   }
   const auto deadline = Clock::now() + o.timeout;
-  // Both sides matched: from here on, nothing written is missed, even by volatile readers
-  // (dds-runtime.md A.2.1: reader-side matching lags writer-side matching across vendors).
+  // Both sides matched (dds-runtime.md A.2.1: reader-side matching lags writer-side matching
+  // across vendors), then a sync sample through (make_sync_sample says why): from here on,
+  // nothing written is missed, even by volatile readers.
   while (Clock::now() < deadline) {
     bool all = true;
     for (auto& r : runs) all = r->matched() && all;
     if (all) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  for (auto& r : runs)
-    if (r->matched()) r->publish();
   uint64_t gen = pr->notifier().generation();
+  for (bool all = false; !all && Clock::now() < deadline;) {
+    all = true;
+    for (auto& r : runs) {
+      if (!r->matched() || r->synced()) continue;
+      r->write_sync();
+      all = false;
+    }
+    const auto next_sync = Clock::now() + std::chrono::milliseconds(50);
+    while (!all && Clock::now() < next_sync) {
+      gen = pr->notifier().wait_for(gen, std::chrono::milliseconds(10));
+      for (auto& r : runs) r->poll();
+    }
+  }
+  for (auto& r : runs)
+    if (r->matched() && r->synced()) r->publish();
   while (Clock::now() < deadline) {
     bool all = true;
     for (auto& r : runs) {

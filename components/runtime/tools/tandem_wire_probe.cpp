@@ -14,13 +14,10 @@
 // after the writer side, and a volatile writer's samples in that window are lost):
 // - with --handshake, the subscriber prints "MATCHED" once its reader has matched, and the
 //   publisher starts only after its writer has matched AND it has read "go" on stdin (the
-//   test driver relays one to the other). A match is not enough: a Cyclone volatile reader
-//   drops a Fast writer's samples until Fast's first HEARTBEAT has reached it (A.2.5; seen in
-//   CI as samples 0-5 of 8 lost with both sides matched). So the publisher then repeats a sync
-//   sample (make_sync_sample) every 50 ms until it reads "synced", which the driver relays
-//   from the subscriber's "SYNCED" on the first sync sample it receives: from then on the
-//   pair is in a reliable session and the planned stream is checked exactly. The subscriber
-//   ignores sync samples. The publisher stays until stdin closes;
+//   test driver relays one to the other). A match is not enough (make_sync_sample says why),
+//   so the publisher then repeats a sync sample every 50 ms until it reads "synced", which the
+//   driver relays from the subscriber's "SYNCED" on the first sync sample it receives. Only
+//   then does it write the planned stream, and it stays until stdin closes;
 // - without it, the publisher waits for its writer match plus --settle-ms (default 2000 ms),
 //   then stays until the reader leaves or the timeout passes.
 //
@@ -155,7 +152,6 @@ int run_sub(const Args& a, Participant& p, const TopicInfo& topic, const QosProf
   detail::SampleChecker<T> checker(a.seed, plan);
   const auto start = Clock::now();
   const auto deadline = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(a.timeout_s));
-  const T sync = detail::make_sync_sample<T>(a.seed);
   bool matched = false, synced = false;
   std::optional<Clock::time_point> incompatible_at, complete_at;
   uint64_t gen = p.notifier().generation();
@@ -166,15 +162,12 @@ int run_sub(const Args& a, Participant& p, const TopicInfo& topic, const QosProf
       std::printf("MATCHED\n");
       std::fflush(stdout);
     }
-    r.take_each([&](const T& s) {
-      if (!tandem::test::bit_equal(s, sync)) {
-        checker.consume(s);
-      } else if (!synced) {
-        synced = true;
-        std::printf("SYNCED\n");
-        std::fflush(stdout);
-      }
-    });
+    r.take_each([&](const T& s) { checker.consume(s); });
+    if (checker.synced() && !synced) {
+      synced = true;
+      std::printf("SYNCED\n");
+      std::fflush(stdout);
+    }
     const auto now = Clock::now();
     if (checker.complete() && !complete_at) complete_at = now;
     // A short grace after the last sample, so duplicates show up.
