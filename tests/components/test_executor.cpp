@@ -3,6 +3,11 @@
 // missing member is named at start.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <map>
+#include <optional>
+#include <thread>
+
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/executor.hpp"
 #include "tandem/transport/qos_loader.hpp"
@@ -218,6 +223,153 @@ TEST(LockstepExecutor, SameIterationCycleAbortsAsAStallNamingTheWaits) {
   EXPECT_NE(r.message.find("stalled"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("producer at step 0 waits for tandem/velocity_command key 2 step 1"), std::string::npos)
       << r.message;
+}
+
+namespace {
+/// A reader of tandem/progress deep enough to keep every sample of a short run.
+tr::Reader<msg::Progress> progress_recorder(tr::Participant& p) {
+  tr::QosProfile q = lockstep_qos()("tandem/progress");
+  q.history_depth = 4096;
+  q.max_samples_per_instance = 4096;
+  q.max_samples = 4096 * q.max_instances;
+  return p.create_reader<msg::Progress>("tandem/progress", q);
+}
+
+struct DigestLog {
+  std::map<uint32_t, std::vector<uint64_t>> per_component;
+  std::function<void(uint32_t, rt::Step, uint64_t)> sink() {
+    return [this](uint32_t id, rt::Step k, uint64_t d) {
+      EXPECT_EQ(per_component[id].size(), k) << "component " << id;
+      per_component[id].push_back(d);
+    };
+  }
+};
+}  // namespace
+
+TEST(LockstepExecutor, ProgressCarriesEveryStepDigestInBatches) {
+  for (uint32_t every : {1u, 8u, 64u}) {
+    Rig run;
+    auto observer = tr::make_participant({tr::Vendor::Local, 77});
+    auto recorder = progress_recorder(*observer);
+    DigestLog log;
+    rt::RunOptions o;
+    o.steps = 500;
+    o.run_id = 60 + every;
+    o.progress_every_steps = every;
+    o.on_digest = log.sink();
+    rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+    exec.add(run.roster[0], std::make_unique<Producer>());
+    exec.add(run.roster[1], std::make_unique<Consumer>(3));
+    const rt::RunResult r = exec.run();
+    ASSERT_EQ(r.exit_code, 0) << r.message;
+    std::map<uint32_t, std::vector<uint64_t>> on_wire;
+    std::map<uint32_t, std::size_t> running_samples;
+    std::map<uint32_t, int64_t> last_step;
+    for (const msg::Progress& p : recorder.take()) {
+      if (!p.step_digests.empty()) {
+        EXPECT_EQ(p.step_digests.back(), p.digest);
+        EXPECT_LE(p.step_digests.size(), every);
+      }
+      auto& steps = on_wire[p.component_id];
+      steps.insert(steps.end(), p.step_digests.begin(), p.step_digests.end());
+      // The digests of a sample end at its last completed step.
+      EXPECT_EQ(static_cast<int64_t>(steps.size()) - 1, p.last_completed_step) << "component " << p.component_id;
+      if (p.state == msg::ProgressState::PROGRESS_RUNNING) ++running_samples[p.component_id];
+      last_step[p.component_id] = p.last_completed_step;
+    }
+    for (uint32_t id : {1u, 2u}) {
+      EXPECT_EQ(on_wire[id], log.per_component[id]) << "every " << every << " component " << id;
+      EXPECT_EQ(last_step[id], 499);
+      // One sample per `every` steps (the last batch goes out as DONE): nothing waits in one
+      // process, so no sample goes out early.
+      EXPECT_EQ(running_samples[id], (500 - 1) / every) << "every " << every << " component " << id;
+    }
+  }
+}
+
+TEST(LockstepExecutor, ProgressBatchingChangesNoDigestAndNeverDeadlocksTheWindow) {
+  // Producer and consumer in two executors (two "processes" on the in-process bus), so the
+  // window works from Progress samples alone; P > W forces the idle publication to keep
+  // the run going.
+  std::optional<std::vector<uint64_t>> reference;
+  for (auto [window, every] : {std::pair{16u, 1u}, std::pair{4u, 8u}, std::pair{16u, 64u}}) {
+    auto pa = tr::make_participant({tr::Vendor::Local, 79}), pb = tr::make_participant({tr::Vendor::Local, 79});
+    const std::vector<rt::RosterMember> roster = {{1, "producer", "a"}, {2, "consumer", "b"}};
+    DigestLog log_a, log_b;
+    rt::RunOptions o;
+    o.steps = 600;
+    o.run_id = 70 + window * 100 + every;
+    o.window_steps = window;
+    o.progress_every_steps = every;
+    o.stall_timeout = std::chrono::milliseconds(5000);
+    rt::RunOptions oa = o, ob = o;
+    oa.on_digest = log_a.sink();
+    ob.on_digest = log_b.sink();
+    rt::Executor a(*pa, lockstep_qos(), roster, oa), b(*pb, lockstep_qos(), roster, ob);
+    a.add(roster[0], std::make_unique<Producer>());
+    b.add(roster[1], std::make_unique<Consumer>(1));
+    rt::RunResult ra;
+    std::thread ta([&] { ra = a.run(); });
+    const rt::RunResult rb = b.run();
+    ta.join();
+    ASSERT_EQ(ra.exit_code, 0) << ra.message;
+    ASSERT_EQ(rb.exit_code, 0) << rb.message;
+    EXPECT_EQ(ra.final_digest, rb.final_digest);
+    std::vector<uint64_t> both = log_a.per_component[1];
+    both.insert(both.end(), log_b.per_component[2].begin(), log_b.per_component[2].end());
+    ASSERT_EQ(both.size(), 1200u);
+    if (!reference) reference = both;
+    EXPECT_EQ(both, *reference) << "window " << window << " every " << every;
+  }
+}
+
+TEST(LockstepExecutor, ProgressEveryStepsOutsideItsBoundIsRejected) {
+  Rig run;
+  for (uint32_t every : {0u, 65u}) {
+    rt::RunOptions o;
+    o.steps = 10;
+    o.progress_every_steps = every;
+    EXPECT_THROW(rt::Executor(*run.participant, lockstep_qos(), run.roster, o), rt::RunError) << every;
+  }
+}
+
+TEST(LockstepExecutor, ProgressWhoseDigestsDisagreeAbortsNamingTheSender) {
+  // A member's Progress arrives over the network: its last step digest must be its digest.
+  Rig run;
+  run.roster.push_back({3, "liar", "elsewhere"});
+  rt::RunOptions o;
+  o.steps = 200;
+  o.run_id = 80;
+  o.start_timeout = std::chrono::milliseconds(3000);
+  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  exec.add(run.roster[0], std::make_unique<Producer>());
+  exec.add(run.roster[1], std::make_unique<Consumer>(0));
+  auto remote = tr::make_participant({tr::Vendor::Local, 77});
+  auto w = remote->create_writer<msg::Progress>("tandem/progress", lockstep_qos()("tandem/progress"));
+  std::atomic<bool> stop{false};
+  std::thread liar([&] {
+    msg::Progress p;
+    p.component_id = 3;
+    p.header.producer_id = 3;
+    p.header.run_id = 80;
+    p.last_completed_step = -1;
+    p.state = msg::ProgressState::PROGRESS_READY;
+    w.write(p);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    p.last_completed_step = 1;
+    p.state = msg::ProgressState::PROGRESS_RUNNING;
+    p.digest = 7;
+    p.step_digests = {5, 6};
+    while (!stop) {
+      w.write(p);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  const rt::RunResult r = exec.run();
+  stop = true;
+  liar.join();
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.message.find("protocol error: liar (id 3) progress for step 1"), std::string::npos) << r.message;
 }
 
 TEST(PortSet, LatencyBelowMinusOneIsRejected) {

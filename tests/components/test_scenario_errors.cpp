@@ -107,6 +107,8 @@ TEST(Scenario, BadOverrideIsNamed) {
   EXPECT_NE(load_error(figure_eight(), {"lockstep.windw_steps=3"}).find("has no key 'windw_steps'"), std::string::npos);
   EXPECT_NE(load_error(figure_eight(), {"lockstep.window_steps=0"}).find("$.lockstep.window_steps: value 0"),
             std::string::npos);
+  EXPECT_NE(load_error(figure_eight(), {"lockstep.progress_every_steps=65"}).find("$.lockstep.progress_every_steps: value 65"),
+            std::string::npos);
 }
 
 TEST(Scenario, InvalidJsonAndMissingFileAreNamed) {

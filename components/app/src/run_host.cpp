@@ -139,6 +139,7 @@ int run_here(const RunArgs& a) {
     ro.steps = scenario.steps;
     ro.run_id = run_id;
     ro.window_steps = scenario.window_steps;
+    ro.progress_every_steps = scenario.progress_every_steps;
     ro.realtime_factor = a.realtime_factor;
 
     auto run_config_writer = exchange_run_config(*participant, qos, scenario, deploy, owner, run_id, mode, ro.start_timeout);

@@ -323,10 +323,14 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source) {
   {
     auto l = r.child("lockstep");
     s.window_steps = static_cast<uint32_t>(l.integer_in("window_steps", 1, 1000));
+    s.progress_every_steps = static_cast<uint32_t>(l.integer_in("progress_every_steps", 1, 64));
     s.command_latency_steps = static_cast<uint32_t>(l.integer_in("command_latency_steps", 0, 1000));
     s.coupling = l.one_of("coupling", {"jacobi", "gauss_seidel"});
     l.done();
-    eff["lockstep"] = {{"window_steps", s.window_steps}, {"command_latency_steps", s.command_latency_steps}, {"coupling", s.coupling}};
+    eff["lockstep"] = {{"window_steps", s.window_steps},
+                       {"progress_every_steps", s.progress_every_steps},
+                       {"command_latency_steps", s.command_latency_steps},
+                       {"coupling", s.coupling}};
   }
   {
     auto m = r.child("monitor");

@@ -15,6 +15,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr const char* kProgressTopic = "tandem/progress";
+constexpr std::size_t kMaxStepDigests = 64;  // the bound of Progress.step_digests
+// A member that has waited this long publishes the steps it completed since its last
+// Progress: whoever waits for it in the window then sees its true step. Timing decides only
+// when that sample goes out, never what any component computes.
+constexpr auto kProgressIdle = std::chrono::milliseconds(2);
 
 int64_t realtime_ns() {
   timespec ts{};
@@ -37,6 +42,7 @@ struct Executor::Local {
   Step next_k = 0;
   bool done = false;
   uint64_t last_digest = 0;
+  std::vector<uint64_t> unpublished_digests;  // lock-step: steps completed since the last Progress
   msg::ProgressState state = msg::ProgressState::PROGRESS_READY;
 };
 
@@ -85,9 +91,22 @@ struct Executor::Impl {
     p.last_completed_step = last_step;
     p.state = state;
     p.digest = l.last_digest;
+    const std::size_t n = std::min(l.unpublished_digests.size(), kMaxStepDigests);
+    p.step_digests.assign(l.unpublished_digests.end() - static_cast<std::ptrdiff_t>(n), l.unpublished_digests.end());
+    l.unpublished_digests.clear();
     p.reason = reason.substr(0, 128);
     l.state = state;
     l.progress.write(p);
+  }
+
+  /// Publishes, for every local member, the steps completed since its last Progress.
+  void publish_unpublished() {
+    for (auto& l : locals) {
+      if (!l->unpublished_digests.empty()) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, l->state);
+    }
+  }
+  bool has_unpublished() const {
+    return std::any_of(locals.begin(), locals.end(), [](const auto& l) { return !l->unpublished_digests.empty(); });
   }
 
   void heartbeat_if_due() {
@@ -107,6 +126,10 @@ struct Executor::Impl {
       // DDS later and would look like a regression.
       if (is_local(p.component_id)) return;
       MemberStatus& m = it->second;
+      if (!p.step_digests.empty() && p.step_digests.back() != p.digest) {
+        abort("protocol error: " + member_name(p.component_id) + " progress for step " +
+              std::to_string(p.last_completed_step) + " has a last step digest that differs from its digest");
+      }
       if (m.heard && p.last_completed_step < m.last_completed_step) {
         abort("protocol error: " + member_name(p.component_id) + " progress regressed from step " +
               std::to_string(m.last_completed_step) + " to " + std::to_string(p.last_completed_step));
@@ -285,8 +308,16 @@ struct Executor::Impl {
     if (opt.on_digest) opt.on_digest(l.member.component_id, k, l.last_digest);
     ++l.next_k;
     l.done = l.next_k >= opt.steps;
-    // Async runs publish progress at 10 Hz: there it only carries liveliness and digests.
-    if (opt.mode == RunMode::Lockstep || l.done || k % 100 == 0) {
+    // Lock-step: every P steps, with their digests. Async runs publish at 10 Hz: there
+    // Progress only carries liveliness and the latest digest.
+    bool due = l.done;
+    if (opt.mode == RunMode::Lockstep) {
+      l.unpublished_digests.push_back(l.last_digest);
+      due = due || l.unpublished_digests.size() >= opt.progress_every_steps;
+    } else {
+      due = due || k % 100 == 0;
+    }
+    if (due) {
       publish_progress(l, static_cast<int64_t>(k),
                        l.done ? msg::ProgressState::PROGRESS_DONE : msg::ProgressState::PROGRESS_RUNNING);
     }
@@ -396,13 +427,14 @@ struct Executor::Impl {
         }
         continue;
       }
+      if (now - last_progress >= kProgressIdle) publish_unpublished();
       check_silence();
       heartbeat_if_due();
       if (now - last_progress > opt.stall_timeout) {
         abort("stalled for " + std::to_string(opt.stall_timeout.count() / 1000) + " s:" + local_waits());
         break;
       }
-      participant.notifier().wait_for(gen, std::chrono::milliseconds(20));
+      participant.notifier().wait_for(gen, has_unpublished() ? kProgressIdle : std::chrono::milliseconds(20));
     }
     const double step_wall = seconds_since(t_steps);
     if (abort_reason.empty()) {
@@ -456,7 +488,11 @@ struct Executor::Impl {
 
 Executor::Executor(transport::Participant& participant, QosResolver qos, std::vector<RosterMember> roster,
                    RunOptions options)
-    : impl_(std::make_unique<Impl>(participant, std::move(qos), std::move(roster), std::move(options))) {}
+    : impl_(std::make_unique<Impl>(participant, std::move(qos), std::move(roster), std::move(options))) {
+  const uint32_t p = impl_->opt.progress_every_steps;
+  if (p < 1 || p > kMaxStepDigests)
+    throw RunError("progress_every_steps " + std::to_string(p) + " is outside [1, " + std::to_string(kMaxStepDigests) + "]");
+}
 
 Executor::~Executor() = default;
 

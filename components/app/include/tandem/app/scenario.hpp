@@ -82,6 +82,7 @@ struct Scenario {
   physics::WindField wind;
   std::vector<ObstacleSource> obstacles;
   uint32_t window_steps = 16;                 // lock-step flow-control window W
+  uint32_t progress_every_steps = 8;          // lock-step Progress batching P (RunOptions)
   uint32_t command_latency_steps = 0;         // extra latency of the velocity commands (0 = next step)
   /// Vehicle-cable coupling in lock-step: "jacobi" (both step from the states exchanged at t_k,
   /// in parallel) or "gauss_seidel" (the vehicles step first; the cable takes their states at

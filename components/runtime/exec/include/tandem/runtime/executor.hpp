@@ -2,7 +2,8 @@
 //
 // Lock-step (RunMode::Lockstep): integer 1 ms steps; a component computes iteration k only when
 // it holds, for every input, the exact frame the wait rule names (component.hpp); Progress
-// samples carry per-step digests and drive the flow-control window; a READY barrier precedes
+// samples carry per-step digests (batched, RunOptions::progress_every_steps) and drive the
+// flow-control window; a READY barrier precedes
 // step 0; a member that goes silent for longer than the Progress lease, a duplicate or
 // regressed frame, an ABORT from anyone, or a stall aborts the run with a message naming the
 // culprit. The numbers never depend on timing, placement or vendor.
@@ -30,6 +31,11 @@ struct RunOptions {
   uint64_t steps = 0;        // iterations to run (the run covers t = 0 .. steps * 1 ms)
   uint64_t run_id = 0;
   uint32_t window_steps = 16;  // W: nobody runs more than W steps ahead of the slowest member
+  /// P (1..64): a lock-step member publishes Progress every P completed steps (with the P
+  /// digests), and sooner when it has waited kProgressIdle. One sample per member and step
+  /// was most of the traffic of a one-process-per-component run. The numbers do not depend
+  /// on P; only how closely the window tracks the slowest member does.
+  uint32_t progress_every_steps = 8;
   std::chrono::milliseconds stall_timeout{10'000};
   std::chrono::milliseconds start_timeout{60'000};
   std::chrono::milliseconds done_timeout{30'000};
