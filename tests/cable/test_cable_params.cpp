@@ -15,15 +15,15 @@ nlohmann::json table1_json() {
   return nlohmann::json::parse(in);
 }
 
-// Expects load_cable_params to throw invalid_argument whose message names `key` and the source.
-void expect_rejected(const nlohmann::json& j, const std::string& key) {
+// Expects load_cable_params to throw invalid_argument whose message names the source, `key` and
+// `what` is wrong with it.
+void expect_rejected(const nlohmann::json& j, const std::string& key, const std::string& what) {
   try {
     load_cable_params(j, "unit-test-source.json");
     FAIL() << "accepted a bad '" << key << "'";
   } catch (const std::invalid_argument& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find(key), std::string::npos) << msg;
-    EXPECT_NE(msg.find("unit-test-source.json"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("unit-test-source.json: $." + key + ": " + what), std::string::npos) << msg;
   }
 }
 
@@ -62,49 +62,69 @@ TEST(CableParams, UnknownMissingMistypedAndOutOfRangeKeysAreNamed) {
   {
     nlohmann::json j = good;
     j["spring_rate_kn_m"] = 10.0;
-    expect_rejected(j, "spring_rate_kn_m");
+    expect_rejected(j, "spring_rate_kn_m", "unknown key");
   }
   for (const auto& item : good.items()) {
     nlohmann::json j = good;
     j.erase(item.key());
-    expect_rejected(j, item.key());
+    expect_rejected(j, item.key(), "missing");
   }
   {
     nlohmann::json j = good;
     j["link_mass_kg"] = "0.0064";
-    expect_rejected(j, "link_mass_kg");
+    expect_rejected(j, "link_mass_kg", "expected a number");
   }
   {
     nlohmann::json j = good;
     j["masses_per_cable"] = 39.5;
-    expect_rejected(j, "masses_per_cable");
+    expect_rejected(j, "masses_per_cable", "expected an integer");
   }
   {
     nlohmann::json j = good;
     j["masses_per_cable"] = 0;
-    expect_rejected(j, "masses_per_cable");
+    expect_rejected(j, "masses_per_cable", "value 0 is outside [1, 10000]");
   }
   {
     nlohmann::json j = good;
     j["spring_tension_only"] = 1;
-    expect_rejected(j, "spring_tension_only");
+    expect_rejected(j, "spring_tension_only", "expected true or false");
   }
   for (const char* key : {"link_mass_kg", "payload_mass_kg", "spring_rate_n_m", "spring_rest_length_m",
                           "cable_diameter_m", "payload_edge_length_m"}) {
     nlohmann::json j = good;
     j[key] = 0.0;
-    expect_rejected(j, key);
+    expect_rejected(j, key, "value 0.0 is not > 0.0");
   }
   for (const char* key : {"air_friction_n_s_m", "ground_repulsion_n_m", "spring_friction_n_s_m",
                           "cable_drag_coefficient", "air_density_kg_m3"}) {
     nlohmann::json j = good;
     j[key] = -1.0;
-    expect_rejected(j, key);
+    expect_rejected(j, key, "value -1.0 is not >= 0.0");
   }
 }
 
+TEST(CableParams, DeriveChecksTheRangesOfAStruct) {
+  CableParams p = table1();
+  p.link_mass_kg = 0.0;
+  try {
+    derive(p, "hand-made");
+    FAIL() << "accepted link_mass_kg = 0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("hand-made: $.link_mass_kg: value 0.0 is not > 0.0"), std::string::npos)
+        << e.what();
+  }
+  p = table1();
+  p.masses_per_cable = 0;
+  EXPECT_THROW(derive(p), std::invalid_argument);
+}
+
 TEST(CableParams, FileErrorsNameThePath) {
-  EXPECT_THROW(load_cable_params_file("/nonexistent/cable.json"), std::invalid_argument);
+  try {
+    load_cable_params_file("/nonexistent/cable.json");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/cable.json: cannot open file"), std::string::npos) << e.what();
+  }
   try {
     load_cable_params_file(table1_path(), "/cable");
     FAIL();

@@ -77,24 +77,21 @@ TEST(Params, MissingKeyIsNamed) {
   nlohmann::json j = ControllerParams::section6().to_json();
   j["task2_distance"].erase("k_d1");
   const std::string e = error_of(j);
-  EXPECT_NE(e.find("test.json"), std::string::npos) << e;
-  EXPECT_NE(e.find("task2_distance.k_d1"), std::string::npos) << e;
-  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.json: $.task2_distance.k_d1: missing"), std::string::npos) << e;
   j = ControllerParams::section6().to_json();
   j.erase("task4_orientation");
-  EXPECT_NE(error_of(j).find("task4_orientation."), std::string::npos);
+  EXPECT_NE(error_of(j).find("test.json: $.task4_orientation: missing"), std::string::npos) << error_of(j);
 }
 
 TEST(Params, UnknownKeyIsNamed) {
   nlohmann::json j = ControllerParams::section6().to_json();
   j["task2_distance"]["k_d3"] = 1.0;
   std::string e = error_of(j);
-  EXPECT_NE(e.find("task2_distance.k_d3"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.json: $.task2_distance.k_d3: unknown key"), std::string::npos) << e;
   j = ControllerParams::section6().to_json();
   j["wind"] = nlohmann::json::object();
   e = error_of(j);
-  EXPECT_NE(e.find("'wind'"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.json: $.wind: unknown key"), std::string::npos) << e;
 }
 
 TEST(Params, BadValuesAreNamed) {
@@ -104,30 +101,48 @@ TEST(Params, BadValuesAreNamed) {
     nlohmann::json value;
     const char* needle;
   } cases[] = {
-      {"task1_obstacles", "k_V", -0.1, "> 0"},
+      {"task1_obstacles", "k_V", -0.1, "value -0.1 is not > 0.0"},
       {"task1_obstacles", "k_V", "0.1", "expected a number"},
-      {"task1_obstacles", "n", 3, "even"},
-      {"task1_obstacles", "n", 2.0, "integer"},
-      {"task2_load_share", "force_window_samples", 0, "[1, 1024]"},
-      {"task2_load_share", "force_window_samples", 5000, "[1, 1024]"},
-      {"numerics", "pinv_damping", -1.0, ">= 0"},
-      {"combination", "mode", "priority", "nested"},
-      {"combination", "swing_feedforward", 1, "true or false"},
-      {"task2_distance", "d_max_m", 2.0, "greater than task2_distance.d_min_m"},
-      {"task2_distance", "d_max_m", 7.999, "reach"},
-      {"geometry", "cable_length_m", 0.0, "> 0"},
+      {"task1_obstacles", "n", 3, "expected an even integer, got 3"},
+      {"task1_obstacles", "n", 2.0, "expected an integer"},
+      {"task2_load_share", "force_window_samples", 0, "value 0 is outside [1, 1024]"},
+      {"task2_load_share", "force_window_samples", 5000, "value 5000 is outside [1, 1024]"},
+      {"numerics", "pinv_damping", -1.0, "value -1.0 is not >= 0.0"},
+      {"combination", "mode", "priority", "'priority' is not one of: nested, strict_augmented"},
+      {"combination", "swing_feedforward", 1, "expected true or false"},
+      {"task2_distance", "d_max_m", 2.0, "must be greater than task2_distance.d_min_m"},
+      {"task2_distance", "d_max_m", 7.999, "must be below 2 sqrt(l^2 - h_min^2)"},
+      {"geometry", "cable_length_m", 0.0, "value 0.0 is not > 0.0"},
   };
   for (const auto& c : cases) {
     nlohmann::json j = ControllerParams::section6().to_json();
     j[c.group][c.key] = c.value;
     const std::string e = error_of(j);
-    EXPECT_NE(e.find(std::string(c.group) + "." + c.key), std::string::npos) << e;
-    EXPECT_NE(e.find(c.needle), std::string::npos) << c.group << "." << c.key << ": " << e;
+    EXPECT_NE(e.find("test.json: $." + std::string(c.group) + "." + c.key + ": " + c.needle), std::string::npos)
+        << c.group << "." << c.key << ": " << e;
   }
   nlohmann::json j = ControllerParams::section6().to_json();
   j["task3_xy"] = 3;
-  EXPECT_NE(error_of(j).find("task3_xy"), std::string::npos);
-  EXPECT_NE(error_of(nlohmann::json::array()).find("top level"), std::string::npos);
+  EXPECT_NE(error_of(j).find("test.json: $.task3_xy: expected an object"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(nlohmann::json::array()).find("test.json: $: expected an object"), std::string::npos);
+}
+
+TEST(Params, ValidateChecksTheStruct) {
+  ControllerParams p = ControllerParams::section6();
+  p.k_V = -1.0;
+  try {
+    p.validate("hand-made");
+    ADD_FAILURE() << "accepted k_V = -1";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("hand-made: $.task1_obstacles.k_V: value -1.0 is not > 0.0"), std::string::npos)
+        << e.what();
+  }
+  p = ControllerParams::section6();
+  p.potential_n = 3;
+  EXPECT_THROW(p.validate("hand-made"), ParamError);
+  p = ControllerParams::section6();
+  p.d_max_m = p.d_min_m;
+  EXPECT_THROW(p.validate("hand-made"), ParamError);
 }
 
 TEST(Params, FileErrorsNameTheFile) {
@@ -141,14 +156,13 @@ TEST(Params, FileErrorsNameTheFile) {
     ControllerParams::load_file(bad);
     ADD_FAILURE();
   } catch (const ParamError& e) {
-    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(bad + ": invalid JSON at byte"), std::string::npos) << e.what();
   }
   try {
     ControllerParams::load_file(dir + "/does_not_exist.json");
     ADD_FAILURE();
   } catch (const ParamError& e) {
-    EXPECT_NE(std::string(e.what()).find("does_not_exist.json"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("does_not_exist.json: cannot open file"), std::string::npos) << e.what();
   }
   std::remove(good.c_str());
   std::remove(bad.c_str());

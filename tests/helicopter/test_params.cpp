@@ -88,23 +88,20 @@ TEST(HeliParams, UnknownKeyIsAnErrorNamingKeyAndFile) {
   nlohmann::json j = default_json();
   j["main_rotor"]["R_mr_inch"] = 30.5;
   const std::string e = error_of(j, "my_heli.json");
-  EXPECT_NE(e.find("my_heli.json"), std::string::npos) << e;
-  EXPECT_NE(e.find("main_rotor.R_mr_inch"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown"), std::string::npos) << e;
+  EXPECT_NE(e.find("my_heli.json: $.main_rotor.R_mr_inch: unknown key"), std::string::npos) << e;
   nlohmann::json j2 = default_json();
   j2["extra_section"] = nlohmann::json::object();
-  EXPECT_NE(error_of(j2).find("'extra_section' is unknown"), std::string::npos) << error_of(j2);
+  EXPECT_NE(error_of(j2).find("$.extra_section: unknown key"), std::string::npos) << error_of(j2);
 }
 
 TEST(HeliParams, MissingKeyIsAnError) {
   nlohmann::json j = default_json();
   j["engine"].erase("P_max_W");
   const std::string e = error_of(j);
-  EXPECT_NE(e.find("engine.P_max_W"), std::string::npos) << e;
-  EXPECT_NE(e.find("missing"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.json: $.engine.P_max_W: missing"), std::string::npos) << e;
   nlohmann::json j2 = default_json();
   j2.erase("ground_contact");
-  EXPECT_NE(error_of(j2).find("ground_contact"), std::string::npos);
+  EXPECT_NE(error_of(j2).find("$.ground_contact: missing"), std::string::npos) << error_of(j2);
 }
 
 TEST(HeliParams, OutOfRangeAndWrongTypeAreErrors) {
@@ -121,18 +118,24 @@ TEST(HeliParams, OutOfRangeAndWrongTypeAreErrors) {
     nlohmann::json j = default_json();
     j[c.section][c.key] = c.value;
     const std::string e = error_of(j, "bad.json");
-    EXPECT_NE(e.find(std::string(c.section) + "." + c.key), std::string::npos) << c.key << ": " << e;
-    EXPECT_NE(e.find("bad.json"), std::string::npos) << e;
+    EXPECT_NE(e.find("bad.json: $." + std::string(c.section) + "." + c.key + ": "), std::string::npos)
+        << c.key << ": " << e;
   }
   nlohmann::json j = default_json();
   j["tail_rotor"]["derivative_table"]["Y_v_1_s"][3] = 0.05;  // sign: the derivatives are negative
-  EXPECT_NE(error_of(j).find("tail_rotor.derivative_table.Y_v_1_s[3]"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("$.tail_rotor.derivative_table.Y_v_1_s[3]: value 0.05 is outside [-10.0, 0.0]"),
+            std::string::npos)
+      << error_of(j);
   nlohmann::json j2 = default_json();
   j2["tail_rotor"]["derivative_table"]["Y_v_1_s"].erase(0);
-  EXPECT_NE(error_of(j2).find("Y_v_1_s"), std::string::npos);
+  EXPECT_NE(error_of(j2).find("$.tail_rotor.derivative_table.Y_v_1_s: must have as many entries as U_eq_m_s"),
+            std::string::npos)
+      << error_of(j2);
   nlohmann::json j3 = default_json();
   j3["ground_contact"]["contact_points_body_flu_m"][2][2] = 0.1;  // above the CG
-  EXPECT_NE(error_of(j3).find("contact_points_body_flu_m[2][2]"), std::string::npos) << error_of(j3);
+  EXPECT_NE(error_of(j3).find("$.ground_contact.contact_points_body_flu_m[2][2]: must be below the CG"),
+            std::string::npos)
+      << error_of(j3);
 }
 
 TEST(HeliParams, FileErrorsNameTheFile) {
@@ -140,7 +143,7 @@ TEST(HeliParams, FileErrorsNameTheFile) {
     load_params("/nonexistent/heli.json");
     FAIL() << "no error";
   } catch (const ParamError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/heli.json"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/heli.json: cannot open file"), std::string::npos) << e.what();
   }
   const std::string path = ::testing::TempDir() + "broken_heli.json";
   std::ofstream(path) << "{ \"schema\": ";
@@ -148,7 +151,7 @@ TEST(HeliParams, FileErrorsNameTheFile) {
     load_params(path);
     FAIL() << "no error";
   } catch (const ParamError& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find(path + ": invalid JSON"), std::string::npos) << e.what();
   }
 }
 
@@ -166,44 +169,44 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
   const nlohmann::json base = read_json_file(default_adaptation_gains_path());
   nlohmann::json j = base;
   j["rate"]["Kpp"] = 0.005;
-  EXPECT_NE(gains_error_of(j).find("rate.Kpp' is unknown"), std::string::npos) << gains_error_of(j);
+  EXPECT_NE(gains_error_of(j).find("$.rate.Kpp: unknown key"), std::string::npos) << gains_error_of(j);
   j = base;
   j["governor"].erase("Kgi_1_rad");
-  EXPECT_NE(gains_error_of(j).find("governor.Kgi_1_rad' is missing"), std::string::npos) << gains_error_of(j);
+  EXPECT_NE(gains_error_of(j).find("$.governor.Kgi_1_rad: missing"), std::string::npos) << gains_error_of(j);
   j = base;
   j["velocity"]["att_max_deg"] = 90;
-  EXPECT_NE(gains_error_of(j).find("velocity.att_max_deg"), std::string::npos);
-  EXPECT_NE(gains_error_of(j).find("gains.json"), std::string::npos);
+  EXPECT_NE(gains_error_of(j).find("gains.json: $.velocity.att_max_deg: value 90.0 is outside [1.0, 60.0]"), std::string::npos)
+      << gains_error_of(j);
   // load_feedforward block (project addition): every key required, typed and in range
   j = base;
   j.erase("load_feedforward");
-  EXPECT_NE(gains_error_of(j).find("gains.json: key 'load_feedforward' is missing"), std::string::npos) << gains_error_of(j);
+  EXPECT_NE(gains_error_of(j).find("gains.json: $.load_feedforward: missing"), std::string::npos) << gains_error_of(j);
   for (const char* key : {"enabled", "gain", "filter_time_constant_s"}) {
     j = base;
     j["load_feedforward"].erase(key);
-    EXPECT_NE(gains_error_of(j).find("key 'load_feedforward." + std::string(key) + "' is missing"), std::string::npos)
+    EXPECT_NE(gains_error_of(j).find("gains.json: $.load_feedforward." + std::string(key) + ": missing"), std::string::npos)
         << gains_error_of(j);
   }
   j = base;
   j["load_feedforward"]["tau_s"] = 0.2;
-  EXPECT_NE(gains_error_of(j).find("load_feedforward.tau_s' is unknown"), std::string::npos) << gains_error_of(j);
+  EXPECT_NE(gains_error_of(j).find("$.load_feedforward.tau_s: unknown key"), std::string::npos) << gains_error_of(j);
   j = base;
   j["load_feedforward"]["enabled"] = 1;
-  EXPECT_NE(gains_error_of(j).find("load_feedforward.enabled' must be true or false"), std::string::npos) << gains_error_of(j);
+  EXPECT_NE(gains_error_of(j).find("$.load_feedforward.enabled: expected true or false"), std::string::npos) << gains_error_of(j);
   j = base;
   j["load_feedforward"]["gain"] = 1.5;
-  EXPECT_NE(gains_error_of(j).find("load_feedforward.gain' value 1.5 out of range [0, 1]"), std::string::npos)
+  EXPECT_NE(gains_error_of(j).find("$.load_feedforward.gain: value 1.5 is outside [0.0, 1.0]"), std::string::npos)
       << gains_error_of(j);
   j = base;
   j["load_feedforward"]["gain"] = "1";
-  EXPECT_NE(gains_error_of(j).find("load_feedforward.gain' must be a number"), std::string::npos) << gains_error_of(j);
+  EXPECT_NE(gains_error_of(j).find("$.load_feedforward.gain: expected a number"), std::string::npos) << gains_error_of(j);
   j = base;
   j["load_feedforward"]["filter_time_constant_s"] = -0.1;
-  EXPECT_NE(gains_error_of(j).find("load_feedforward.filter_time_constant_s' value -0.1 out of range"), std::string::npos)
+  EXPECT_NE(gains_error_of(j).find("$.load_feedforward.filter_time_constant_s: value -0.1 is outside [0.0, 10.0]"), std::string::npos)
       << gains_error_of(j);
   j = base;
   j["load_feedforward"] = true;
-  EXPECT_NE(gains_error_of(j).find("load_feedforward' must be a JSON object"), std::string::npos) << gains_error_of(j);
+  EXPECT_NE(gains_error_of(j).find("$.load_feedforward: expected an object"), std::string::npos) << gains_error_of(j);
   j = base;
   j["load_feedforward"] = {{"enabled", false}, {"gain", 0.0}, {"filter_time_constant_s", 0.0}};  // the range ends are valid
   EXPECT_EQ(gains_error_of(j), "");

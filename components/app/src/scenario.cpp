@@ -45,7 +45,9 @@ auto core_section(const std::string& where, F&& load) {
   } catch (const ConfigError&) {
     throw;
   } catch (const std::exception& e) {
-    throw ConfigError(where + ": " + e.what());
+    // The core loaders name the section themselves (they are handed `where` as their source).
+    const std::string what = e.what();
+    throw ConfigError(what.rfind(where, 0) == 0 ? what : where + ": " + what);
   }
 }
 

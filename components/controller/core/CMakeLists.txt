@@ -1,8 +1,9 @@
 # Formation controller core: NSB tasks, Jacobians, combination, and the figure-eight reference.
-# Middleware-free (Eigen and nlohmann-json only).
+# Middleware-free: Eigen, nlohmann-json and the shared strict JSON reader (tandem_common).
 tandem_add_core(tandem_controller_core
   src/controller_params.cpp
   src/task_geometry.cpp
   src/reference_trajectory.cpp
   src/formation_controller.cpp
 )
+target_link_libraries(tandem_controller_core PUBLIC tandem_common)

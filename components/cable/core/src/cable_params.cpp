@@ -1,12 +1,11 @@
 #include "tandem/cable/cable_params.hpp"
 
-#include <cmath>
-#include <fstream>
-#include <functional>
 #include <nlohmann/json.hpp>
-#include <set>
 #include <stdexcept>
+#include <string>
 #include <vector>
+
+#include "tandem/common/json_reader.hpp"
 
 namespace tandem::cable {
 namespace {
@@ -47,26 +46,34 @@ constexpr const char* kMassesKey = "masses_per_cable";
 constexpr const char* kTensionOnlyKey = "spring_tension_only";
 constexpr int kMaxMassesPerCable = 10000;
 
-[[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& what) {
-  throw std::invalid_argument(source + ": cable parameter '" + key + "' " + what);
+double read_double(tandem::config::JsonReader& r, const DoubleKey& k) {
+  switch (k.range) {
+    case Range::positive:
+      return r.number_above(k.name, 0.0);
+    case Range::non_negative:
+      return r.number_at_least(k.name, 0.0);
+    case Range::finite:
+      break;
+  }
+  return r.number(k.name);
 }
 
-void check_range(const std::string& source, const char* key, double value, Range range) {
-  if (!std::isfinite(value)) fail(source, key, "must be finite, got " + std::to_string(value));
-  if (range == Range::positive && !(value > 0.0)) fail(source, key, "must be > 0, got " + std::to_string(value));
-  if (range == Range::non_negative && !(value >= 0.0))
-    fail(source, key, "must be >= 0, got " + std::to_string(value));
+CableParams read_cable_params(tandem::config::JsonReader& r) {
+  // Unknown keys first: a misspelt key must not be reported as a missing one only.
+  std::vector<std::string> known = {kMassesKey, kTensionOnlyKey};
+  for (const DoubleKey& k : double_keys()) known.push_back(k.name);
+  r.known_keys(known);
+  CableParams prm;
+  prm.masses_per_cable = static_cast<int>(r.integer_in(kMassesKey, 1, kMaxMassesPerCable));
+  prm.spring_tension_only = r.boolean(kTensionOnlyKey);
+  for (const DoubleKey& k : double_keys()) prm.*(k.field) = read_double(r, k);
+  return prm;
 }
 
 }  // namespace
 
 DerivedConstants derive(const CableParams& prm, const std::string& source) {
-  if (prm.masses_per_cable < 1 || prm.masses_per_cable > kMaxMassesPerCable) {
-    fail(source, kMassesKey,
-         "must be an integer in [1, " + std::to_string(kMaxMassesPerCable) + "], got " +
-             std::to_string(prm.masses_per_cable));
-  }
-  for (const DoubleKey& k : double_keys()) check_range(source, k.name, prm.*(k.field), k.range);
+  load_cable_params(to_json(prm), source);  // the range checks: the loader's, on the same table
 
   DerivedConstants d;
   d.link_area_m2 = prm.cable_diameter_m * prm.spring_rest_length_m;
@@ -97,48 +104,15 @@ tandem::physics::SpringDamperParams spring_params(const CableParams& prm) {
 }
 
 CableParams load_cable_params(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) throw std::invalid_argument(source + ": cable parameters must be a JSON object");
-  std::set<std::string> known = {kMassesKey, kTensionOnlyKey};
-  for (const DoubleKey& k : double_keys()) known.insert(k.name);
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (!known.count(it.key())) fail(source, it.key(), "is unknown");
-  }
-  for (const std::string& key : known) {
-    if (!j.contains(key)) fail(source, key, "is missing");
-  }
-
-  CableParams prm;
-  const nlohmann::json& n = j.at(kMassesKey);
-  if (!n.is_number_integer()) fail(source, kMassesKey, "must be an integer, got " + n.dump());
-  const int64_t n64 = n.get<int64_t>();
-  if (n64 < 1 || n64 > kMaxMassesPerCable) {
-    fail(source, kMassesKey,
-         "must be an integer in [1, " + std::to_string(kMaxMassesPerCable) + "], got " + n.dump());
-  }
-  prm.masses_per_cable = static_cast<int>(n64);
-
-  const nlohmann::json& t = j.at(kTensionOnlyKey);
-  if (!t.is_boolean()) fail(source, kTensionOnlyKey, "must be true or false, got " + t.dump());
-  prm.spring_tension_only = t.get<bool>();
-
-  for (const DoubleKey& k : double_keys()) {
-    const nlohmann::json& v = j.at(k.name);
-    if (!v.is_number()) fail(source, k.name, "must be a number, got " + v.dump());
-    prm.*(k.field) = v.get<double>();
-  }
-  derive(prm, source);  // range checks
-  return prm;
+  return tandem::config::rethrow_as<std::invalid_argument>([&] {
+    tandem::config::JsonReader r(j, source);
+    return read_cable_params(r);
+  });
 }
 
 CableParams load_cable_params_file(const std::string& path, const std::string& json_pointer) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open cable parameter file");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(path + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json doc =
+      tandem::config::rethrow_as<std::invalid_argument>([&] { return tandem::config::read_json_file(path); });
   if (json_pointer.empty()) return load_cable_params(doc, path);
   nlohmann::json::json_pointer ptr;
   try {

@@ -2,9 +2,12 @@
 #include "tandem/controller/controller_params.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <set>
-#include <sstream>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tandem/common/json_reader.hpp"
 
 namespace tandem::controller {
 
@@ -92,115 +95,75 @@ constexpr const char* kFeedforwardKey = "swing_feedforward";
 #undef TANDEM_DF
 #undef TANDEM_IF
 
-[[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& what) {
-  throw ParamError("controller params (" + source + "): key '" + key + "': " + what);
-}
+using config::JsonReader;
 
-std::string full_key(const char* group, const char* key) { return std::string(group) + "." + key; }
+/// Reads the object group by group; every group reader is made once, so its keys are checked once.
+class GroupedReader {
+ public:
+  explicit GroupedReader(JsonReader& root) : root_(root) {
+    // Unknown keys first: a misspelt key must not be reported as a missing one only.
+    std::map<std::string, std::vector<std::string>> layout;
+    for (const auto& f : kDoubleFields) layout[f.group].push_back(f.key);
+    for (const auto& f : kIntFields) layout[f.group].push_back(f.key);
+    layout[kCombinationGroup] = {kCombinationKey, kFeedforwardKey};
+    std::vector<std::string> groups;
+    for (const auto& [g, keys] : layout) groups.push_back(g);
+    root_.known_keys(groups);
+    for (const auto& [g, keys] : layout)
+      if (root_.has(g)) group(g).known_keys(keys);
+  }
+  JsonReader& group(const std::string& name) {
+    auto it = groups_.find(name);
+    if (it == groups_.end()) it = groups_.emplace(name, root_.child(name)).first;
+    return it->second;
+  }
 
-void check_double(const std::string& source, const std::string& key, double v, Rule rule) {
-  std::ostringstream got;
-  got.precision(17);
-  got << v;
-  if (!std::isfinite(v)) fail(source, key, "expected a finite number, got " + got.str());
-  if (rule == Rule::kPositive && !(v > 0.0)) fail(source, key, "expected a number > 0, got " + got.str());
-  if (rule == Rule::kNonNegative && !(v >= 0.0)) fail(source, key, "expected a number >= 0, got " + got.str());
-}
+ private:
+  JsonReader& root_;
+  std::map<std::string, JsonReader> groups_;
+};
 
-void check_int(const std::string& source, const IntField& f, int v) {
-  const std::string key = full_key(f.group, f.key);
-  if (v < f.min || v > f.max)
-    fail(source, key, "expected an integer in [" + std::to_string(f.min) + ", " + std::to_string(f.max) + "], got " +
-                          std::to_string(v));
-  if (f.even && (v % 2) != 0) fail(source, key, "expected an even integer, got " + std::to_string(v));
-}
-
-const nlohmann::json& group_of(const nlohmann::json& j, const std::string& source, const char* group,
-                               const char* key) {
-  if (!j.contains(group)) fail(source, full_key(group, key), "missing (group '" + std::string(group) + "' absent)");
-  const auto& g = j.at(group);
-  if (!g.is_object()) fail(source, group, "expected an object");
-  if (!g.contains(key)) fail(source, full_key(group, key), "missing");
-  return g.at(key);
+ControllerParams read_params(JsonReader& root) {
+  GroupedReader r(root);
+  ControllerParams p;
+  for (const auto& f : kDoubleFields) {
+    JsonReader& g = r.group(f.group);
+    f.ref(p) = f.rule == Rule::kPositive ? g.number_above(f.key, 0.0) : g.number_at_least(f.key, 0.0);
+  }
+  for (const auto& f : kIntFields) {
+    JsonReader& g = r.group(f.group);
+    const int64_t v = g.integer_in(f.key, f.min, f.max);
+    if (f.even && (v % 2) != 0) g.fail_key(f.key, "expected an even integer, got " + std::to_string(v));
+    f.ref(p) = static_cast<int>(v);
+  }
+  {
+    JsonReader& g = r.group(kCombinationGroup);
+    p.combination = g.one_of(kCombinationKey, {"nested", "strict_augmented"}) == "nested" ? Combination::kNested
+                                                                                          : Combination::kStrictAugmented;
+    p.swing_feedforward = g.boolean(kFeedforwardKey);
+  }
+  // Consistency of the values read.
+  JsonReader& distance = r.group("task2_distance");
+  if (!(p.d_min_m < p.d_max_m)) distance.fail_key("d_max_m", "must be greater than task2_distance.d_min_m");
+  if (!(p.h_min_m < p.cable_length_m)) r.group("numerics").fail_key("h_min_m", "must be below geometry.cable_length_m");
+  const double d_cap = 2.0 * std::sqrt(p.cable_length_m * p.cable_length_m - p.h_min_m * p.h_min_m);
+  if (!(p.d_max_m < d_cap))
+    distance.fail_key("d_max_m", "must be below 2 sqrt(l^2 - h_min^2) = " + std::to_string(d_cap) +
+                                     " m (the payload model's reach)");
+  return p;
 }
 
 }  // namespace
 
 ControllerParams ControllerParams::from_json(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object()) throw ParamError("controller params (" + source + "): expected a JSON object at the top level");
-  // Unknown keys first: a misspelt key must not be reported as a missing one only.
-  std::set<std::string> known_groups{kCombinationGroup};
-  std::set<std::string> known_keys{full_key(kCombinationGroup, kCombinationKey),
-                                   full_key(kCombinationGroup, kFeedforwardKey)};
-  for (const auto& f : kDoubleFields) {
-    known_groups.insert(f.group);
-    known_keys.insert(full_key(f.group, f.key));
-  }
-  for (const auto& f : kIntFields) {
-    known_groups.insert(f.group);
-    known_keys.insert(full_key(f.group, f.key));
-  }
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (!known_groups.count(it.key())) fail(source, it.key(), "unknown key");
-    if (!it.value().is_object()) fail(source, it.key(), "expected an object");
-    for (auto kt = it.value().begin(); kt != it.value().end(); ++kt) {
-      const std::string k = it.key() + "." + kt.key();
-      if (!known_keys.count(k)) fail(source, k, "unknown key");
-    }
-  }
-
-  ControllerParams p;
-  for (const auto& f : kDoubleFields) {
-    const auto& v = group_of(j, source, f.group, f.key);
-    const std::string key = full_key(f.group, f.key);
-    if (!v.is_number()) fail(source, key, "expected a number, got " + v.dump());
-    const double x = v.get<double>();
-    check_double(source, key, x, f.rule);
-    f.ref(p) = x;
-  }
-  for (const auto& f : kIntFields) {
-    const auto& v = group_of(j, source, f.group, f.key);
-    const std::string key = full_key(f.group, f.key);
-    if (!v.is_number_integer()) fail(source, key, "expected an integer, got " + v.dump());
-    const auto x = v.get<long long>();
-    if (x < f.min || x > f.max)
-      fail(source, key, "expected an integer in [" + std::to_string(f.min) + ", " + std::to_string(f.max) +
-                            "], got " + std::to_string(x));
-    f.ref(p) = static_cast<int>(x);
-    check_int(source, f, f.ref(p));
-  }
-  {
-    const auto& v = group_of(j, source, kCombinationGroup, kCombinationKey);
-    const std::string key = full_key(kCombinationGroup, kCombinationKey);
-    if (!v.is_string()) fail(source, key, "expected \"nested\" or \"strict_augmented\", got " + v.dump());
-    const auto s = v.get<std::string>();
-    if (s == "nested")
-      p.combination = Combination::kNested;
-    else if (s == "strict_augmented")
-      p.combination = Combination::kStrictAugmented;
-    else
-      fail(source, key, "expected \"nested\" or \"strict_augmented\", got \"" + s + "\"");
-  }
-  {
-    const auto& v = group_of(j, source, kCombinationGroup, kFeedforwardKey);
-    if (!v.is_boolean())
-      fail(source, full_key(kCombinationGroup, kFeedforwardKey), "expected true or false, got " + v.dump());
-    p.swing_feedforward = v.get<bool>();
-  }
-  p.validate(source);
-  return p;
+  return config::rethrow_as<ParamError>([&] {
+    JsonReader root(j, source);
+    return read_params(root);
+  });
 }
 
 ControllerParams ControllerParams::load_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw ParamError("controller params (" + path + "): cannot open the file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(f);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ParamError("controller params (" + path + "): not valid JSON: " + e.what());
-  }
-  return from_json(j, path);
+  return from_json(config::rethrow_as<ParamError>([&] { return config::read_json_file(path); }), path);
 }
 
 nlohmann::json ControllerParams::to_json() const {
@@ -213,17 +176,8 @@ nlohmann::json ControllerParams::to_json() const {
   return j;
 }
 
-void ControllerParams::validate(const std::string& source) const {
-  ControllerParams copy = *this;
-  for (const auto& f : kDoubleFields) check_double(source, full_key(f.group, f.key), f.ref(copy), f.rule);
-  for (const auto& f : kIntFields) check_int(source, f, f.ref(copy));
-  if (!(d_min_m < d_max_m))
-    fail(source, "task2_distance.d_max_m", "must be greater than task2_distance.d_min_m");
-  if (!(h_min_m < cable_length_m)) fail(source, "numerics.h_min_m", "must be below geometry.cable_length_m");
-  const double d_cap = 2.0 * std::sqrt(cable_length_m * cable_length_m - h_min_m * h_min_m);
-  if (!(d_max_m < d_cap))
-    fail(source, "task2_distance.d_max_m",
-         "must be below 2 sqrt(l^2 - h_min^2) = " + std::to_string(d_cap) + " m (the payload model's reach)");
-}
+// The struct is checked by the loader itself (to_json() round-trips exactly), so the ranges and
+// the consistency rules live in one place.
+void ControllerParams::validate(const std::string& source) const { from_json(to_json(), source); }
 
 }  // namespace tandem::controller

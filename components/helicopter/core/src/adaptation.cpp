@@ -4,7 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "json_reader.hpp"
+#include "tandem/common/json_reader.hpp"
 #include "tandem/helicopter/frames.hpp"
 
 namespace tandem::helicopter {
@@ -29,71 +29,77 @@ std::string default_adaptation_gains_path() { return std::string(TANDEM_HELICOPT
 
 AdaptationGains load_adaptation_gains(const std::string& path) { return adaptation_gains_from_json(read_json_file(path), path); }
 
-AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::string& source) {
-  using detail::Section;
+namespace {
+AdaptationGains read_adaptation_gains(config::JsonReader& root) {
   AdaptationGains k;
-  Section root(j, "", source);
-  if (root.string("schema") != "tandem.helicopter.adaptation.v1")
-    root.fail("schema", "must be \"tandem.helicopter.adaptation.v1\"");
-  k.controller_period_s = root.number("controller_period_s", 1e-4, 0.1);
+  root.one_of("schema", {"tandem.helicopter.adaptation.v1"});
+  k.controller_period_s = root.number_in("controller_period_s", 1e-4, 0.1);
   {
-    Section s = root.section("velocity");
-    k.Kv_1_s = s.number("Kv_1_s", 0, 20);
-    k.Kvi_1_s2 = s.number("Kvi_1_s2", 0, 20);
-    k.a_max_m_s2 = s.number("a_max_m_s2", 0.1, 20);
-    k.att_max_rad = s.number("att_max_deg", 1, 60) * kPi / 180.0;
-    s.finish();
+    config::JsonReader s = root.child("velocity");
+    k.Kv_1_s = s.number_in("Kv_1_s", 0, 20);
+    k.Kvi_1_s2 = s.number_in("Kvi_1_s2", 0, 20);
+    k.a_max_m_s2 = s.number_in("a_max_m_s2", 0.1, 20);
+    k.att_max_rad = s.number_in("att_max_deg", 1, 60) * kPi / 180.0;
+    s.done();
   }
   {
-    Section s = root.section("vertical");
-    k.Kz_1_s = s.number("Kz_1_s", 0, 50);
-    k.Kzi_1_s2 = s.number("Kzi_1_s2", 0, 50);
-    k.Z_col_m_s2_rad = s.number("Z_col_m_s2_rad", 1, 1e4);
-    k.cos_floor = s.number("cos_floor", 0.1, 1);
-    s.finish();
+    config::JsonReader s = root.child("vertical");
+    k.Kz_1_s = s.number_in("Kz_1_s", 0, 50);
+    k.Kzi_1_s2 = s.number_in("Kzi_1_s2", 0, 50);
+    k.Z_col_m_s2_rad = s.number_in("Z_col_m_s2_rad", 1, 1e4);
+    k.cos_floor = s.number_in("cos_floor", 0.1, 1);
+    s.done();
   }
   {
-    Section s = root.section("attitude");
-    k.Kphi_1_s = s.number("Kphi_1_s", 0, 200);
-    k.Ktheta_1_s = s.number("Ktheta_1_s", 0, 200);
-    k.rate_max_rad_s = s.number("rate_max_rad_s", 0.01, 20);
-    k.r_max_rad_s = s.number("r_max_rad_s", 0.01, 20);
-    s.finish();
+    config::JsonReader s = root.child("attitude");
+    k.Kphi_1_s = s.number_in("Kphi_1_s", 0, 200);
+    k.Ktheta_1_s = s.number_in("Ktheta_1_s", 0, 200);
+    k.rate_max_rad_s = s.number_in("rate_max_rad_s", 0.01, 20);
+    k.r_max_rad_s = s.number_in("r_max_rad_s", 0.01, 20);
+    s.done();
   }
   {
-    Section s = root.section("rate");
-    k.Kpp = s.number("Kpp_rad_per_rad_s", 0, 1);
-    k.Kip = s.number("Kip_rad_per_rad", 0, 10);
-    k.Kpq = s.number("Kpq_rad_per_rad_s", 0, 1);
-    k.Kiq = s.number("Kiq_rad_per_rad", 0, 10);
-    k.Kpr = s.number("Kpr_rad_per_rad_s", 0, 10);
-    k.Kir = s.number("Kir_rad_per_rad", 0, 100);
-    k.k_cr = s.number("k_cr_rad_rad", -10, 10);
-    s.finish();
+    config::JsonReader s = root.child("rate");
+    k.Kpp = s.number_in("Kpp_rad_per_rad_s", 0, 1);
+    k.Kip = s.number_in("Kip_rad_per_rad", 0, 10);
+    k.Kpq = s.number_in("Kpq_rad_per_rad_s", 0, 1);
+    k.Kiq = s.number_in("Kiq_rad_per_rad", 0, 10);
+    k.Kpr = s.number_in("Kpr_rad_per_rad_s", 0, 10);
+    k.Kir = s.number_in("Kir_rad_per_rad", 0, 100);
+    k.k_cr = s.number_in("k_cr_rad_rad", -10, 10);
+    s.done();
   }
   {
-    Section s = root.section("governor");
-    k.Omega_c_rad_s = s.number("Omega_c_rad_s", 10, 1000);
-    k.Kgp_s_rad = s.number("Kgp_s_rad", 0, 10);
-    k.Kgi_1_rad = s.number("Kgi_1_rad", 0, 10);
-    k.k_ct_1_rad = s.number("k_ct_1_rad", -100, 100);
-    s.finish();
+    config::JsonReader s = root.child("governor");
+    k.Omega_c_rad_s = s.number_in("Omega_c_rad_s", 10, 1000);
+    k.Kgp_s_rad = s.number_in("Kgp_s_rad", 0, 10);
+    k.Kgi_1_rad = s.number_in("Kgi_1_rad", 0, 10);
+    k.k_ct_1_rad = s.number_in("k_ct_1_rad", -100, 100);
+    s.done();
   }
   {
-    Section s = root.section("ground");
-    k.takeoff_climb_rate_m_s = s.number("takeoff_climb_rate_m_s", 0, 5);
-    k.d_col_landed_rad = s.number("d_col_landed_rad", -0.2, 0.2);
-    s.finish();
+    config::JsonReader s = root.child("ground");
+    k.takeoff_climb_rate_m_s = s.number_in("takeoff_climb_rate_m_s", 0, 5);
+    k.d_col_landed_rad = s.number_in("d_col_landed_rad", -0.2, 0.2);
+    s.done();
   }
   {
-    Section s = root.section("load_feedforward");
+    config::JsonReader s = root.child("load_feedforward");
     k.load_ff_enabled = s.boolean("enabled");
-    k.load_ff_gain = s.number("gain", 0, 1);
-    k.load_ff_filter_time_constant_s = s.number("filter_time_constant_s", 0, 10);
-    s.finish();
+    k.load_ff_gain = s.number_in("gain", 0, 1);
+    k.load_ff_filter_time_constant_s = s.number_in("filter_time_constant_s", 0, 10);
+    s.done();
   }
-  root.finish();
+  root.done();
   return k;
+}
+}  // namespace
+
+AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::string& source) {
+  return config::rethrow_as<ParamError>([&] {
+    config::JsonReader root(j, source);
+    return read_adaptation_gains(root);
+  });
 }
 
 Feedforward feedforward_from_trim(const TrimResult& t, double g_m_s2) {

@@ -3,12 +3,13 @@
 #include "tandem/helicopter/params.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "json_reader.hpp"
+#include "tandem/common/json_reader.hpp"
 
 namespace tandem::helicopter {
+
+using config::JsonReader;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -22,184 +23,178 @@ double Params::g_i() const { return (l_tr_m - R_mr_m - R_tr_m) / h_tr_m; }
 double Params::g_f() const { return (l_tr_m - R_mr_m + R_tr_m) / h_tr_m; }
 
 nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ParamError(path + ": cannot open file");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ParamError(path + ": JSON parse error: " + e.what());
-  }
+  return config::rethrow_as<ParamError>([&] { return config::read_json_file(path); });
 }
 
 std::string default_params_path() { return std::string(TANDEM_HELICOPTER_PARAMS_DIR) + "/xcell60.json"; }
 
 Params load_params(const std::string& path) { return params_from_json(read_json_file(path), path); }
 
-Params params_from_json(const nlohmann::json& j, const std::string& source) {
-  using detail::Section;
+namespace {
+
+/// An array of at least 2 numbers, each in [lo, hi].
+std::vector<double> read_list(JsonReader& table, const std::string& key, double lo, double hi) {
+  JsonReader a = table.child(key);
+  if (a.array_size() < 2) a.fail("expected an array of at least 2 numbers, got " + JsonReader::describe(a.json()));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < a.array_size(); ++i) out.push_back(a.element(i).as_number_in(lo, hi));
+  return out;
+}
+
+Params read_params(JsonReader& root) {
   Params p;
-  Section root(j, "", source);
-  if (root.string("schema") != "tandem.helicopter.params.v1") root.fail("schema", "must be \"tandem.helicopter.params.v1\"");
+  root.one_of("schema", {"tandem.helicopter.params.v1"});
 
   {
-    Section s = root.section("mass_properties");
-    p.m_kg = s.number("m_kg", 0.1, 1000);
-    p.Ixx_kg_m2 = s.number("Ixx_kg_m2", 1e-4, 1000);
-    p.Iyy_kg_m2 = s.number("Iyy_kg_m2", 1e-4, 1000);
-    p.Izz_kg_m2 = s.number("Izz_kg_m2", 1e-4, 1000);
-    s.finish();
+    JsonReader s = root.child("mass_properties");
+    p.m_kg = s.number_in("m_kg", 0.1, 1000);
+    p.Ixx_kg_m2 = s.number_in("Ixx_kg_m2", 1e-4, 1000);
+    p.Iyy_kg_m2 = s.number_in("Iyy_kg_m2", 1e-4, 1000);
+    p.Izz_kg_m2 = s.number_in("Izz_kg_m2", 1e-4, 1000);
+    s.done();
   }
   {
-    Section s = root.section("main_rotor");
-    p.Omega_nom_rad_s = s.number("Omega_nom_rad_s", 10, 1000);
-    p.R_mr_m = s.number("R_mr_m", 0.05, 10);
-    p.c_mr_m = s.number("c_mr_m", 0.001, 1);
-    p.a_mr_1_rad = s.number("a_mr_1_rad", 0.5, 7.0);
-    p.C_D0 = s.number("C_D0", 0, 0.2);
-    p.C_T_max = s.number("C_T_max", 1e-4, 0.05);
-    p.I_beta_mr_kg_m2 = s.number("I_beta_mr_kg_m2", 1e-5, 100);
-    p.K_beta_N_m_rad = s.number("K_beta_N_m_rad", 0, 1e4);
-    p.gamma_fb = s.number("gamma_fb", 0.01, 20);
-    p.A_nom_rad_rad = s.number("A_nom_rad_rad", 0, 20);
-    p.B_nom_rad_rad = s.number("B_nom_rad_rad", 0, 20);
-    p.K_mu = s.number("K_mu", 0, 5);
-    p.eta_w = s.number("eta_w", 0.5, 1.5);
-    p.h_mr_m = s.number("h_mr_m", 0, 2);
-    s.finish();
+    JsonReader s = root.child("main_rotor");
+    p.Omega_nom_rad_s = s.number_in("Omega_nom_rad_s", 10, 1000);
+    p.R_mr_m = s.number_in("R_mr_m", 0.05, 10);
+    p.c_mr_m = s.number_in("c_mr_m", 0.001, 1);
+    p.a_mr_1_rad = s.number_in("a_mr_1_rad", 0.5, 7.0);
+    p.C_D0 = s.number_in("C_D0", 0, 0.2);
+    p.C_T_max = s.number_in("C_T_max", 1e-4, 0.05);
+    p.I_beta_mr_kg_m2 = s.number_in("I_beta_mr_kg_m2", 1e-5, 100);
+    p.K_beta_N_m_rad = s.number_in("K_beta_N_m_rad", 0, 1e4);
+    p.gamma_fb = s.number_in("gamma_fb", 0.01, 20);
+    p.A_nom_rad_rad = s.number_in("A_nom_rad_rad", 0, 20);
+    p.B_nom_rad_rad = s.number_in("B_nom_rad_rad", 0, 20);
+    p.K_mu = s.number_in("K_mu", 0, 5);
+    p.eta_w = s.number_in("eta_w", 0.5, 1.5);
+    p.h_mr_m = s.number_in("h_mr_m", 0, 2);
+    s.done();
   }
   {
-    Section s = root.section("tail_rotor");
-    p.R_tr_m = s.number("R_tr_m", 0.01, 2);
-    p.c_tr_m = s.number("c_tr_m", 0.001, 0.5);
-    p.a_tr_1_rad = s.number("a_tr_1_rad", 0.5, 7.0);
-    p.C_D0_tr = s.number("C_D0_tr", 0, 0.2);
-    p.C_T_max_tr = s.number("C_T_max_tr", 1e-4, 0.2);
-    p.n_tr = s.number("n_tr", 0.1, 20);
-    p.d_r_trim_rad = s.number("d_r_trim_rad", -0.5, 0.5);
-    p.l_tr_m = s.number("l_tr_m", 0.05, 10);
-    p.h_tr_m = s.number("h_tr_m", 1e-3, 2);
-    Section t = s.section("derivative_table");
-    auto read_list = [&](const std::string& key, double lo, double hi) {
-      const nlohmann::json& a = t.raw(key);
-      if (!a.is_array() || a.size() < 2) t.fail(t.full(key), "must be an array of at least 2 numbers");
-      std::vector<double> out;
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        const std::string k = key + "[" + std::to_string(i) + "]";
-        if (!a[i].is_number()) t.fail(t.full(k), "must be a number");
-        out.push_back(t.check(k, a[i].get<double>(), lo, hi));
-      }
-      return out;
-    };
-    p.tail_table.U_eq_m_s = read_list("U_eq_m_s", 0, 200);
-    p.tail_table.Y_dr_m_s2_rad = read_list("Y_dr_m_s2_rad", -100, 0);
-    p.tail_table.Y_v_1_s = read_list("Y_v_1_s", -10, 0);
-    p.tail_table.reference_density_kg_m3 = t.number("reference_density_kg_m3", 0.5, 1.5);
+    JsonReader s = root.child("tail_rotor");
+    p.R_tr_m = s.number_in("R_tr_m", 0.01, 2);
+    p.c_tr_m = s.number_in("c_tr_m", 0.001, 0.5);
+    p.a_tr_1_rad = s.number_in("a_tr_1_rad", 0.5, 7.0);
+    p.C_D0_tr = s.number_in("C_D0_tr", 0, 0.2);
+    p.C_T_max_tr = s.number_in("C_T_max_tr", 1e-4, 0.2);
+    p.n_tr = s.number_in("n_tr", 0.1, 20);
+    p.d_r_trim_rad = s.number_in("d_r_trim_rad", -0.5, 0.5);
+    p.l_tr_m = s.number_in("l_tr_m", 0.05, 10);
+    p.h_tr_m = s.number_in("h_tr_m", 1e-3, 2);
+    JsonReader t = s.child("derivative_table");
+    p.tail_table.U_eq_m_s = read_list(t, "U_eq_m_s", 0, 200);
+    p.tail_table.Y_dr_m_s2_rad = read_list(t, "Y_dr_m_s2_rad", -100, 0);
+    p.tail_table.Y_v_1_s = read_list(t, "Y_v_1_s", -10, 0);
+    p.tail_table.reference_density_kg_m3 = t.number_in("reference_density_kg_m3", 0.5, 1.5);
     const std::size_t n = p.tail_table.U_eq_m_s.size();
-    if (p.tail_table.Y_dr_m_s2_rad.size() != n) t.fail(t.full("Y_dr_m_s2_rad"), "must have as many entries as U_eq_m_s");
-    if (p.tail_table.Y_v_1_s.size() != n) t.fail(t.full("Y_v_1_s"), "must have as many entries as U_eq_m_s");
+    if (p.tail_table.Y_dr_m_s2_rad.size() != n) t.fail_key("Y_dr_m_s2_rad", "must have as many entries as U_eq_m_s");
+    if (p.tail_table.Y_v_1_s.size() != n) t.fail_key("Y_v_1_s", "must have as many entries as U_eq_m_s");
     for (std::size_t i = 1; i < n; ++i) {
       if (!(p.tail_table.U_eq_m_s[i] > p.tail_table.U_eq_m_s[i - 1]))
-        t.fail(t.full("U_eq_m_s[" + std::to_string(i) + "]"), "must be strictly increasing");
+        t.fail_key("U_eq_m_s[" + std::to_string(i) + "]", "must be strictly increasing");
     }
-    t.finish();
-    s.finish();
+    t.done();
+    s.done();
   }
   {
-    Section s = root.section("vertical_fin");
-    p.S_vf_m2 = s.number("S_vf_m2", 0, 1);
-    p.C_La_vf_1_rad = s.number("C_La_vf_1_rad", 0, 7);
-    p.eps_vf_tr = s.number("eps_vf_tr", 0, 1);
-    s.finish();
+    JsonReader s = root.child("vertical_fin");
+    p.S_vf_m2 = s.number_in("S_vf_m2", 0, 1);
+    p.C_La_vf_1_rad = s.number_in("C_La_vf_1_rad", 0, 7);
+    p.eps_vf_tr = s.number_in("eps_vf_tr", 0, 1);
+    s.done();
   }
   {
-    Section s = root.section("horizontal_stabilizer");
-    p.S_ht_m2 = s.number("S_ht_m2", 0, 1);
-    p.C_La_ht_1_rad = s.number("C_La_ht_1_rad", 0, 7);
-    p.l_ht_m = s.number("l_ht_m", 0, 10);
-    s.finish();
+    JsonReader s = root.child("horizontal_stabilizer");
+    p.S_ht_m2 = s.number_in("S_ht_m2", 0, 1);
+    p.C_La_ht_1_rad = s.number_in("C_La_ht_1_rad", 0, 7);
+    p.l_ht_m = s.number_in("l_ht_m", 0, 10);
+    s.done();
   }
   {
-    Section s = root.section("fuselage");
-    p.S_x_fus_m2 = s.number("S_x_fus_m2", 0, 10);
-    p.S_y_fus_m2 = s.number("S_y_fus_m2", 0, 10);
-    p.S_z_fus_m2 = s.number("S_z_fus_m2", 0, 10);
-    s.finish();
+    JsonReader s = root.child("fuselage");
+    p.S_x_fus_m2 = s.number_in("S_x_fus_m2", 0, 10);
+    p.S_y_fus_m2 = s.number_in("S_y_fus_m2", 0, 10);
+    p.S_z_fus_m2 = s.number_in("S_z_fus_m2", 0, 10);
+    s.done();
   }
   {
-    Section s = root.section("engine");
-    p.P_max_W = s.number("P_max_W", 1, 1e6);
-    p.P_idle_W = s.number("P_idle_W", 0, p.P_max_W);
-    p.I_rot_kg_m2 = s.number("I_rot_kg_m2", 1e-4, 100);
-    p.Omega_min_rad_s = s.number("Omega_min_rad_s", 0.1, p.Omega_nom_rad_s);
-    s.finish();
+    JsonReader s = root.child("engine");
+    p.P_max_W = s.number_in("P_max_W", 1, 1e6);
+    p.P_idle_W = s.number_in("P_idle_W", 0, p.P_max_W);
+    p.I_rot_kg_m2 = s.number_in("I_rot_kg_m2", 1e-4, 100);
+    p.Omega_min_rad_s = s.number_in("Omega_min_rad_s", 0.1, p.Omega_nom_rad_s);
+    s.done();
   }
   {
-    Section s = root.section("actuators");
-    p.d_col_max_rad = s.number("d_col_max_rad", 0.01, 0.5);
-    p.d_lat_max_rad = s.number("d_lat_max_rad", 0.01, 0.5);
-    p.d_lon_max_rad = s.number("d_lon_max_rad", 0.01, 0.5);
-    p.d_r_cmd_max_rad = s.number("d_r_cmd_max_rad", 0.01, 1.0);
-    p.swash_w_z_rad_s = s.number("swash_w_z_rad_s", 1, 1e4);
-    p.swash_w_p_rad_s = s.number("swash_w_p_rad_s", 1, 1e4);
-    p.swash_w_n_rad_s = s.number("swash_w_n_rad_s", 1, 1e4);
-    p.swash_zeta = s.number("swash_zeta", 0.05, 5);
-    p.tail_w_n_rad_s = s.number("tail_w_n_rad_s", 1, 1e4);
-    p.tail_zeta = s.number("tail_zeta", 0.05, 5);
-    s.finish();
+    JsonReader s = root.child("actuators");
+    p.d_col_max_rad = s.number_in("d_col_max_rad", 0.01, 0.5);
+    p.d_lat_max_rad = s.number_in("d_lat_max_rad", 0.01, 0.5);
+    p.d_lon_max_rad = s.number_in("d_lon_max_rad", 0.01, 0.5);
+    p.d_r_cmd_max_rad = s.number_in("d_r_cmd_max_rad", 0.01, 1.0);
+    p.swash_w_z_rad_s = s.number_in("swash_w_z_rad_s", 1, 1e4);
+    p.swash_w_p_rad_s = s.number_in("swash_w_p_rad_s", 1, 1e4);
+    p.swash_w_n_rad_s = s.number_in("swash_w_n_rad_s", 1, 1e4);
+    p.swash_zeta = s.number_in("swash_zeta", 0.05, 5);
+    p.tail_w_n_rad_s = s.number_in("tail_w_n_rad_s", 1, 1e4);
+    p.tail_zeta = s.number_in("tail_zeta", 0.05, 5);
+    s.done();
   }
   {
-    Section s = root.section("inflow_solver");
-    p.lambda0_first_call = s.number("lambda0_first_call", -1, 1);
-    p.relaxation_f_j = s.number("relaxation_f_j", 0.05, 1.0);
-    p.inflow_tolerance = s.number("tolerance", 1e-15, 1e-3);
-    p.inflow_max_iterations = s.integer("max_iterations", 1, 1000);
-    p.bisection_halvings = s.integer("bisection_halvings", 10, 200);
-    p.eps_lambda = s.number("eps_lambda", 1e-6, 0.1);
-    s.finish();
+    JsonReader s = root.child("inflow_solver");
+    p.lambda0_first_call = s.number_in("lambda0_first_call", -1, 1);
+    p.relaxation_f_j = s.number_in("relaxation_f_j", 0.05, 1.0);
+    p.inflow_tolerance = s.number_in("tolerance", 1e-15, 1e-3);
+    p.inflow_max_iterations = static_cast<int>(s.integer_in("max_iterations", 1, 1000));
+    p.bisection_halvings = static_cast<int>(s.integer_in("bisection_halvings", 10, 200));
+    p.eps_lambda = s.number_in("eps_lambda", 1e-6, 0.1);
+    s.done();
   }
   {
-    Section s = root.section("load_joint");
-    p.l_joint_m = s.number("l_joint_m", 0, 5);
-    s.finish();
+    JsonReader s = root.child("load_joint");
+    p.l_joint_m = s.number_in("l_joint_m", 0, 5);
+    s.done();
   }
   {
-    Section s = root.section("corrections");
+    JsonReader s = root.child("corrections");
     p.corrections.c1_flap_away_from_side_wind = s.boolean("C1_flap_away_from_side_wind");
     p.corrections.c2_stabilizer_lift_minus_sign = s.boolean("C2_stabilizer_lift_minus_sign");
     p.corrections.c3_fuselage_downwash_minus_sign = s.boolean("C3_fuselage_downwash_minus_sign");
     p.corrections.c4_rotor_speed_minus_r_dot = s.boolean("C4_rotor_speed_minus_r_dot");
     p.corrections.c5_tail_mu_square_root = s.boolean("C5_tail_mu_square_root");
-    s.finish();
+    s.done();
   }
   {
-    Section s = root.section("ground_contact");
+    JsonReader s = root.child("ground_contact");
     GroundContactParams& g = p.ground;
     g.enabled = s.boolean("enabled");
-    g.ground_height_world_m = s.number("ground_height_world_m", -1e4, 1e4);
-    const nlohmann::json& pts = s.raw("contact_points_body_flu_m");
-    if (!pts.is_array() || pts.size() != kNumSkidContacts)
-      s.fail(s.full("contact_points_body_flu_m"), "must be an array of 4 points [x, y, z]");
+    g.ground_height_world_m = s.number_in("ground_height_world_m", -1e4, 1e4);
+    JsonReader pts = s.child("contact_points_body_flu_m");
+    if (pts.array_size() != kNumSkidContacts) pts.fail("expected an array of 4 points [x, y, z]");
     for (int i = 0; i < kNumSkidContacts; ++i) {
-      const std::string k = "contact_points_body_flu_m[" + std::to_string(i) + "]";
-      const nlohmann::json& pt = pts[i];
-      if (!pt.is_array() || pt.size() != 3) s.fail(s.full(k), "must be [x, y, z] in metres");
-      for (int c = 0; c < 3; ++c) {
-        const std::string kc = k + "[" + std::to_string(c) + "]";
-        if (!pt[c].is_number()) s.fail(s.full(kc), "must be a number");
-        g.contact_points_body_flu_m[i][c] = s.check(kc, pt[c].get<double>(), -5, 5);
-      }
-      if (!(g.contact_points_body_flu_m[i].z() < 0))
-        s.fail(s.full(k + "[2]"), "must be below the CG (negative z in FLU)");
+      const JsonReader pt = pts.element(i);
+      if (pt.array_size() != 3) pt.fail("expected [x, y, z] in metres");
+      for (int c = 0; c < 3; ++c) g.contact_points_body_flu_m[i][c] = pt.element(c).as_number_in(-5, 5);
+      if (!(g.contact_points_body_flu_m[i].z() < 0)) pt.element(2).fail("must be below the CG (negative z in FLU)");
     }
-    g.k_normal_N_m = s.number("k_normal_N_m", 10, 1e6);
-    g.c_normal_N_s_m = s.number("c_normal_N_s_m", 0, 1e5);
-    g.k_tangential_N_m = s.number("k_tangential_N_m", 10, 1e6);
-    g.c_tangential_N_s_m = s.number("c_tangential_N_s_m", 0, 1e5);
-    g.friction_coefficient = s.number("friction_coefficient", 0, 3);
-    s.finish();
+    g.k_normal_N_m = s.number_in("k_normal_N_m", 10, 1e6);
+    g.c_normal_N_s_m = s.number_in("c_normal_N_s_m", 0, 1e5);
+    g.k_tangential_N_m = s.number_in("k_tangential_N_m", 10, 1e6);
+    g.c_tangential_N_s_m = s.number_in("c_tangential_N_s_m", 0, 1e5);
+    g.friction_coefficient = s.number_in("friction_coefficient", 0, 3);
+    s.done();
   }
-  root.finish();
+  root.done();
   return p;
+}
+
+}  // namespace
+
+Params params_from_json(const nlohmann::json& j, const std::string& source) {
+  return config::rethrow_as<ParamError>([&] {
+    JsonReader root(j, source);
+    return read_params(root);
+  });
 }
 
 }  // namespace tandem::helicopter

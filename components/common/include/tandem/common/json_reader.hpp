@@ -32,6 +32,17 @@ inline nlohmann::json read_json_file(const std::string& path) {
   }
 }
 
+/// Runs `load` and rethrows a ConfigError as `Error` with the same message: the core loaders read
+/// through JsonReader but keep the exception type their public headers document.
+template <class Error, class Load>
+auto rethrow_as(Load&& load) {
+  try {
+    return load();
+  } catch (const ConfigError& e) {
+    throw Error(e.what());
+  }
+}
+
 class JsonReader {
  public:
   JsonReader(const nlohmann::json& value, std::string file, std::string path = "$")
@@ -69,16 +80,24 @@ class JsonReader {
   double number(const std::string& key) { return number_value(take(key), key); }
   double number(const std::string& key, double fallback) { return has_mark(key) ? number(key) : fallback; }
   /// A number in [lo, hi].
-  double number_in(const std::string& key, double lo, double hi) {
-    const double v = number(key);
-    if (!(v >= lo && v <= hi))
-      fail_key(key, "value " + nlohmann::json(v).dump() + " is outside [" + nlohmann::json(lo).dump() + ", " +
-                        nlohmann::json(hi).dump() + "]");
-    return v;
-  }
+  double number_in(const std::string& key, double lo, double hi) { return check_in(key, number(key), lo, hi); }
   double number_in(const std::string& key, double lo, double hi, double fallback) {
     return has_mark(key) ? number_in(key, lo, hi) : fallback;
   }
+  /// A number > lo (an open bound, e.g. a mass or a length that must be positive).
+  double number_above(const std::string& key, double lo) {
+    const double v = number(key);
+    if (!(v > lo)) fail_key(key, "value " + nlohmann::json(v).dump() + " is not > " + nlohmann::json(lo).dump());
+    return v;
+  }
+  /// A number >= lo, unbounded above.
+  double number_at_least(const std::string& key, double lo) {
+    const double v = number(key);
+    if (!(v >= lo)) fail_key(key, "value " + nlohmann::json(v).dump() + " is not >= " + nlohmann::json(lo).dump());
+    return v;
+  }
+  /// This reader's own value as a number in [lo, hi] (an array element, see element()).
+  double as_number_in(double lo, double hi) const { return check_in("", number_value(value_, ""), lo, hi); }
   int64_t integer(const std::string& key) {
     const auto& v = take(key);
     if (!v.is_number_integer()) fail_key(key, "expected an integer, got " + describe(v));
@@ -133,6 +152,12 @@ class JsonReader {
   /// Marks a key as known without reading it (it is handed to another loader).
   const nlohmann::json& raw(const std::string& key) { return take(key); }
   void ignore(const std::string& key) { seen_.insert(key); }
+  /// Declares every key the object may hold and fails now on any other, before anything is read:
+  /// a misspelt key is then reported as unknown, not its correct spelling as missing.
+  void known_keys(const std::vector<std::string>& keys) {
+    for (const auto& k : keys) ignore(k);
+    done();
+  }
 
   /// Fails if the object has a key nobody read: a typo must not pass silently.
   void done() const {
@@ -164,11 +189,22 @@ class JsonReader {
     if (!value_.contains(key)) fail_key(key, "missing");
     return value_.at(key);
   }
+  /// Fails at `key`, or at this reader's own path when `key` is empty.
+  [[noreturn]] void fail_at(const std::string& key, const std::string& what) const {
+    if (key.empty()) fail(what);
+    fail_key(key, what);
+  }
   double number_value(const nlohmann::json& v, const std::string& key) const {
-    if (!v.is_number()) fail_key(key, "expected a number, got " + describe(v));
+    if (!v.is_number()) fail_at(key, "expected a number, got " + describe(v));
     const double d = v.get<double>();
-    if (!std::isfinite(d)) fail_key(key, "expected a finite number");
+    if (!std::isfinite(d)) fail_at(key, "expected a finite number");
     return d;
+  }
+  double check_in(const std::string& key, double v, double lo, double hi) const {
+    if (!(v >= lo && v <= hi))
+      fail_at(key, "value " + nlohmann::json(v).dump() + " is outside [" + nlohmann::json(lo).dump() + ", " +
+                       nlohmann::json(hi).dump() + "]");
+    return v;
   }
   std::string check_one_of(const std::string& key, const std::string& v, const std::vector<std::string>& allowed) {
     for (const auto& a : allowed)
