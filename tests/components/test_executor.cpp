@@ -294,6 +294,8 @@ TEST(LockstepExecutor, ProgressBatchingChangesNoDigestAndNeverDeadlocksTheWindow
   std::optional<std::vector<uint64_t>> reference;
   for (auto [window, every] : {std::pair{16u, 1u}, std::pair{4u, 8u}, std::pair{16u, 64u}}) {
     auto pa = tr::make_participant({tr::Vendor::Local, 79}), pb = tr::make_participant({tr::Vendor::Local, 79});
+    auto observer = tr::make_participant({tr::Vendor::Local, 79});
+    auto recorder = progress_recorder(*observer);
     const std::vector<rt::RosterMember> roster = {{1, "producer", "a"}, {2, "consumer", "b"}};
     DigestLog log_a, log_b;
     rt::RunOptions o;
@@ -319,6 +321,12 @@ TEST(LockstepExecutor, ProgressBatchingChangesNoDigestAndNeverDeadlocksTheWindow
     both.insert(both.end(), log_b.per_component[2].begin(), log_b.per_component[2].end());
     ASSERT_EQ(both.size(), 1200u);
     if (!reference) reference = both;
+    // Samples that go out early (after a wait) say RUNNING once a step is done.
+    for (const msg::Progress& p : recorder.take()) {
+      if (p.state == msg::ProgressState::PROGRESS_READY) {
+        EXPECT_EQ(p.last_completed_step, -1) << "component " << p.component_id;
+      }
+    }
     EXPECT_EQ(both, *reference) << "window " << window << " every " << every;
   }
 }

@@ -99,10 +99,16 @@ struct Executor::Impl {
     l.progress.write(p);
   }
 
+  /// The state a repeated Progress carries: RUNNING once a step is done, even if none was
+  /// published yet.
+  static msg::ProgressState current_state(const Local& l) {
+    return l.state == msg::ProgressState::PROGRESS_READY && l.next_k > 0 ? msg::ProgressState::PROGRESS_RUNNING : l.state;
+  }
+
   /// Publishes, for every local member, the steps completed since its last Progress.
   void publish_unpublished() {
     for (auto& l : locals) {
-      if (!l->unpublished_digests.empty()) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, l->state);
+      if (!l->unpublished_digests.empty()) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, current_state(*l));
     }
   }
   bool has_unpublished() const {
@@ -113,7 +119,7 @@ struct Executor::Impl {
     const auto now = Clock::now();
     if (now - last_heartbeat < lease / 4) return;
     last_heartbeat = now;
-    for (auto& l : locals) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, l->state);
+    for (auto& l : locals) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, current_state(*l));
   }
 
   /// Takes every Progress sample; aborts on ABORT from anyone or on a regressed step.
