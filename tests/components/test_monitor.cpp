@@ -61,3 +61,16 @@ TEST(DetectionLog, NeverActiveIsEmpty) {
   EXPECT_TRUE(log.to_json().is_array());
   EXPECT_TRUE(log.to_json().empty());
 }
+
+TEST(SignalRange, EmptyIsNullAndValuesGiveTheirExtremes) {
+  tandem::app::SignalRange r;
+  EXPECT_TRUE(r.to_json().is_null());
+  for (double x : {4.0, -2.5, 7.25, 0.0}) r.add(x);
+  EXPECT_EQ(r.n, 4u);
+  EXPECT_EQ(r.to_json()["min"].get<double>(), -2.5);
+  EXPECT_EQ(r.to_json()["max"].get<double>(), 7.25);
+  tandem::app::SignalRange one;
+  one.add(3.0);  // a first sample sets both ends, whatever the initial values
+  EXPECT_EQ(one.to_json()["min"].get<double>(), 3.0);
+  EXPECT_EQ(one.to_json()["max"].get<double>(), 3.0);
+}

@@ -80,13 +80,12 @@ void Monitor::step(runtime::StepIO& io) {
   const double share = fsum > 0 ? f1->norm_n / fsum : 0.5;
   ++n_;
   for (int a = 0; a < 3; ++a) sq_err_[a] += err[a] * err[a];
-  d_min_ = std::min(d_min_, d);
-  d_max_ = std::max(d_max_, d);
+  d_.add(d);
   if (t >= kSettleS) {
     ++n_settled_;
     for (int a = 0; a < 3; ++a) sq_err_settled_[a] += err[a] * err[a];
-    d_min_settled_ = std::min(d_min_settled_, d);
-    d_max_settled_ = std::max(d_max_settled_, d);
+    d_settled_.add(d);
+    if (tm && tm->active_obstacles == 0) d_settled_task1_inactive_.add(d);
   }
   for (auto& ph : phases_) {
     if (t < ph.t_start_s || t >= ph.t_end_s) continue;
@@ -147,9 +146,9 @@ nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const st
                           {"z", n ? std::sqrt(sq[2] / n) : 0.0}};
   };
   s["payload_tracking_rms_m"] = {{"whole_run", rms(sq_err_, n_)}, {"after_20_s", rms(sq_err_settled_, n_settled_)}};
-  s["distance_d_m"] = {{"whole_run", {{"min", d_min_}, {"max", d_max_}}},
-                       {"after_20_s", n_settled_ ? nlohmann::json{{"min", d_min_settled_}, {"max", d_max_settled_}}
-                                                 : nlohmann::json(nullptr)}};
+  s["distance_d_m"] = {{"whole_run", d_.to_json()},
+                       {"after_20_s", d_settled_.to_json()},
+                       {"after_20_s_task1_inactive", d_settled_task1_inactive_.to_json()}};
   nlohmann::json phases = nlohmann::json::array();
   for (const auto& ph : phases_) {
     phases.push_back({{"t_start_s", ph.t_start_s},

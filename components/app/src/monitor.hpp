@@ -7,6 +7,7 @@
 //   after the run, summary.json with figures measured from the run.
 // As a roster member it is flow-controlled like everyone else, so it never misses a frame.
 #pragma once
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,18 @@
 #include "tandem/runtime/executor.hpp"
 
 namespace tandem::app {
+
+/// The range of a signal over the samples it was given; JSON null when it was given none.
+struct SignalRange {
+  double min = 0, max = 0;
+  uint64_t n = 0;
+  void add(double x) {
+    min = n ? std::min(min, x) : x;
+    max = n ? std::max(max, x) : x;
+    ++n;
+  }
+  nlohmann::json to_json() const { return n ? nlohmann::json{{"min", min}, {"max", max}} : nlohmann::json(nullptr); }
+};
 
 /// Obstacle detections of a run: activations of task 1 separated by less than `gap_s` form one
 /// detection, so a formation grazing the activation radius reports one detection, not dozens.
@@ -76,7 +89,9 @@ class Monitor final : public runtime::Component {
 
   uint64_t n_ = 0, n_settled_ = 0;
   double sq_err_[3] = {0, 0, 0}, sq_err_settled_[3] = {0, 0, 0};
-  double d_min_ = 1e300, d_max_ = -1e300, d_min_settled_ = 1e300, d_max_settled_ = -1e300;
+  // d over the run, after 20 s, and after 20 s while task 1 is inactive (controller-notes: d
+  // rests in the band and leaves it only while an obstacle is avoided).
+  SignalRange d_, d_settled_, d_settled_task1_inactive_;
   std::vector<Phase> phases_;
   std::map<std::pair<uint32_t, uint32_t>, Track> obstacle_distance_;
   DetectionLog detections_;
