@@ -99,16 +99,10 @@ struct Executor::Impl {
     l.progress.write(p);
   }
 
-  /// The state a repeated Progress carries: RUNNING once a step is done, even if none was
-  /// published yet.
-  static msg::ProgressState current_state(const Local& l) {
-    return l.state == msg::ProgressState::PROGRESS_READY && l.next_k > 0 ? msg::ProgressState::PROGRESS_RUNNING : l.state;
-  }
-
   /// Publishes, for every local member, the steps completed since its last Progress.
   void publish_unpublished() {
     for (auto& l : locals) {
-      if (!l->unpublished_digests.empty()) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, current_state(*l));
+      if (!l->unpublished_digests.empty()) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, l->state);
     }
   }
   bool has_unpublished() const {
@@ -119,7 +113,7 @@ struct Executor::Impl {
     const auto now = Clock::now();
     if (now - last_heartbeat < lease / 4) return;
     last_heartbeat = now;
-    for (auto& l : locals) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, current_state(*l));
+    for (auto& l : locals) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, l->state);
   }
 
   /// Takes every Progress sample; aborts on ABORT from anyone or on a regressed step.
@@ -314,6 +308,8 @@ struct Executor::Impl {
     if (opt.on_digest) opt.on_digest(l.member.component_id, k, l.last_digest);
     ++l.next_k;
     l.done = l.next_k >= opt.steps;
+    // RUNNING from the first step on, also in a Progress that goes out before the first batch.
+    if (l.state == msg::ProgressState::PROGRESS_READY) l.state = msg::ProgressState::PROGRESS_RUNNING;
     // Lock-step: every P steps, with their digests. Async runs publish at 10 Hz: there
     // Progress only carries liveliness and the latest digest.
     bool due = l.done;
