@@ -8,6 +8,8 @@ set(tandem_component_dirs
   cable/core
   controller/core
   kinematic/core
+  scenario
+  shells
   app
 )
 foreach(dir IN LISTS tandem_component_dirs)

@@ -1,7 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "deployment.hpp"
-#include "tandem/app/components.hpp"
+#include "tandem/app/builtin_components.hpp"
+#include "tandem/shells/shells.hpp"
 #include "tandem/common/json_reader.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 
 #include "monitor.hpp"
 
-using tandem::app::DetectionLog;
+using tandem::shells::DetectionLog;
 
 namespace {
 constexpr double kPeriodS = 1.0 / 60.0;
@@ -63,13 +63,13 @@ TEST(DetectionLog, NeverActiveIsEmpty) {
 }
 
 TEST(SignalRange, EmptyIsNullAndValuesGiveTheirExtremes) {
-  tandem::app::SignalRange r;
+  tandem::shells::SignalRange r;
   EXPECT_TRUE(r.to_json().is_null());
   for (double x : {4.0, -2.5, 7.25, 0.0}) r.add(x);
   EXPECT_EQ(r.n, 4u);
   EXPECT_EQ(r.to_json()["min"].get<double>(), -2.5);
   EXPECT_EQ(r.to_json()["max"].get<double>(), 7.25);
-  tandem::app::SignalRange one;
+  tandem::shells::SignalRange one;
   one.add(3.0);  // a first sample sets both ends, whatever the initial values
   EXPECT_EQ(one.to_json()["min"].get<double>(), 3.0);
   EXPECT_EQ(one.to_json()["max"].get<double>(), 3.0);

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "tandem/app/scenario.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/common/json_reader.hpp"
 
 namespace {
@@ -21,7 +21,7 @@ std::string load_error(const nlohmann::json& j, const std::vector<std::string>& 
   std::ofstream(path) << j.dump(2);
   std::string msg;
   try {
-    tandem::app::load_scenario(path, overrides);
+    tandem::scenario::load_scenario(path, overrides);
   } catch (const std::exception& e) {
     msg = e.what();
   }
@@ -35,13 +35,13 @@ std::string load_error(const nlohmann::json& j, const std::vector<std::string>& 
 
 TEST(Scenario, ShippedScenariosLoad) {
   for (const char* f : {"figure-eight.json", "city.json"}) {
-    const auto s = tandem::app::load_scenario(kSrc + "/scenarios/" + f);
+    const auto s = tandem::scenario::load_scenario(kSrc + "/scenarios/" + f);
     EXPECT_GT(s.steps, 0u);
     // The effective configuration loads again to the same thing (components re-read it).
-    const auto again = tandem::app::parse_scenario(s.effective, "effective");
+    const auto again = tandem::scenario::parse_scenario(s.effective, "effective");
     EXPECT_EQ(again.config_hash, s.config_hash) << f;
   }
-  const auto fe = tandem::app::load_scenario(kFigureEight);
+  const auto fe = tandem::scenario::load_scenario(kFigureEight);
   EXPECT_EQ(fe.steps, 240000u);
   EXPECT_DOUBLE_EQ(fe.rho_at(189.999), 0.5);
   EXPECT_DOUBLE_EQ(fe.rho_at(190.0), 2.0 / 3.0);
@@ -115,11 +115,11 @@ TEST(Scenario, InvalidJsonAndMissingFileAreNamed) {
   const std::string path = kSrc + "/scenarios/.test-bad-" + std::to_string(::getpid()) + ".json";
   std::ofstream(path) << "{ \"name\": \"x\", }";
   try {
-    tandem::app::load_scenario(path);
+    tandem::scenario::load_scenario(path);
     FAIL() << "invalid JSON loaded";
   } catch (const tandem::config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find(path + ": invalid JSON at byte"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
-  EXPECT_THROW(tandem::app::load_scenario(path), tandem::config::ConfigError);
+  EXPECT_THROW(tandem::scenario::load_scenario(path), tandem::config::ConfigError);
 }

@@ -3,8 +3,9 @@
 
 #include <cmath>
 
-#include "tandem/app/components.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/app/builtin_components.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/cable/cable_initial_states.hpp"
 #include "tandem/cable/cable_model.hpp"
 #include "tandem/helicopter/params.hpp"
@@ -69,7 +70,7 @@ class PayloadProbe : public rt::Component {
 
 TEST(CableShell, SameNumbersAsTheCore) {
   tandem::app::register_builtin_components();
-  auto s = tandem::app::load_scenario(kSrc + "/scenarios/figure-eight.json",
+  auto s = tandem::scenario::load_scenario(kSrc + "/scenarios/figure-eight.json",
                                       {"payload.cable_initial=hanging", "vehicles.0.initial_position_m=[2,0,6]",
                                        "vehicles.1.initial_position_m=[-2,0,6]", "wind.windows.0.t_start_s=0.2"});
   const double l_joint =

@@ -17,13 +17,17 @@
 #include "deployment.hpp"
 #include "monitor.hpp"
 #include "progress_display.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/common/json_reader.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/executor.hpp"
 #include "tandem/transport/qos_loader.hpp"
 
 namespace tandem::app {
+
+using scenario::load_scenario;
+using scenario::Scenario;
+using shells::Monitor;
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;

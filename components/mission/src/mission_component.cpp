@@ -5,21 +5,21 @@
 // Produces: tandem/reference at the controller's 60 Hz ticks (frames at steps floor(j*1000/60)),
 //           with position, velocity, acceleration, jerk and rho.
 
-#include "tandem/app/components.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/controller/reference_trajectory.hpp"
 #include "tandem/mission/waypoint_reference.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 namespace {
 
 class MissionComponent final : public runtime::Component {
  public:
   explicit MissionComponent(const runtime::ComponentContext& ctx)
-      : scenario_(parse_scenario(ctx.scenario, "effective configuration")) {
+      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")) {
     const auto& r = scenario_.reference;
     if (r.kind == "figure_eight") {
       figure_eight_ = controller::FigureEightReference(
@@ -66,7 +66,7 @@ class MissionComponent final : public runtime::Component {
     digest_ = runtime::Digest().u64(digest_).u64(step).bytes(m.p_m.data(), 24).f64(m.rho).value();
   }
 
-  Scenario scenario_;
+  scenario::Scenario scenario_;
   controller::FigureEightReference figure_eight_;
   std::optional<mission::WaypointReference> waypoints_;
   runtime::OutputHandle<msg::Reference> out_;
@@ -79,4 +79,4 @@ void register_mission_component(runtime::ComponentRegistry& reg) {
   reg.add("mission", [](const runtime::ComponentContext& ctx) { return std::make_unique<MissionComponent>(ctx); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

@@ -7,19 +7,19 @@
 //           from "late". External trackers publish on the same topic with their own source_id.
 #include <cmath>
 
-#include "tandem/app/components.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 namespace {
 
 class ObstaclesComponent final : public runtime::Component {
  public:
   explicit ObstaclesComponent(const runtime::ComponentContext& ctx) {
-    const Scenario s = parse_scenario(ctx.scenario, "effective configuration");
+    const scenario::Scenario s = scenario::parse_scenario(ctx.scenario, "effective configuration");
     const uint32_t id = ctx.settings.value("source_id", 0u);
     for (const auto& src : s.obstacles)
       if (src.source_id == id) source_ = src;
@@ -84,7 +84,7 @@ class ObstaclesComponent final : public runtime::Component {
     digest_ = d.value();
   }
 
-  ObstacleSource source_;
+  scenario::ObstacleSource source_;
   std::vector<Eigen::Vector3d> walls_;
   runtime::Schedule schedule_;
   runtime::OutputHandle<msg::ObstacleTrackSet> out_;
@@ -97,4 +97,4 @@ void register_obstacles_component(runtime::ComponentRegistry& reg) {
   reg.add("obstacles", [](const runtime::ComponentContext& ctx) { return std::make_unique<ObstaclesComponent>(ctx); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

@@ -2,19 +2,19 @@
 //
 // Consumes: nothing.
 // Produces: tandem/wind_field once, at step 0 (transient-local: late joiners still get it).
-#include "tandem/app/components.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 namespace {
 
 class WindComponent final : public runtime::Component {
  public:
   explicit WindComponent(const runtime::ComponentContext& ctx)
-      : field_(parse_scenario(ctx.scenario, "effective configuration").wind) {}
+      : field_(scenario::parse_scenario(ctx.scenario, "effective configuration").wind) {}
 
   void declare_ports(runtime::PortSet& ports) override {
     out_ = ports.output<msg::WindField>("tandem/wind_field", runtime::Schedule::once_at(0));
@@ -56,4 +56,4 @@ void register_wind_component(runtime::ComponentRegistry& reg) {
   reg.add("wind", [](const runtime::ComponentContext& ctx) { return std::make_unique<WindComponent>(ctx); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

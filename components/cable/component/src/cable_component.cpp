@@ -8,14 +8,14 @@
 //           tandem/payload_state at every step; tandem/cable_shape at 20 Hz.
 #include <cmath>
 
-#include "tandem/app/components.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/cable/cable_initial_states.hpp"
 #include "tandem/cable/cable_model.hpp"
 #include "tandem/helicopter/params.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 namespace {
 
@@ -25,7 +25,7 @@ using runtime::to_eigen;
 class CableComponent final : public runtime::Component {
  public:
   explicit CableComponent(const runtime::ComponentContext& ctx)
-      : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
         model_(load_cable(ctx.scenario)) {}
 
   void declare_ports(runtime::PortSet& ports) override {
@@ -135,7 +135,7 @@ class CableComponent final : public runtime::Component {
     }
   }
 
-  Scenario scenario_;
+  scenario::Scenario scenario_;
   cable::CableModel model_;
   cable::CableState state_;
   physics::WindField wind_;
@@ -154,4 +154,4 @@ void register_cable_component(runtime::ComponentRegistry& reg) {
   reg.add("cable", [](const runtime::ComponentContext& ctx) { return std::make_unique<CableComponent>(ctx); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

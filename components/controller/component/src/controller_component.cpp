@@ -10,13 +10,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tandem/app/components.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/controller/formation_controller.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 namespace {
 
@@ -37,7 +37,7 @@ double heading_rate(const msg::VehicleState& v) {
 class ControllerComponent final : public runtime::Component {
  public:
   explicit ControllerComponent(const runtime::ComponentContext& ctx)
-      : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
         controller_(controller::ControllerParams::from_json(ctx.scenario.at("controller"),
                                                             "effective configuration: $.controller")) {
     for (const auto& src : scenario_.obstacles) source_rates_.emplace_back(src.source_id, src.rate_hz);
@@ -157,7 +157,7 @@ class ControllerComponent final : public runtime::Component {
     m.flags = t.flags;
   }
 
-  Scenario scenario_;
+  scenario::Scenario scenario_;
   controller::FormationController controller_;
   std::vector<std::pair<uint32_t, uint32_t>> source_rates_;  // (source_id, rate_hz), ascending
   std::vector<controller::ObstacleInput> obstacles_;
@@ -177,4 +177,4 @@ void register_controller_component(runtime::ComponentRegistry& reg) {
   reg.add("controller", [](const runtime::ComponentContext& ctx) { return std::make_unique<ControllerComponent>(ctx); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

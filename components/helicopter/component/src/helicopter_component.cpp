@@ -7,8 +7,8 @@
 //           latency lockstep.command_latency_steps; tandem/wind_field once at step 0.
 // Produces: tandem/vehicle_state key vehicle_id every step.
 // The adaptation stage runs on even steps (integer parity of k), as the core specifies.
-#include "tandem/app/components.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/cable/cable_params.hpp"
 #include "tandem/helicopter/adaptation.hpp"
 #include "tandem/helicopter/model.hpp"
@@ -16,7 +16,7 @@
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 namespace {
 
@@ -30,7 +30,7 @@ helicopter::Params load_params(const nlohmann::json& eff) {
 class HelicopterComponent final : public runtime::Component {
  public:
   explicit HelicopterComponent(const runtime::ComponentContext& ctx)
-      : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
         vehicle_id_(ctx.settings.value("vehicle_id", 0u)),
         params_(load_params(ctx.scenario)),
         env_{scenario_.air_density_kg_m3, scenario_.gravity_m_s2, Eigen::Vector3d::Zero()},
@@ -57,7 +57,7 @@ class HelicopterComponent final : public runtime::Component {
   }
 
   void initialize(runtime::StepIO& io) override {
-    const VehicleInit& init = scenario_.vehicles[vehicle_id_ - 1];
+    const scenario::VehicleInit& init = scenario_.vehicles[vehicle_id_ - 1];
     const helicopter::InitialCondition ic =
         init.start == "hover" ? helicopter::initial_state_hover_trim(params_, env_, init.p_world_m, init.psi_rad)
                               : helicopter::initial_state_on_ground(params_, env_, init.p_world_m.x(), init.p_world_m.y(),
@@ -110,7 +110,7 @@ class HelicopterComponent final : public runtime::Component {
     io.publish(state_out_, m);
   }
 
-  Scenario scenario_;
+  scenario::Scenario scenario_;
   uint32_t vehicle_id_;
   helicopter::Params params_;
   helicopter::Environment env_;
@@ -133,4 +133,4 @@ void register_helicopter_component(runtime::ComponentRegistry& reg) {
   reg.add("helicopter", [](const runtime::ComponentContext& ctx) { return std::make_unique<HelicopterComponent>(ctx); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

@@ -9,20 +9,20 @@
 //           CG (the helicopter's parameter, so the cable attaches identically).
 #include <cmath>
 
-#include "tandem/app/components.hpp"
-#include "tandem/app/scenario.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/helicopter/params.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 namespace {
 
 class KinematicVehicleComponent final : public runtime::Component {
  public:
   explicit KinematicVehicleComponent(const runtime::ComponentContext& ctx)
-      : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
         vehicle_id_(ctx.settings.value("vehicle_id", 0u)),
         l_joint_m_(helicopter::params_from_json(ctx.scenario.at("helicopter").at("params"), "effective configuration")
                        .l_joint_m) {
@@ -76,7 +76,7 @@ class KinematicVehicleComponent final : public runtime::Component {
     io.publish(state_out_, m);
   }
 
-  Scenario scenario_;
+  scenario::Scenario scenario_;
   uint32_t vehicle_id_;
   double l_joint_m_;
   Eigen::Vector3d p_world_m_ = Eigen::Vector3d::Zero();
@@ -93,4 +93,4 @@ void register_kinematic_vehicle_component(runtime::ComponentRegistry& reg) {
           [](const runtime::ComponentContext& ctx) { return std::make_unique<KinematicVehicleComponent>(ctx); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

@@ -12,7 +12,7 @@
 
 #include "tandem/common/wind_field.hpp"
 
-namespace tandem::app {
+namespace tandem::scenario {
 
 struct VehicleInit {
   uint32_t vehicle_id = 0;
@@ -106,4 +106,4 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source);
 /// Wall sample points of a building (deterministic order: walls y-, x+, y+, x-; bottom to top).
 std::vector<Eigen::Vector3d> building_wall_points(const Building& b);
 
-}  // namespace tandem::app
+}  // namespace tandem::scenario

@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <iomanip>
 
-#include "tandem/app/components.hpp"
+#include "tandem/shells/shells.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 namespace {
 using runtime::to_eigen;
@@ -20,7 +20,7 @@ constexpr double kDetectionGapS = 1.0;
 }  // namespace
 
 Monitor::Monitor(const runtime::ComponentContext& ctx)
-    : scenario_(parse_scenario(ctx.scenario, "effective configuration")),
+    : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
       run_dir_(ctx.settings.value("run_dir", std::string("."))),
       samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)),
       detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz) {
@@ -213,4 +213,4 @@ void register_monitor_component(runtime::ComponentRegistry& reg) {
   reg.add("monitor", [](const runtime::ComponentContext& ctx) { return std::make_unique<Monitor>(ctx); });
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

@@ -1,4 +1,4 @@
-#include "tandem/app/scenario.hpp"
+#include "tandem/scenario/scenario.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "tandem/helicopter/params.hpp"
 #include "tandem/runtime/digest.hpp"
 
-namespace tandem::app {
+namespace tandem::scenario {
 
 namespace fs = std::filesystem;
 using config::ConfigError;
@@ -368,4 +368,4 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   return parse_scenario(j, path);
 }
 
-}  // namespace tandem::app
+}  // namespace tandem::scenario

@@ -12,11 +12,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "tandem/app/scenario.hpp"
+#include "tandem/scenario/scenario.hpp"
 #include "tandem/runtime/component.hpp"
 #include "tandem/runtime/executor.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 /// The range of a signal over the samples it was given; JSON null when it was given none.
 struct SignalRange {
@@ -76,7 +76,7 @@ class Monitor final : public runtime::Component {
     uint64_t n = 0, n_late = 0;
   };
 
-  Scenario scenario_;
+  scenario::Scenario scenario_;
   std::string run_dir_;
   runtime::Schedule samples_;
   std::ofstream csv_;
@@ -98,4 +98,4 @@ class Monitor final : public runtime::Component {
   uint64_t digest_ = 0;
 };
 
-}  // namespace tandem::app
+}  // namespace tandem::shells

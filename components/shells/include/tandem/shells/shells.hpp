@@ -1,10 +1,11 @@
-// The built-in component kinds. Each shell registers itself under its kind name; the tandem
-// executable registers them all before it reads a deployment.
+// The built-in component shells. Each shell registers itself under its kind name through one
+// of these functions; the composition root (components/app) calls them before it reads a
+// deployment. Shells depend on the runtime, the scenario model and their cores, never on the app.
 #pragma once
 #include "tandem/common/wind_field.hpp"
 #include "tandem/runtime/component.hpp"
 
-namespace tandem::app {
+namespace tandem::shells {
 
 void register_helicopter_component(runtime::ComponentRegistry& reg);
 void register_cable_component(runtime::ComponentRegistry& reg);
@@ -18,7 +19,4 @@ void register_monitor_component(runtime::ComponentRegistry& reg);
 /// The wind field a tandem/wind_field frame describes.
 physics::WindField wind_from_msg(const msg::WindField& m);
 
-/// All of the above, once (safe to call repeatedly).
-void register_builtin_components();
-
-}  // namespace tandem::app
+}  // namespace tandem::shells

@@ -1,0 +1,25 @@
+// One CLI verb of the tandem executable: each verb lives in its own file (verb_<name>.cpp),
+// adds its subcommand and options to the application, and returns the action main() calls
+// when that subcommand was given.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tandem::app {
+
+struct Verb {
+  CLI::App* command = nullptr;
+  std::function<int()> run;  // called once, after parsing, if `command` was given
+};
+
+/// The path of the running executable (for verbs that start child processes of their own).
+std::string self_exe_path();
+
+Verb add_run_verb(CLI::App& app);
+Verb add_launch_verb(CLI::App& app);
+/// components, topics and selfcheck: what this build offers.
+std::vector<Verb> add_info_commands(CLI::App& app);
+
+}  // namespace tandem::app
