@@ -30,7 +30,8 @@ std::string error_of(const nlohmann::json& j) {
 
 TEST(Deployment, ShippedDeploymentsLoad) {
   tandem::app::register_builtin_components();
-  for (const char* f : {"single-process.json", "per-component.json", "mixed-vendor.json", "kinematic-single-process.json"}) {
+  for (const char* f : {"single-process.json", "per-component.json", "mixed-vendor.json", "kinematic-single-process.json",
+                        "three-hosts.json"}) {
     const auto d = tandem::app::load_deployment(kSrc + "/deploy/" + f);
     EXPECT_EQ(d.components.size(), 8u) << f;
     EXPECT_EQ(d.roster().front().component_id, 1u);
@@ -70,9 +71,126 @@ TEST(Deployment, UnknownVendorAndSplitLocalAreNamed) {
 
 TEST(Deployment, UnknownKeyAndBadDomainAreNamed) {
   auto j = per_component();
-  j["processes"][3]["host"] = "10.0.0.1";
-  EXPECT_NE(error_of(j).find("$.processes[3].host: unknown key"), std::string::npos);
+  j["processes"][3]["hostname"] = "10.0.0.1";
+  EXPECT_NE(error_of(j).find("$.processes[3].hostname: unknown key"), std::string::npos);
   auto k = per_component();
   k["domain_id"] = 300;
   EXPECT_NE(error_of(k).find("$.domain_id: value 300 is outside [0, 232]"), std::string::npos);
+}
+
+// ---- hosts (deploy/three-hosts.json) ------------------------------------------------------
+
+namespace {
+
+nlohmann::json three_hosts() {
+  tandem::app::register_builtin_components();
+  return tandem::config::read_json_file(kSrc + "/deploy/three-hosts.json");
+}
+
+}  // namespace
+
+TEST(DeploymentHosts, ThreeHostsPlacesProcessesAndBuildsEachHostsNetwork) {
+  const auto d = tandem::app::parse_deployment(three_hosts(), "deploy/three-hosts.json");
+  ASSERT_EQ(d.hosts.size(), 3u);
+  // Every process has a host, and the network of its host: pinned to the host's address, its
+  // own address first among the peers (the other processes on the machine), no multicast.
+  for (const auto& p : d.processes) {
+    ASSERT_TRUE(p.network) << p.name;
+    const auto& h = d.host(p.host);
+    EXPECT_EQ(p.network->interface_address, h.interface_address) << p.name;
+    EXPECT_FALSE(p.network->multicast_on_interface) << p.name;
+    ASSERT_FALSE(p.network->peers.empty());
+    EXPECT_EQ(p.network->peers.front(), h.interface_address) << p.name;
+  }
+  // Peers given by host name resolve to the hosts' addresses, each once.
+  const auto& ground = d.host("ground");
+  EXPECT_EQ(ground.network.peers,
+            (std::vector<std::string>{ground.interface_address, d.host("air1").interface_address,
+                                      d.host("air2").interface_address}));
+  // Each helicopter on a host of its own; the host's processes are what `launch --host` starts.
+  EXPECT_EQ(d.process("heli1").host, "air1");
+  EXPECT_EQ(d.process("heli2").host, "air2");
+  std::vector<std::string> on_ground;
+  for (const auto* p : d.processes_on("ground")) on_ground.push_back(p->name);
+  EXPECT_EQ(on_ground, (std::vector<std::string>{"cable", "ground"}));
+  EXPECT_EQ(d.processes_on("").size(), d.processes.size());
+  // A deployment without hosts stays on loopback.
+  const auto single = tandem::app::load_deployment(kSrc + "/deploy/per-component.json");
+  EXPECT_TRUE(single.hosts.empty());
+  EXPECT_FALSE(single.processes.front().network);
+}
+
+TEST(DeploymentHosts, PeersMayBeAddressesAndMulticastMayBeAllowed) {
+  auto j = three_hosts();
+  j["network"]["multicast"] = true;
+  j["network"]["hosts"][0]["peers"] = {"10.11.0.2", "ground", "192.168.5.9", "air1"};
+  const auto d = tandem::app::parse_deployment(j, "deploy/test.json");
+  const auto& h = d.host("air1");
+  EXPECT_TRUE(h.network.multicast_on_interface);
+  EXPECT_EQ(h.network.peers, (std::vector<std::string>{"10.11.0.1", "10.11.0.2", "10.11.0.3", "192.168.5.9"}));
+}
+
+TEST(DeploymentHosts, BadHostEntriesAreNamed) {
+  auto j = three_hosts();
+  j["network"]["hosts"][1]["interface"] = "air2.local";
+  EXPECT_NE(error_of(j).find("$.network.hosts[1].interface: 'air2.local' is not an IPv4 address"), std::string::npos);
+  j = three_hosts();
+  j["network"]["hosts"][1]["interface"] = "239.255.0.1";
+  EXPECT_NE(error_of(j).find("$.network.hosts[1].interface: '239.255.0.1' is not a unicast host address"), std::string::npos);
+  j = three_hosts();
+  j["network"]["hosts"][2]["interface"] = "10.11.0.1";
+  EXPECT_NE(error_of(j).find("$.network.hosts[2].interface: address 10.11.0.1 is already host 'air1'"), std::string::npos);
+  j = three_hosts();
+  j["network"]["hosts"][2]["name"] = "air1";
+  EXPECT_NE(error_of(j).find("$.network.hosts[2].name: duplicate host name 'air1'"), std::string::npos);
+  j = three_hosts();
+  j["network"]["hosts"][0].erase("peers");
+  EXPECT_NE(error_of(j).find("$.network.hosts[0].peers: missing"), std::string::npos);
+  j = three_hosts();
+  j["network"]["hosts"][0].erase("interface");
+  EXPECT_NE(error_of(j).find("$.network.hosts[0].interface: missing"), std::string::npos);
+  j = three_hosts();
+  j["network"]["hosts"][0]["peers"][1] = "grund";
+  EXPECT_NE(error_of(j).find("$.network.hosts[0].peers[1]: 'grund' is neither a host of this deployment nor an IPv4 address"),
+            std::string::npos);
+  j = three_hosts();
+  j["network"]["hosts"][0]["address"] = "10.11.0.1";
+  EXPECT_NE(error_of(j).find("$.network.hosts[0].address: unknown key"), std::string::npos);
+  j = three_hosts();
+  j["network"]["hosts"] = nlohmann::json::array();
+  EXPECT_NE(error_of(j).find("$.network.hosts: a network block needs at least one host"), std::string::npos);
+  j = three_hosts();
+  j["network"]["multicast"] = "no";
+  EXPECT_NE(error_of(j).find("$.network.multicast: expected true or false"), std::string::npos);
+}
+
+TEST(DeploymentHosts, HostsThatCannotDiscoverEachOtherAreNamed) {
+  auto j = three_hosts();
+  j["network"]["hosts"][0]["peers"] = {"ground"};  // air1 no longer names air2 ...
+  EXPECT_NO_THROW(tandem::app::parse_deployment(j, "deploy/test.json"));  // ... but air2 names air1
+  j["network"]["hosts"][1]["peers"] = {"ground"};
+  EXPECT_NE(error_of(j).find("$.network.hosts: hosts 'air1' and 'air2' would never discover each other"), std::string::npos);
+  j["network"]["multicast"] = true;  // multicast discovery needs no peers
+  EXPECT_NO_THROW(tandem::app::parse_deployment(j, "deploy/test.json"));
+}
+
+TEST(DeploymentHosts, ProcessWithoutOrWithAnUnknownHostIsNamed) {
+  auto j = three_hosts();
+  j["processes"][1].erase("host");
+  EXPECT_NE(error_of(j).find("$.processes[1].host: missing"), std::string::npos);
+  j = three_hosts();
+  j["processes"][2]["host"] = "air3";
+  EXPECT_NE(error_of(j).find("$.processes[2].host: names no host 'air3' of $.network.hosts (hosts: air1, air2, ground)"),
+            std::string::npos);
+  auto k = per_component();
+  k["processes"][0]["host"] = "air1";
+  EXPECT_NE(error_of(k).find("$.processes[0].host: the deployment has no \"network\" block naming its hosts"),
+            std::string::npos);
+  const auto d = tandem::app::parse_deployment(three_hosts(), "deploy/three-hosts.json");
+  try {
+    d.host("air3");
+    ADD_FAILURE() << "no error for an unknown host";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("no host named 'air3' (hosts: air1, air2, ground)"), std::string::npos) << e.what();
+  }
 }

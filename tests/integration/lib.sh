@@ -6,10 +6,17 @@ TANDEM="${TANDEM:?set by ctest: path of the tandem executable}"
 SRC="${TANDEM_SOURCE_DIR:?set by ctest}"
 WORK="$(mktemp -d /tmp/tandem-it.XXXXXX)"
 PIDS=()
+CLEANUP_HOOKS=()
+
+# add_cleanup FUNCTION: FUNCTION runs at exit, after the processes in PIDS are killed.
+add_cleanup() { CLEANUP_HOOKS+=("$1"); }
 
 cleanup() {
   for p in "${PIDS[@]:-}"; do
     [ -n "$p" ] && kill -9 "$p" 2>/dev/null || true
+  done
+  for h in "${CLEANUP_HOOKS[@]:-}"; do
+    [ -n "$h" ] && "$h" || true
   done
   rm -rf "$WORK"
 }

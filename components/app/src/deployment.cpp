@@ -48,14 +48,94 @@ transport::Vendor resolve_vendor(const std::string& name, const std::string& whe
   return *v;
 }
 
-static transport::NetworkConfig parse_network(JsonReader r) {
-  transport::NetworkConfig n;
-  n.interface_address = r.string("interface");
-  n.peers = r.strings("peers");
-  n.multicast_on_interface = r.boolean("multicast", n.multicast_on_interface);
-  r.done();
-  return n;
+const HostSpec& Deployment::host(const std::string& n) const {
+  for (const auto& h : hosts)
+    if (h.name == n) return h;
+  if (hosts.empty()) throw ConfigError(file + ": names no hosts (it has no \"network\" block), so there is no host '" + n + "'");
+  std::string known;
+  for (const auto& h : hosts) known += (known.empty() ? "" : ", ") + h.name;
+  throw ConfigError(file + ": no host named '" + n + "' (hosts: " + known + ")");
 }
+
+std::vector<const ProcessSpec*> Deployment::processes_on(const std::string& h) const {
+  std::vector<const ProcessSpec*> out;
+  for (const auto& p : processes)
+    if (h.empty() || p.host == h) out.push_back(&p);
+  return out;
+}
+
+namespace {
+
+// A host's interface must be one unicast IPv4 address: both vendors are pinned to it.
+void check_host_address(JsonReader& r, const std::string& key, const std::string& a) {
+  if (!transport::is_ipv4_literal(a)) r.fail_key(key, "'" + a + "' is not an IPv4 address (like 10.0.0.1)");
+  const uint32_t first = static_cast<uint32_t>(std::stoul(a.substr(0, a.find('.'))));
+  if (a == "0.0.0.0" || a == "255.255.255.255" || (first >= 224 && first <= 239))
+    r.fail_key(key, "'" + a + "' is not a unicast host address");
+}
+
+// "network": {"multicast": false, "hosts": [{"name", "interface", "peers": [host or address]}]}.
+// Each host's participants get its own address as the first peer (the other processes on the
+// same machine) and then its peers' addresses, names resolved.
+std::vector<HostSpec> parse_hosts(JsonReader net) {
+  const bool multicast = net.boolean("multicast", false);
+  std::vector<HostSpec> hosts;
+  auto list = net.child("hosts");
+  if (list.array_size() == 0) list.fail("a network block needs at least one host");
+  std::map<std::string, std::string> address_of;  // host name -> address
+  std::map<std::string, std::string> host_at;     // address -> host name
+  for (std::size_t i = 0; i < list.array_size(); ++i) {
+    auto h = list.element(i);
+    HostSpec s;
+    s.name = h.string("name");
+    s.interface_address = h.string("interface");
+    s.peers = h.strings("peers");
+    h.done();
+    if (s.name.empty()) h.fail_key("name", "a host needs a name");
+    if (address_of.count(s.name)) h.fail_key("name", "duplicate host name '" + s.name + "'");
+    check_host_address(h, "interface", s.interface_address);
+    if (host_at.count(s.interface_address))
+      h.fail_key("interface", "address " + s.interface_address + " is already host '" + host_at[s.interface_address] + "'");
+    address_of[s.name] = s.interface_address;
+    host_at[s.interface_address] = s.name;
+    hosts.push_back(std::move(s));
+  }
+  for (std::size_t i = 0; i < hosts.size(); ++i) {
+    HostSpec& s = hosts[i];
+    auto h = list.element(i);
+    s.network.interface_address = s.interface_address;
+    s.network.multicast_on_interface = multicast;
+    s.network.peers = {s.interface_address};
+    for (std::size_t k = 0; k < s.peers.size(); ++k) {
+      const std::string& p = s.peers[k];
+      const std::string key = "peers[" + std::to_string(k) + "]";
+      std::string address = p;
+      if (address_of.count(p)) {
+        address = address_of[p];
+      } else if (!transport::is_ipv4_literal(p)) {
+        h.fail_key(key, "'" + p + "' is neither a host of this deployment nor an IPv4 address");
+      } else {
+        check_host_address(h, key, p);
+      }
+      if (std::find(s.network.peers.begin(), s.network.peers.end(), address) == s.network.peers.end())
+        s.network.peers.push_back(address);
+    }
+  }
+  // Unicast discovery needs, for every pair of hosts, one that sends to the other: the other
+  // answers the announcement it receives. With neither, they never meet.
+  auto lists = [](const HostSpec& a, const HostSpec& b) {
+    return std::find(a.network.peers.begin(), a.network.peers.end(), b.interface_address) != a.network.peers.end();
+  };
+  if (!multicast)
+    for (std::size_t i = 0; i < hosts.size(); ++i)
+      for (std::size_t k = i + 1; k < hosts.size(); ++k)
+        if (!lists(hosts[i], hosts[k]) && !lists(hosts[k], hosts[i]))
+          list.fail("hosts '" + hosts[i].name + "' and '" + hosts[k].name +
+                    "' would never discover each other: neither names the other in its peers");
+  return hosts;
+}
+
+}  // namespace
 
 Deployment parse_deployment(const nlohmann::json& j, const std::string& file) {
   JsonReader r(j, file);
@@ -64,6 +144,7 @@ Deployment parse_deployment(const nlohmann::json& j, const std::string& file) {
   d.name = r.string("name");
   d.domain_id = static_cast<uint32_t>(r.integer_in("domain_id", 0, 232));
   r.string("description", "");
+  if (r.has("network")) d.hosts = parse_hosts(r.child("network"));
   std::set<std::string> names;
   auto comps = r.child("components");
   for (std::size_t i = 0; i < comps.array_size(); ++i) {
@@ -95,7 +176,18 @@ Deployment parse_deployment(const nlohmann::json& j, const std::string& file) {
     s.name = p.string("name");
     s.vendor = p.string("vendor");
     s.components = p.strings("components");
-    if (p.has("network")) s.network = parse_network(p.child("network"));
+    if (!d.hosts.empty()) {
+      s.host = p.string("host");
+      const auto h = std::find_if(d.hosts.begin(), d.hosts.end(), [&](const HostSpec& x) { return x.name == s.host; });
+      if (h == d.hosts.end()) {
+        std::string known;
+        for (const auto& x : d.hosts) known += (known.empty() ? "" : ", ") + x.name;
+        p.fail_key("host", "names no host '" + s.host + "' of $.network.hosts (hosts: " + known + ")");
+      }
+      s.network = h->network;
+    } else if (p.has("host")) {
+      p.fail_key("host", "the deployment has no \"network\" block naming its hosts");
+    }
     p.done();
     if (!pnames.insert(s.name).second) p.fail_key("name", "duplicate process name '" + s.name + "'");
     if (s.vendor != "default" && !transport::parse_vendor(s.vendor))

@@ -1,5 +1,12 @@
 // Deployments (deploy/*.json): which components run, in which processes, on which vendor and
-// domain. The file is data; `tandem launch` starts one `tandem run` per process.
+// domain, and on which host. The file is data; `tandem launch` starts one `tandem run` per
+// process (`--host NAME`: only the processes of that host).
+//
+// Hosts: a deployment without a "network" block runs on one machine, every participant pinned
+// to loopback. With one, "network.hosts" names each machine's interface address and its
+// unicast discovery peers, and every process names its "host"; its participants are pinned to
+// that address and discover the others by unicast only (no multicast unless
+// "network.multicast" is true). See deploy/README.md.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -22,7 +29,15 @@ struct ProcessSpec {
   std::string name;
   std::string vendor;  // "fastdds", "cyclonedds", "local" or "default" (TANDEM_DDS, else the build default)
   std::vector<std::string> components;
-  std::optional<transport::NetworkConfig> network;  // a process on a named host; default loopback
+  std::string host;                                 // empty when the deployment names no hosts
+  std::optional<transport::NetworkConfig> network;  // the host's network; nullopt = loopback
+};
+
+struct HostSpec {
+  std::string name;
+  std::string interface_address;   // IPv4 address of the interface the host's participants use
+  std::vector<std::string> peers;  // unicast peers as written: host names or IPv4 addresses
+  transport::NetworkConfig network;  // what the host's participants get (own address + peers)
 };
 
 struct Deployment {
@@ -31,14 +46,20 @@ struct Deployment {
   uint32_t domain_id = 0;
   std::vector<ComponentSpec> components;
   std::vector<ProcessSpec> processes;
+  std::vector<HostSpec> hosts;  // empty: one machine, loopback
 
   const ComponentSpec& component(const std::string& name) const;
   const ProcessSpec& process(const std::string& name) const;
+  const HostSpec& host(const std::string& name) const;  // error naming the known hosts
+  /// The processes placed on `host` (every process when `host` is empty).
+  std::vector<const ProcessSpec*> processes_on(const std::string& host) const;
   std::vector<runtime::RosterMember> roster() const;
 };
 
 /// Loads and checks a deployment: unknown keys, duplicate names, a component placed in no or
-/// two processes, an unknown vendor, a "local" vendor split over several processes — each an
+/// two processes, an unknown vendor, a "local" vendor split over several processes; with hosts,
+/// a bad or duplicate interface address, a peer that is neither a host nor an address, two hosts
+/// of which neither names the other as a peer, a process on no or an unknown host — each an
 /// error naming the file and the JSON path.
 Deployment load_deployment(const std::string& path);
 Deployment parse_deployment(const nlohmann::json& j, const std::string& file);

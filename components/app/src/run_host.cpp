@@ -44,6 +44,20 @@ int64_t realtime_ns() {
   return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+/// The run id every process of one run shares, unless one is given: tandem/* samples of other
+/// runs on the domain are ignored by it. Derived from the configuration alone, so that
+/// processes started separately (by hand, or by the launchers of several hosts) agree.
+uint64_t config_run_id(const Scenario& s, uint32_t domain) { return s.config_hash ^ static_cast<uint64_t>(domain); }
+
+/// A process placed on a host must run on that host: its participants are pinned to the host's
+/// interface address, which must therefore be one of this machine's.
+void check_host_is_here(const Deployment& d, const std::string& host) {
+  const HostSpec& h = d.host(host);
+  if (!transport::is_local_ipv4(h.interface_address))
+    throw config::ConfigError(d.file + ": host '" + h.name + "' has interface " + h.interface_address +
+                              ", which is not an address of this machine (is this host '" + h.name + "'?)");
+}
+
 /// The process that publishes RunConfig: the one hosting component id 1.
 bool owns_run_config(const Deployment& d, const ProcessSpec& p) {
   const std::string& first = d.components.front().name;
@@ -129,7 +143,8 @@ int run_here(const RunArgs& a) {
     if (owner) {
       std::ofstream(run_dir / "effective-config.json") << scenario.effective.dump(2) << "\n";
     }
-    const uint64_t run_id = a.run_id.value_or(scenario.config_hash ^ static_cast<uint64_t>(domain));
+    const uint64_t run_id = a.run_id.value_or(config_run_id(scenario, domain));
+    if (!proc->host.empty()) check_host_is_here(deploy, proc->host);
 
     transport::ParticipantOptions popts;
     popts.vendor = vendor;
@@ -235,26 +250,39 @@ int launch(const RunArgs& a, const std::string& self_exe) {
     // Check everything before starting anything: a bad file must not leave half a run behind.
     Scenario scenario = load_scenario(a.scenario_path, a.overrides, a.duration_s);
     Deployment deploy = load_deployment(a.deploy_path);
-    for (const auto& p : deploy.processes) {
-      const std::string v = (p.vendor == "default" && a.dds) ? *a.dds : p.vendor;
-      resolve_vendor(v, deploy.file + ": process " + p.name);
+    if (a.host) {
+      check_host_is_here(deploy, *a.host);
+    } else if (!deploy.hosts.empty()) {
+      std::string names;
+      for (const auto& h : deploy.hosts) names += (names.empty() ? "" : ", ") + h.name;
+      throw config::ConfigError(deploy.file + ": places its processes on hosts " + names +
+                                ": on each host, start that host's processes with --host NAME");
     }
+    const std::vector<const ProcessSpec*> procs = deploy.processes_on(a.host.value_or(""));
+    if (procs.empty()) throw config::ConfigError(deploy.file + ": host '" + *a.host + "' has no processes");
+    for (const ProcessSpec* p : procs) {
+      const std::string v = (p->vendor == "default" && a.dds) ? *a.dds : p->vendor;
+      resolve_vendor(v, deploy.file + ": process " + p->name);
+    }
+    const uint32_t domain = a.domain.value_or(deploy.domain_id);
     const transport::QosProfiles qos_profiles = transport::load_qos_or_default(a.qos_path);
     transport::default_topic_table().check_profiles(qos_profiles);
     const std::string name = run_name(a, scenario, deploy);
-    const uint64_t run_id = a.run_id.value_or(static_cast<uint64_t>(realtime_ns()) ^ scenario.config_hash);
+    const uint64_t run_id = a.run_id.value_or(a.host ? config_run_id(scenario, domain)
+                                                     : static_cast<uint64_t>(realtime_ns()) ^ scenario.config_hash);
     // The monitor's process shows progress; the others stay quiet.
     std::string progress_process;
-    for (const auto& p : deploy.processes)
-      for (const auto& c : p.components)
-        if (deploy.component(c).kind == "monitor") progress_process = p.name;
+    for (const ProcessSpec* p : procs)
+      for (const auto& c : p->components)
+        if (deploy.component(c).kind == "monitor") progress_process = p->name;
 
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
-    for (const auto& p : deploy.processes) {
+    for (const ProcessSpec* pp : procs) {
+      const ProcessSpec& p = *pp;
       std::vector<std::string> argv = {self_exe, "run", "--scenario", a.scenario_path, "--deploy", a.deploy_path,
                                        "--process", p.name, "--name", name, "--runs-dir", a.runs_dir,
                                        "--run-id", std::to_string(run_id), "--mode", transport::to_string(a.mode),

@@ -13,6 +13,7 @@ struct RunArgs {
   std::string scenario_path;
   std::string deploy_path;
   std::optional<std::string> process;   // which process of the deployment to host
+  std::optional<std::string> host;      // launch: only the processes of this host
   std::optional<std::string> dds;       // replaces "default" vendors (also TANDEM_DDS)
   std::optional<uint32_t> domain;       // replaces the deployment's domain
   std::optional<std::string> qos_path;  // replaces the embedded qos/profiles.xml
@@ -31,9 +32,14 @@ struct RunArgs {
 /// Hosts the chosen process's components; returns the exit code (0 done, 2 aborted, 1 error).
 int run_here(const RunArgs& args);
 
-/// Starts one `tandem run` per process of the deployment and supervises them: when one fails,
-/// the others get the Progress lease plus 1.5 s to abort by themselves (naming the culprit),
-/// then the rest are terminated. Returns 0 only if every process exited 0.
+/// Starts one `tandem run` per process of the deployment (with `host`: per process of that
+/// host) and supervises them: when one fails, the others get the Progress lease plus 1.5 s to
+/// abort by themselves (naming the culprit), then the rest are terminated. Returns 0 only if
+/// every process exited 0.
+///
+/// Run id: `run_id` if given; otherwise, with `host`, derived from the configuration (the
+/// scenario's config hash and the domain, like `tandem run`), so the launchers of every host
+/// agree without talking to each other; without `host`, fresh from the wall clock.
 int launch(const RunArgs& args, const std::string& self_exe);
 
 }  // namespace tandem::app

@@ -20,7 +20,9 @@ void add_run_options(CLI::App& cmd, RunArgs& a, std::string& mode) {
   cmd.add_option("--rtf", a.realtime_factor, "async runs: real-time factor (simulated s per wall s)")->check(CLI::PositiveNumber);
   cmd.add_option("--runs-dir", a.runs_dir, "where run outputs go (runs/<name>/)");
   cmd.add_option("--name", a.name, "run name (default: <scenario>-<deployment>)");
-  cmd.add_option("--run-id", a.run_id, "run id shared by every process of one run (set by tandem launch)");
+  cmd.add_option("--run-id", a.run_id,
+                 "run id shared by every process of one run (launch passes it to the processes it starts; across "
+                 "hosts give every host's launch the same one, or none: see deploy/README.md)");
   cmd.add_option("--set", a.overrides, "override a scenario value: dotted.path=json-value (repeatable)");
   cmd.add_flag("!--no-progress", a.progress, "do not show progress");
   cmd.add_flag("!--no-digests", a.digests, "do not write per-step state digests");

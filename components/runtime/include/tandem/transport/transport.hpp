@@ -45,11 +45,19 @@ Vendor vendor_from_env(Vendor fallback);
 /// Where the participant's traffic may go. The default pins everything to loopback: both
 /// vendors multicast on every interface out of the box (dds-runtime.md, Network hygiene).
 /// Only a deployment that names real hosts sets another interface and its peers.
+/// A deployment's host (deploy/README.md) sets interface_address to the host's address, peers
+/// to its own and its peers' addresses, and multicast_on_interface to false: discovery then
+/// goes only by unicast to the peers, and no multicast leaves the host.
 struct NetworkConfig {
   std::string interface_address = "127.0.0.1";
   std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery peers
   bool multicast_on_interface = true;               // Cyclone: multicast on lo (A.2.2 fix A)
 };
+
+/// True for a dotted-quad IPv4 address ("10.0.0.1"), false for names and anything else.
+bool is_ipv4_literal(const std::string& text);
+/// True if `address` is an IPv4 address of one of this machine's (this namespace's) interfaces.
+bool is_local_ipv4(const std::string& address);
 
 struct ParticipantOptions {
   Vendor vendor = Vendor::Local;

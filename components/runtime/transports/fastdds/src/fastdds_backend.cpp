@@ -9,10 +9,6 @@
 // transports off and one UDPv4 transport whitelisted to NetworkConfig::interface_address, with
 // unicast initial peers from NetworkConfig::peers and SPDP multicast on that interface only.
 // No shared-memory transport: see the design notes in transports/fastdds/README.md.
-#include <ifaddrs.h>
-#include <netinet/in.h>
-#include <arpa/inet.h>
-
 #include <atomic>
 #include <cstdlib>
 #include <map>
@@ -76,25 +72,6 @@ const char* rc_name(const ReturnCode_t& rc) {
 
 // Fast DDS maps domain d to ports 7400 + 250 d + ...; above 232 they leave the 16-bit range.
 constexpr uint32_t kMaxDomainId = 232;
-
-bool is_ipv4_literal(const std::string& s) {
-  in_addr a{};
-  return inet_pton(AF_INET, s.c_str(), &a) == 1;
-}
-
-bool is_local_ipv4(const std::string& s) {
-  ifaddrs* list = nullptr;
-  if (getifaddrs(&list) != 0) return false;
-  bool found = false;
-  for (ifaddrs* it = list; it != nullptr && !found; it = it->ifa_next) {
-    if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
-    char buf[INET_ADDRSTRLEN] = {};
-    inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(it->ifa_addr)->sin_addr, buf, sizeof buf);
-    found = (s == buf);
-  }
-  freeifaddrs(list);
-  return found;
-}
 
 eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string& address, uint32_t port) {
   eprosima::fastrtps::rtps::Locator_t loc;
