@@ -85,3 +85,35 @@ tandem_add_it(smoke.kinematic_vehicles_20s TIMEOUT 300
 
 # The full 240 s figure-eight: long, so not in the default set (ctest -L soak runs it).
 tandem_add_it(soak.figure_eight_240s TIMEOUT 3600 LABELS soak COMMAND ${it_dir}/smoke.sh figure-eight.json 240 lockstep local)
+
+# Three hosts: deploy/three-hosts.json on three network-namespace hosts that the test makes and
+# removes (tests/integration/netns_hosts.sh), discovery by unicast peers only, one
+# `tandem launch --host` per host. 5 s in the default set, 20 s under soak. Skipped (exit 77,
+# with the reason) only where namespaces cannot be made.
+function(tandem_add_hosts_it name seconds label)
+  tandem_add_it(${name} TIMEOUT 600 LABELS "hosts;${label}" ENV DURATION=${seconds}
+                COMMAND ${it_dir}/three_hosts.sh ${ARGN} FIXTURES_REQUIRED digest_ref_${seconds})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+endfunction()
+tandem_add_it(hosts.cli_errors TIMEOUT 60 LABELS hosts COMMAND ${it_dir}/three_hosts.sh cli)
+foreach(seconds 5 20)
+  set(label "")
+  if(seconds EQUAL 20)
+    set(label soak)
+  endif()
+  if(TANDEM_WITH_CYCLONEDDS)
+    tandem_add_hosts_it(hosts${seconds}s.digest_cyclonedds ${seconds} "${label}" digest cyclonedds cyclonedds cyclonedds)
+    tandem_add_hosts_it(hosts${seconds}s.loss10_cyclonedds ${seconds} "${label}" loss cyclonedds 10)
+    tandem_add_hosts_it(hosts${seconds}s.async_cyclonedds ${seconds} "${label}" async cyclonedds)
+  endif()
+  if(TANDEM_WITH_FASTDDS)
+    tandem_add_hosts_it(hosts${seconds}s.digest_fastdds ${seconds} "${label}" digest fastdds fastdds fastdds)
+    tandem_add_hosts_it(hosts${seconds}s.async_fastdds ${seconds} "${label}" async fastdds)
+  endif()
+  if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+    tandem_add_hosts_it(hosts${seconds}s.digest_mixed ${seconds} "${label}" digest fastdds cyclonedds cyclonedds)
+  endif()
+endforeach()
+if(TANDEM_WITH_FASTDDS)
+  tandem_add_hosts_it(hosts20s.loss10_fastdds 20 soak loss fastdds 10)
+endif()
