@@ -86,10 +86,14 @@ transport::Writer<msg::RunConfig> exchange_run_config(transport::Participant& pa
     writer.write(rc);
   }
   const auto t0 = Clock::now();
+  std::optional<msg::RunConfig> other_run;  // the last RunConfig of another run: named on timeout
   for (;;) {
     const uint64_t gen = participant.notifier().generation();
     for (const auto& rc : reader.take()) {
-      if (rc.header.run_id != run_id) continue;
+      if (rc.header.run_id != run_id) {
+        other_run = rc;
+        continue;
+      }
       if (rc.config_hash != s.config_hash) {
         throw runtime::RunError("configuration mismatch: RunConfig of run " + std::to_string(run_id) + " has hash " +
                                 std::to_string(rc.config_hash) + ", this process loaded " + s.file + " with hash " +
@@ -102,8 +106,16 @@ transport::Writer<msg::RunConfig> exchange_run_config(transport::Participant& pa
       return writer;
     }
     if (Clock::now() - t0 > timeout) {
+      std::string hint = "is the owner process running?";
+      // Across hosts, a launcher given another scenario, overrides, duration or --run-id than
+      // the owner's derives another run id: say so rather than only that nothing came.
+      if (other_run)
+        hint = "the domain carries run " + std::to_string(other_run->header.run_id) + " (scenario " + other_run->scenario +
+               ", config hash " + std::to_string(other_run->config_hash) + ", this process has " +
+               std::to_string(s.config_hash) + "): every host must be started with the same scenario, --set, "
+               "--duration-s and --run-id";
       throw runtime::RunError("start: no RunConfig for run " + std::to_string(run_id) + " within " +
-                              std::to_string(timeout.count() / 1000) + " s (is the owner process running?)");
+                              std::to_string(timeout.count() / 1000) + " s (" + hint + ")");
     }
     participant.notifier().wait_for(gen, std::chrono::milliseconds(50));
   }
