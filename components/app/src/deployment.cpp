@@ -5,6 +5,7 @@
 #include <set>
 
 #include "tandem/common/json_reader.hpp"
+#include "tandem/transport/net_address.hpp"
 
 namespace tandem::app {
 

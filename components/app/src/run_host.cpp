@@ -21,6 +21,7 @@
 #include "tandem/common/json_reader.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/executor.hpp"
+#include "tandem/transport/net_address.hpp"
 #include "tandem/transport/qos_loader.hpp"
 
 namespace tandem::app {

@@ -1,9 +1,5 @@
 // The factory: vendor names, the compiled-in vendor list, TANDEM_DDS, and make_participant.
 // The only file that knows which backends this binary holds (backends.hpp).
-#include <arpa/inet.h>
-#include <ifaddrs.h>
-#include <netinet/in.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <string>
@@ -49,25 +45,6 @@ std::vector<Vendor> available_vendors() {
   vs.push_back(Vendor::CycloneDds);
 #endif
   return vs;
-}
-
-bool is_ipv4_literal(const std::string& text) {
-  in_addr a{};
-  return inet_pton(AF_INET, text.c_str(), &a) == 1;
-}
-
-bool is_local_ipv4(const std::string& address) {
-  ifaddrs* list = nullptr;
-  if (getifaddrs(&list) != 0) return false;
-  bool found = false;
-  for (ifaddrs* it = list; it != nullptr && !found; it = it->ifa_next) {
-    if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
-    char buf[INET_ADDRSTRLEN] = {};
-    inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(it->ifa_addr)->sin_addr, buf, sizeof buf);
-    found = (address == buf);
-  }
-  freeifaddrs(list);
-  return found;
 }
 
 Vendor vendor_from_env(Vendor fallback) {

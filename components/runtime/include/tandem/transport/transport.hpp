@@ -54,11 +54,6 @@ struct NetworkConfig {
   bool multicast_on_interface = true;               // Cyclone: multicast on lo (A.2.2 fix A)
 };
 
-/// True for a dotted-quad IPv4 address ("10.0.0.1"), false for names and anything else.
-bool is_ipv4_literal(const std::string& text);
-/// True if `address` is an IPv4 address of one of this machine's (this namespace's) interfaces.
-bool is_local_ipv4(const std::string& address);
-
 struct ParticipantOptions {
   Vendor vendor = Vendor::Local;
   uint32_t domain_id = 0;

@@ -38,6 +38,7 @@
 #include "fastdds_qos.hpp"
 #include "tandem_fastdds_knobs.hpp"
 #include "tandem_fastdds_registry.hpp"
+#include "tandem/transport/net_address.hpp"
 
 namespace tandem::transport {
 
