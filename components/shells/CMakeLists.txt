@@ -8,7 +8,9 @@ add_library(tandem_components STATIC
   ${PROJECT_SOURCE_DIR}/components/mission/src/mission_component.cpp
   ${PROJECT_SOURCE_DIR}/components/obstacles/src/obstacles_component.cpp
   ${PROJECT_SOURCE_DIR}/components/wind/src/wind_component.cpp
-  ${PROJECT_SOURCE_DIR}/components/monitor/src/monitor.cpp)
+  ${PROJECT_SOURCE_DIR}/components/monitor/src/monitor.cpp
+  ${PROJECT_SOURCE_DIR}/components/monitor/src/fidelity.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/heading_rate.cpp)
 target_include_directories(tandem_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                     ${PROJECT_SOURCE_DIR}/components/monitor/src
                                                     ${PROJECT_SOURCE_DIR}/components/mission/include)

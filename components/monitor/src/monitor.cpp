@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iomanip>
 
+#include "tandem/controller/controller_params.hpp"
 #include "tandem/shells/shells.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
@@ -17,13 +18,40 @@ constexpr double kSettleS = 20.0;
 /// A re-activation of task 1 within this time of the last active sample continues the same
 /// detection: the potential crosses zero repeatedly while the formation skims the boundary.
 constexpr double kDetectionGapS = 1.0;
+constexpr uint32_t kCableShapeRateHz = 20;  // the cable shell's tandem/cable_shape rate
+
+FidelitySettings fidelity_settings(const scenario::Scenario& sc, const nlohmann::json& effective) {
+  const controller::ControllerParams cp =
+      controller::ControllerParams::from_json(effective.at("controller"), "effective configuration: $.controller");
+  FidelitySettings f;
+  f.after_s = kSettleS;
+  f.d_min_m = cp.d_min_m;
+  f.d_max_m = cp.d_max_m;
+  f.duration_s = sc.duration_s;
+  for (const auto& w : sc.wind.windows) {
+    const double t0 = static_cast<double>(w.t_start_ns) * 1e-9, t1 = static_cast<double>(w.t_end_ns) * 1e-9;
+    if (w.v_world_m_s.isZero()) continue;
+    if (t0 > 0 && t0 < sc.duration_s) f.wind_change_times_s.push_back(t0);
+    if (t1 > 0 && t1 < sc.duration_s) {
+      f.wind_change_times_s.push_back(t1);
+      f.wind_stop_times_s.push_back(t1);
+    }
+  }
+  for (const auto& r : sc.rho_schedule) f.rho_phases.emplace_back(r.t_s, r.rho);
+  for (const auto& src : sc.obstacles)
+    for (const auto& b : src.buildings) f.buildings.push_back({b.min_world_m, b.max_world_m});
+  return f;
+}
 }  // namespace
 
 Monitor::Monitor(const runtime::ComponentContext& ctx)
     : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
       run_dir_(ctx.settings.value("run_dir", std::string("."))),
       samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)),
-      detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz) {
+      detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz),
+      fidelity_(fidelity_settings(scenario_, ctx.scenario)) {
+  scenario_buildings_empty_ = std::all_of(scenario_.obstacles.begin(), scenario_.obstacles.end(),
+                                          [](const scenario::ObstacleSource& s) { return s.buildings.empty(); });
   for (std::size_t i = 0; i < scenario_.rho_schedule.size(); ++i) {
     Phase p;
     p.t_start_s = scenario_.rho_schedule[i].t_s;
@@ -42,6 +70,11 @@ void Monitor::declare_ports(runtime::PortSet& ports) {
   telemetry_ = ports.input<msg::FormationTelemetry>("tandem/formation_telemetry",
                                                     {.frames = runtime::Schedule::at_rate(60, 1), .needed_at = samples_});
   reference_ = ports.input<msg::Reference>("tandem/reference", {.frames = runtime::Schedule::at_rate(60), .needed_at = samples_});
+  for (uint32_t id = 1; id <= 2; ++id)
+    command_[id - 1] = ports.input<msg::VelocityCommand>(
+        "tandem/velocity_command", {.key = id, .frames = runtime::Schedule::at_rate(60, 1), .needed_at = samples_});
+  cable_shape_ = ports.input<msg::CableShape>(
+      "tandem/cable_shape", {.frames = runtime::Schedule::at_rate(kCableShapeRateHz), .needed_at = samples_});
   std::vector<std::pair<uint32_t, uint32_t>> sources;
   for (const auto& s : scenario_.obstacles) sources.emplace_back(s.source_id, s.rate_hz);
   std::sort(sources.begin(), sources.end());
@@ -57,7 +90,9 @@ void Monitor::initialize(runtime::StepIO&) {
   csv_ << "t_s,ref_x_m,ref_y_m,ref_z_m,payload_x_m,payload_y_m,payload_z_m,err_x_m,err_y_m,err_z_m,"
           "v1_x_m,v1_y_m,v1_z_m,v1_psi_rad,v1_vx_m_s,v1_vy_m_s,v1_vz_m_s,v2_x_m,v2_y_m,v2_z_m,v2_psi_rad,v2_vx_m_s,v2_vy_m_s,v2_vz_m_s,"
           "d_m,f1_n,f2_n,share1,rho,"
-          "potential_V,active_obstacles,gamma1_rad,gamma2_rad,alpha_rad,e_gamma2_rad,ctrl_flags,payload_on_ground\n";
+          "potential_V,active_obstacles,gamma1_rad,gamma2_rad,alpha_rad,e_gamma2_rad,ctrl_flags,payload_on_ground,"
+          "v1_cmd_vx_m_s,v1_cmd_vy_m_s,v1_cmd_vz_m_s,v1_cmd_psi_dot_rad_s,v1_psi_dot_rad_s,"
+          "v2_cmd_vx_m_s,v2_cmd_vy_m_s,v2_cmd_vz_m_s,v2_cmd_psi_dot_rad_s,v2_psi_dot_rad_s\n";
   csv_ << std::setprecision(10);
 }
 
@@ -121,6 +156,7 @@ void Monitor::step(runtime::StepIO& io) {
     }
   }
   detections_.observe(t, tm && tm->active_obstacles > 0, nearest, nearest_track.first, nearest_track.second);
+  observe_fidelity(io, t, d, share, err, ref->rho, tm && tm->active_obstacles > 0, *v1, *v2, pp, *ref);
   csv_ << t << ',' << ref->p_m[0] << ',' << ref->p_m[1] << ',' << ref->p_m[2] << ',' << pp.x() << ',' << pp.y() << ','
        << pp.z() << ',' << err.x() << ',' << err.y() << ',' << err.z() << ',' << p1.x() << ',' << p1.y() << ',' << p1.z()
        << ',' << v1->psi_rad << ',' << v1->v_world_m_s[0] << ',' << v1->v_world_m_s[1] << ',' << v1->v_world_m_s[2] << ','
@@ -129,8 +165,58 @@ void Monitor::step(runtime::StepIO& io) {
        << f1->norm_n << ',' << f2->norm_n << ',' << share << ',' << ref->rho << ',' << (tm ? tm->potential_V : 0.0) << ','
        << (tm ? tm->active_obstacles : 0u) << ',' << (tm ? tm->gamma1_rad : 0.0) << ',' << (tm ? tm->gamma2_rad : 0.0)
        << ',' << (tm ? tm->alpha_rad : 0.0) << ',' << (tm ? tm->e_gamma2_rad : 0.0) << ',' << (tm ? tm->flags : 0u)
-       << ',' << (pl->on_ground ? 1 : 0) << '\n';
+       << ',' << (pl->on_ground ? 1 : 0);
+  // Commanded (held over the last step, see observe_fidelity) and actual heading rate (Fig. 10).
+  for (int i = 0; i < 2; ++i)
+    csv_ << ',' << last_fidelity_.v_cmd[i][0] << ',' << last_fidelity_.v_cmd[i][1] << ',' << last_fidelity_.v_cmd[i][2]
+         << ',' << last_fidelity_.v_cmd[i][3] << ',' << last_fidelity_.v_actual[i][3];
+  csv_ << '\n';
   digest_ = runtime::Digest().u64(digest_).f64(err.x()).f64(err.y()).f64(err.z()).f64(d).f64(share).value();
+}
+
+void Monitor::observe_fidelity(runtime::StepIO& io, double t, double d, double share, const Eigen::Vector3d& err,
+                               double rho, bool task1_active, const msg::VehicleState& v1, const msg::VehicleState& v2,
+                               const Eigen::Vector3d& payload, const msg::Reference& ref) {
+  FidelitySample f;
+  f.t_s = t;
+  f.d_m = d;
+  f.task1_active = task1_active;
+  f.payload_error_m = err;
+  f.share_f1 = share;
+  f.rho = rho;
+  f.ref_v_m_s = to_eigen(ref.v_m_s);
+  f.ref_a_m_s2 = to_eigen(ref.a_m_s2);
+  // The command compared with a vehicle's velocity at t_k is the one it flew the step before
+  // with: the newest frame valid at step k - 1. The frame published at this tick is valid only
+  // from k (+ latency), so comparing it would charge the vehicles one controller period of lag.
+  const msg::VehicleState* v[2] = {&v1, &v2};
+  f.have_commands = true;
+  for (int i = 0; i < 2; ++i) {
+    if (const auto* c = io.get(command_[i]); c && (commands_[i].empty() || commands_[i].back().sample != c->sample)) {
+      commands_[i].push_back(*c);
+      if (commands_[i].size() > 4) commands_[i].erase(commands_[i].begin());
+    }
+    const msg::VelocityCommand* held = nullptr;
+    for (const auto& c : commands_[i])
+      if (c.valid_from_step + 1 <= io.k()) held = &c;
+    f.have_commands = f.have_commands && held;
+    const Eigen::Vector3d vw = to_eigen(v[i]->v_world_m_s);
+    f.v_actual[i] << vw, heading_rate_world_rad_s(*v[i]);
+    if (held) f.v_cmd[i] << to_eigen(held->v_world_m_s), held->psi_dot_rad_s;
+  }
+  const int64_t t_ns = io.t_ns();
+  const Eigen::Vector3d p1 = to_eigen(v1.p_world_m), p2 = to_eigen(v2.p_world_m);
+  f.wind_on_any_body = !scenario_.wind.at(p1, t_ns).isZero() || !scenario_.wind.at(p2, t_ns).isZero() ||
+                       !scenario_.wind.at(payload, t_ns).isZero();
+  if (!scenario_buildings_empty_) {
+    f.bodies = {p1, p2, payload};
+    if (const auto* shape = io.get(cable_shape_)) {
+      f.nodes_per_cable = shape->nodes_per_cable;
+      for (const auto& node : shape->p_world_m) f.bodies.push_back(to_eigen(node));
+    }
+  }
+  fidelity_.observe(f);
+  last_fidelity_ = std::move(f);
 }
 
 nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const std::string& vendor,
@@ -142,8 +228,8 @@ nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const st
   s["simulated_s"] = scenario_.duration_s;
   s["samples"] = n_;
   auto rms = [](const double* sq, uint64_t n) {
-    return nlohmann::json{{"x", n ? std::sqrt(sq[0] / n) : 0.0}, {"y", n ? std::sqrt(sq[1] / n) : 0.0},
-                          {"z", n ? std::sqrt(sq[2] / n) : 0.0}};
+    if (n == 0) return nlohmann::json(nullptr);  // no samples in the window: no figure, not 0
+    return nlohmann::json{{"x", std::sqrt(sq[0] / n)}, {"y", std::sqrt(sq[1] / n)}, {"z", std::sqrt(sq[2] / n)}};
   };
   s["payload_tracking_rms_m"] = {{"whole_run", rms(sq_err_, n_)}, {"after_20_s", rms(sq_err_settled_, n_settled_)}};
   s["distance_d_m"] = {{"whole_run", d_.to_json()},
@@ -154,8 +240,9 @@ nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const st
     phases.push_back({{"t_start_s", ph.t_start_s},
                       {"t_end_s", ph.t_end_s},
                       {"rho", ph.rho},
-                      {"mean_share_f1", ph.n ? ph.share_sum / ph.n : 0.0},
-                      {"mean_share_f1_second_half", ph.n_late ? ph.share_late_sum / ph.n_late : 0.0}});
+                      {"mean_share_f1", ph.n ? nlohmann::json(ph.share_sum / ph.n) : nlohmann::json(nullptr)},
+                      {"mean_share_f1_second_half",
+                       ph.n_late ? nlohmann::json(ph.share_late_sum / ph.n_late) : nlohmann::json(nullptr)}});
   }
   s["load_share_f1_over_f1_plus_f2"] = phases;
   // Per source: the closest approach of the formation centre to any of its tracks, and for
@@ -178,6 +265,7 @@ nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const st
   }
   s["obstacle_min_distance_to_formation_centre"] = obstacles;
   s["obstacle_detections"] = detections_.to_json();
+  s["fidelity"] = fidelity_.to_json();
   s["real_time_factor"] = result.realtime_factor;
   s["wall_s"] = result.wall_s;
   std::ostringstream hex;

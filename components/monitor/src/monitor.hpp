@@ -2,7 +2,9 @@
 //
 // Consumes, at the controller ticks + 1 (iterations floor(j * 1000 / csv_rate_hz) + 1):
 //   tandem/vehicle_state key 1, 2; tandem/payload_state; tandem/load_force key 1, 2;
-//   tandem/formation_telemetry; tandem/reference; tandem/obstacle_tracks of every source.
+//   tandem/formation_telemetry; tandem/reference; tandem/obstacle_tracks of every source;
+//   tandem/velocity_command key 1, 2 and tandem/cable_shape (20 Hz, the latest frame at or
+//   before the sample) for the flight-fidelity figures (fidelity.hpp).
 // Produces: no topics. Files in the run directory: timeseries.csv (one row per sample) and,
 //   after the run, summary.json with figures measured from the run.
 // As a roster member it is flow-controlled like everyone else, so it never misses a frame.
@@ -12,6 +14,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "fidelity.hpp"
 #include "tandem/scenario/scenario.hpp"
 #include "tandem/runtime/component.hpp"
 #include "tandem/runtime/executor.hpp"
@@ -66,6 +69,9 @@ class Monitor final : public runtime::Component {
                                const std::string& deployment) const;
 
  private:
+  void observe_fidelity(runtime::StepIO& io, double t, double d, double share, const Eigen::Vector3d& err, double rho,
+                        bool task1_active, const msg::VehicleState& v1, const msg::VehicleState& v2,
+                        const Eigen::Vector3d& payload, const msg::Reference& ref);
   struct Track {
     double min_distance_m = 1e300;
     double t_min_s = 0;
@@ -86,6 +92,8 @@ class Monitor final : public runtime::Component {
   runtime::InputHandle<msg::FormationTelemetry> telemetry_;
   runtime::InputHandle<msg::Reference> reference_;
   std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;
+  runtime::InputHandle<msg::VelocityCommand> command_[2];
+  runtime::InputHandle<msg::CableShape> cable_shape_;
 
   uint64_t n_ = 0, n_settled_ = 0;
   double sq_err_[3] = {0, 0, 0}, sq_err_settled_[3] = {0, 0, 0};
@@ -95,6 +103,10 @@ class Monitor final : public runtime::Component {
   std::vector<Phase> phases_;
   std::map<std::pair<uint32_t, uint32_t>, Track> obstacle_distance_;
   DetectionLog detections_;
+  FidelityMetrics fidelity_;
+  std::vector<msg::VelocityCommand> commands_[2];  // the last few command frames per vehicle
+  FidelitySample last_fidelity_;
+  bool scenario_buildings_empty_ = true;
   uint64_t digest_ = 0;
 };
 

@@ -24,16 +24,6 @@ using runtime::to_eigen;
 
 constexpr uint32_t kRateHz = 60;
 
-/// World heading rate from body rates: psi_dot = (w_y sin(phi) + w_z cos(phi)) / cos(theta)
-/// (3-2-1 Euler angles of q_world_body, body FLU).
-double heading_rate(const msg::VehicleState& v) {
-  const double w = v.q_world_body[0], x = v.q_world_body[1], y = v.q_world_body[2], z = v.q_world_body[3];
-  const double phi = std::atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
-  const double theta = std::asin(std::clamp(2 * (w * y - z * x), -1.0, 1.0));
-  const double c = std::max(std::cos(theta), 1e-6);
-  return (v.omega_body_rad_s[1] * std::sin(phi) + v.omega_body_rad_s[2] * std::cos(phi)) / c;
-}
-
 class ControllerComponent final : public runtime::Component {
  public:
   explicit ControllerComponent(const runtime::ComponentContext& ctx)
@@ -77,8 +67,8 @@ class ControllerComponent final : public runtime::Component {
       controller::ControllerInput in;
       in.q << v1->p_world_m[0], v1->p_world_m[1], v1->p_world_m[2], v1->psi_rad, v2->p_world_m[0], v2->p_world_m[1],
           v2->p_world_m[2], v2->psi_rad;
-      in.q_dot << v1->v_world_m_s[0], v1->v_world_m_s[1], v1->v_world_m_s[2], heading_rate(*v1), v2->v_world_m_s[0],
-          v2->v_world_m_s[1], v2->v_world_m_s[2], heading_rate(*v2);
+      in.q_dot << v1->v_world_m_s[0], v1->v_world_m_s[1], v1->v_world_m_s[2], heading_rate_world_rad_s(*v1), v2->v_world_m_s[0],
+          v2->v_world_m_s[1], v2->v_world_m_s[2], heading_rate_world_rad_s(*v2);
       in.payload_p_world_m = to_eigen(pl->p_world_m);
       in.payload_v_world_m_s = to_eigen(pl->v_world_m_s);
       in.f1_n = f1->norm_n;

@@ -16,6 +16,10 @@ void register_obstacles_component(runtime::ComponentRegistry& reg);
 void register_wind_component(runtime::ComponentRegistry& reg);
 void register_monitor_component(runtime::ComponentRegistry& reg);
 
+/// World heading rate of a vehicle from its body rates: psi_dot = (w_y sin(phi) + w_z cos(phi)) /
+/// cos(theta) (3-2-1 Euler angles of q_world_body, body FLU).
+double heading_rate_world_rad_s(const msg::VehicleState& v);
+
 /// The wind field a tandem/wind_field frame describes.
 physics::WindField wind_from_msg(const msg::WindField& m);
 
