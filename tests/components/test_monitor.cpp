@@ -74,3 +74,171 @@ TEST(SignalRange, EmptyIsNullAndValuesGiveTheirExtremes) {
   EXPECT_EQ(one.to_json()["min"].get<double>(), 3.0);
   EXPECT_EQ(one.to_json()["max"].get<double>(), 3.0);
 }
+
+// ---- Flight-fidelity figures (fidelity.hpp): each window on synthetic samples whose answer is
+// known in closed form.
+namespace {
+using tandem::shells::Box;
+using tandem::shells::FidelityMetrics;
+using tandem::shells::FidelitySample;
+using tandem::shells::FidelitySettings;
+
+FidelitySettings figure_eight_like() {
+  FidelitySettings s;
+  s.duration_s = 100.0;
+  s.wind_change_times_s = {30.0, 50.0};
+  s.wind_stop_times_s = {50.0};
+  s.rho_phases = {{0.0, 0.5}, {80.0, 2.0 / 3.0}};
+  return s;
+}
+/// A calm, well-tracked sample at time t (d in the band, no task 1, no wind).
+FidelitySample calm_sample(double t) {
+  FidelitySample f;
+  f.t_s = t;
+  f.d_m = 4.0;
+  f.have_commands = true;
+  f.share_f1 = 0.5;
+  f.rho = t >= 80.0 ? 2.0 / 3.0 : 0.5;
+  f.ref_v_m_s = Eigen::Vector3d(1, 0, 0);
+  return f;
+}
+}  // namespace
+
+TEST(FidelityMetrics, BandFractionCountsTheToleranceAndSkipsTask1EpisodesAndTheirSettling) {
+  FidelitySettings k = figure_eight_like();
+  FidelityMetrics m(k);
+  int eligible = 0, inside = 0;
+  for (int j = 0; j < 6000; ++j) {
+    const double t = j * kPeriodS;
+    FidelitySample f = calm_sample(t);
+    // d: 5.04 (inside by the 5 cm tolerance) on even samples, 5.06 (outside) on odd ones.
+    f.d_m = j % 2 ? 5.06 : 5.04;
+    // Task 1 active in [40, 42) s: excluded together with the 10 s after its last active sample.
+    f.task1_active = t >= 40.0 && t < 42.0;
+    m.observe(f);
+    const bool last_active_before = t >= 40.0 && t < 42.0 + 10.0 - 1e-9;
+    if (t >= 20.0 && !last_active_before) {
+      ++eligible;
+      inside += j % 2 == 0;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(m.band_samples()), eligible, 2.0);
+  EXPECT_NEAR(m.band_fraction(), static_cast<double>(inside) / eligible, 1e-3);
+  EXPECT_NEAR(m.band_fraction(), 0.5, 1e-3);
+  EXPECT_DOUBLE_EQ(m.to_json()["distance_band"]["tolerance_m"].get<double>(), 0.05);
+}
+
+TEST(FidelityMetrics, EmptyWindowsAreNullNotZero) {
+  FidelitySettings k = figure_eight_like();
+  FidelityMetrics m(k);
+  for (int j = 0; j < 600; ++j) m.observe(calm_sample(j * kPeriodS));  // 10 s: nothing after 20 s
+  const auto j = m.to_json();
+  EXPECT_TRUE(j["distance_band"]["fraction_inside"].is_null());
+  EXPECT_EQ(j["distance_band"]["samples"].get<uint64_t>(), 0u);
+  EXPECT_TRUE(std::isnan(m.band_fraction()));
+  EXPECT_TRUE(j["velocity_tracking_rms"]["vehicle_1"]["after_settling"].is_null());
+  EXPECT_TRUE(j["load_share_calm"][0]["mean_error"].is_null());
+  EXPECT_TRUE(j["wind_recovery"][0]["payload_xy_rms_m"].is_null());
+  EXPECT_TRUE(j["buildings"].is_null());  // no buildings in the scenario
+}
+
+TEST(FidelityMetrics, VelocityTrackingRmsPerVehicleAxisAndWindow) {
+  FidelitySettings k = figure_eight_like();
+  FidelityMetrics m(k);
+  for (int j = 0; j < 6000; ++j) {
+    const double t = j * kPeriodS;
+    FidelitySample f = calm_sample(t);
+    // Windy up to and including the sample at 50 s, so that calm air (10 s after the last windy
+    // sample) starts exactly where the wind-step window [50, 60) ends.
+    f.wind_on_any_body = t >= 30.0 && t < 50.0 + 0.5 * kPeriodS;
+    // Vehicle 1: x error alternating +-0.2 (rms 0.2) inside the wind-step windows [30, 40) and
+    // [50, 60), +-0.01 elsewhere; vehicle 2 a constant psi_dot error of 0.05 rad/s.
+    const bool step_window = (t >= 30.0 && t < 40.0) || (t >= 50.0 && t < 60.0);
+    const double ex = (j % 2 ? 1.0 : -1.0) * (step_window ? 0.2 : 0.01);
+    f.v_cmd[0] = Eigen::Vector4d(1.0 + ex, 0, 0, 0);
+    f.v_actual[0] = Eigen::Vector4d(1.0, 0, 0, 0);
+    f.v_cmd[1] = Eigen::Vector4d(0, 0, 0, 0.05);
+    // Turning only in [70, 75): reference turn rate 0.2 rad/s (v = [1, 0], a = [0, 0.2]).
+    if (t >= 70.0 && t < 75.0) f.ref_a_m_s2 = Eigen::Vector3d(0, 0.2, 0);
+    m.observe(f);
+  }
+  const auto& ws = m.velocity_rms(0, FidelityMetrics::kWindSteps);
+  EXPECT_NEAR(ws.rms(0), 0.2, 1e-12);
+  EXPECT_NEAR(static_cast<double>(ws.n), 20.0 * 60, 2.0);
+  EXPECT_NEAR(ws.rms(1), 0.0, 1e-15);
+  // Calm: 20 s..30 s and from 60 s (10 s after the wind stopped) on; never inside the wind.
+  const auto& calm = m.velocity_rms(0, FidelityMetrics::kCalm);
+  EXPECT_NEAR(calm.rms(0), 0.01, 1e-12);
+  EXPECT_NEAR(static_cast<double>(calm.n), (10.0 + 20.0 + 10.0) * 60, 3.0);  // [20,30), [60,80), [90,100)
+  EXPECT_NEAR(m.velocity_rms(0, FidelityMetrics::kTurns).n, 5.0 * 60, 2.0);
+  EXPECT_NEAR(m.velocity_rms(1, FidelityMetrics::kAfterSettling).rms(3), 0.05, 1e-12);
+  EXPECT_NEAR(m.to_json()["velocity_tracking_rms"]["vehicle_2"]["calm"]["psi_dot_rad_s"].get<double>(), 0.05, 1e-12);
+}
+
+TEST(FidelityMetrics, ShareErrorPerRhoPhaseInCalmWindowsOnly) {
+  FidelitySettings k = figure_eight_like();
+  FidelityMetrics m(k);
+  for (int j = 0; j < 6000; ++j) {
+    const double t = j * kPeriodS;
+    FidelitySample f = calm_sample(t);
+    f.wind_on_any_body = t >= 30.0 && t < 50.0;
+    // Share 0.45 in calm air of phase 1, 0.2 in the wind (must not count), 0.65 in phase 2.
+    f.share_f1 = f.wind_on_any_body ? 0.2 : (t < 80.0 ? 0.45 : 0.65);
+    // Right after the rho step the share is still off (0.5): the 10 s rho settling hides it.
+    if (t >= 80.0 && t < 90.0) f.share_f1 = 0.5;
+    m.observe(f);
+  }
+  const auto j = m.to_json()["load_share_calm"];
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_NEAR(j[0]["mean_share_f1"].get<double>(), 0.45, 1e-9);
+  EXPECT_NEAR(j[0]["mean_error"].get<double>(), -0.05, 1e-9);
+  EXPECT_NEAR(j[0]["rms_error"].get<double>(), 0.05, 1e-9);
+  EXPECT_NEAR(j[1]["mean_error"].get<double>(), 0.65 - 2.0 / 3.0, 1e-9);
+  EXPECT_NEAR(static_cast<double>(j[1]["calm_samples"].get<uint64_t>()), 10.0 * 60, 2.0);
+}
+
+TEST(FidelityMetrics, PayloadXyRmsInTheThirtySecondsAfterTheWindStops) {
+  FidelitySettings k = figure_eight_like();
+  FidelityMetrics m(k);
+  for (int j = 0; j < 6000; ++j) {
+    const double t = j * kPeriodS;
+    FidelitySample f = calm_sample(t);
+    // x error 3, y error 4 (|e_xy| = 5) in [50, 80); 100 elsewhere (must not count); z ignored.
+    f.payload_error_m = (t >= 50.0 && t < 80.0) ? Eigen::Vector3d(3, 4, 7) : Eigen::Vector3d(100, 0, 0);
+    m.observe(f);
+  }
+  const auto r = m.to_json()["wind_recovery"];
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_NEAR(r[0]["t_wind_stop_s"].get<double>(), 50.0, 1e-12);
+  EXPECT_NEAR(r[0]["payload_xy_rms_m"].get<double>(), 5.0, 1e-12);
+  EXPECT_NEAR(static_cast<double>(r[0]["samples"].get<uint64_t>()), 30.0 * 60, 2.0);
+}
+
+TEST(FidelityMetrics, SignedDistanceToABoxOutsideOnAndInside) {
+  const Box b{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 20, 5)};
+  EXPECT_NEAR(tandem::shells::signed_distance_to_box(Eigen::Vector3d(13, 24, 2), b), 5.0, 1e-12);  // 3-4-5 corner
+  EXPECT_NEAR(tandem::shells::signed_distance_to_box(Eigen::Vector3d(5, 10, 7), b), 2.0, 1e-12);   // above the roof
+  EXPECT_NEAR(tandem::shells::signed_distance_to_box(Eigen::Vector3d(10, 5, 1), b), 0.0, 1e-12);   // on a wall
+  EXPECT_NEAR(tandem::shells::signed_distance_to_box(Eigen::Vector3d(9, 10, 2.5), b), -1.0, 1e-12);  // inside
+}
+
+TEST(FidelityMetrics, MinimumClearanceNamesTheBodyAndCountsSamplesInside) {
+  FidelitySettings k = figure_eight_like();
+  k.buildings = {Box{Eigen::Vector3d(0, 10, 0), Eigen::Vector3d(10, 20, 10)}};
+  FidelityMetrics m(k);
+  for (int j = 0; j < 100; ++j) {
+    FidelitySample f = calm_sample(j * kPeriodS);
+    // Vehicles 3 m and 4 m from the wall x = 10; cable 2's second node approaches to 0.5 m at
+    // sample 50 and enters the building (0.2 m deep) at sample 60 only.
+    f.bodies = {Eigen::Vector3d(13, 15, 5), Eigen::Vector3d(14, 15, 5), Eigen::Vector3d(12, 15, 1)};
+    f.nodes_per_cable = 2;
+    const double node_x = j == 60 ? 9.8 : (j == 50 ? 10.5 : 11.0);
+    for (int n = 0; n < 4; ++n) f.bodies.push_back(Eigen::Vector3d(n == 3 ? node_x : 11.5, 15, 3));
+    m.observe(f);
+  }
+  const auto b = m.to_json()["buildings"];
+  EXPECT_NEAR(b["min_clearance_m"].get<double>(), -0.2, 1e-12);
+  EXPECT_EQ(b["body_of_min"].get<std::string>(), "cable_2_node_2");
+  EXPECT_EQ(b["samples_with_a_body_inside"].get<uint64_t>(), 1u);
+  EXPECT_NEAR(b["t_of_min_s"].get<double>(), 60 * kPeriodS, 1e-12);
+}

@@ -1,6 +1,7 @@
 // Adaptation stage, helicopter-model.md Section 8.
 #include "tandem/helicopter/adaptation.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -88,6 +89,23 @@ AdaptationGains read_adaptation_gains(config::JsonReader& root) {
     k.load_ff_enabled = s.boolean("enabled");
     k.load_ff_gain = s.number_in("gain", 0, 1);
     k.load_ff_filter_time_constant_s = s.number_in("filter_time_constant_s", 0, 10);
+    k.load_ff_tilt_uses_load = s.has("tilt_uses_load") ? s.boolean("tilt_uses_load") : false;
+    k.load_ff_flap_correction = s.has("flap_correction") ? s.boolean("flap_correction") : false;
+    s.done();
+  }
+  if (root.has("disturbance_observer")) {
+    config::JsonReader s = root.child("disturbance_observer");
+    k.dob_enabled = s.boolean("enabled");
+    k.dob_filter_time_constant_s = s.number_in("filter_time_constant_s", 0.004, 10);
+    k.dob_model_time_constant_s = s.number_in("model_time_constant_s", 0, 10);
+    k.dob_a_max_m_s2 = s.number_in("a_max_m_s2", 0, 20);
+    s.done();
+  }
+  if (root.has("command_feedforward")) {
+    config::JsonReader s = root.child("command_feedforward");
+    k.cmd_ff_enabled = s.boolean("enabled");
+    k.cmd_ff_filter_time_constant_s = s.number_in("filter_time_constant_s", 0.004, 10);
+    k.cmd_ff_a_max_m_s2 = s.number_in("a_max_m_s2", 0, 20);
     s.done();
   }
   root.done();
@@ -122,11 +140,21 @@ AdaptationStage::AdaptationStage(const Params& plant, const AdaptationGains& gai
 void AdaptationStage::reset() {
   I_x_ = I_y_ = I_up_ = I_p_ = I_q_ = I_r_ = I_Omega_ = I_Omega_landed_ = 0.0;
   F_lp_.setZero();
+  v_cmd_lp_.setZero();
+  v_cmd_lp_primed_ = false;
+  dob_v_f_.setZero();
+  dob_u_m_.setZero();
+  dob_w_f_.setZero();
+  dob_d_.setZero();
+  dob_primed_ = false;
   last_ = saturate(plant_, ServoInputs{ff_.d_col0_rad, ff_.d_lat0_rad, ff_.d_lon0_rad, ff_.d_r0_rad, ff_.d_t0});
 }
 
 std::vector<double> AdaptationStage::to_vector() const {
-  return {I_x_, I_y_, I_up_, I_p_, I_q_, I_r_, I_Omega_, I_Omega_landed_, F_lp_.x(), F_lp_.y(), F_lp_.z()};
+  return {I_x_,      I_y_,      I_up_,     I_p_,           I_q_,           I_r_,          I_Omega_,
+          I_Omega_landed_, F_lp_.x(), F_lp_.y(), F_lp_.z(), v_cmd_lp_.x(), v_cmd_lp_.y(), v_cmd_lp_.z(),
+          dob_v_f_.x(), dob_v_f_.y(),     dob_u_m_.x(), dob_u_m_.y(), dob_w_f_.x(), dob_w_f_.y(),   dob_d_.x(),
+          dob_d_.y()};
 }
 
 // Conditional integration of the world-frame horizontal integral. The clamps act per heading-frame
@@ -153,6 +181,35 @@ void AdaptationStage::integrate_horizontal(double c, double s, double e_f, doubl
       I_y_ *= I_max / n;
     }
   }
+}
+
+// Disturbance observer (README item 13). a_cmd_w: the clamped horizontal acceleration command of
+// this sample in W. With tau_d the filter and tau_m the attitude-response model, all first order
+// and discretised exactly at the controller period:
+//   u_m  <- the achieved acceleration the model expects:     tau_m u_m' = a_cmd - u_m
+//   w    =  u_m + F_load / m                                  (the load acts without lag)
+//   v_f, w_f <- v and w low-pass filtered with tau_d
+//   d    =  (v - v_f) / tau_d - w_f                           (filtered a_meas minus filtered w)
+// (v - v_f) / tau_d is the tau_d-filtered derivative of the measured velocity, so no raw
+// derivative is ever taken.
+void AdaptationStage::update_observer(const Outputs& y, const Eigen::Vector2d& a_cmd_w, bool hold) {
+  const double dt = k_.controller_period_s;
+  const Eigen::Vector2d v = y.v_world_m_s.head<2>();
+  if (hold || !dob_primed_) {
+    dob_v_f_ = v;
+    dob_u_m_.setZero();
+    dob_w_f_.setZero();
+    dob_d_.setZero();
+    dob_primed_ = !hold;
+    return;
+  }
+  const double tau_m = k_.dob_model_time_constant_s, tau_d = k_.dob_filter_time_constant_s;
+  dob_u_m_ += (tau_m > 0 ? -std::expm1(-dt / tau_m) : 1.0) * (a_cmd_w - dob_u_m_);
+  const Eigen::Vector2d w = dob_u_m_ + (k_.load_ff_enabled ? k_.load_ff_gain : 0.0) * F_lp_.head<2>() / plant_.m_kg;
+  const double a_d = -std::expm1(-dt / tau_d);
+  dob_v_f_ += a_d * (v - dob_v_f_);
+  dob_w_f_ += a_d * (w - dob_w_f_);
+  dob_d_ = ((v - dob_v_f_) / tau_d - dob_w_f_).cwiseMax(-k_.dob_a_max_m_s2).cwiseMin(k_.dob_a_max_m_s2);
 }
 
 ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y) {
@@ -187,6 +244,46 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
     F_lp_ += alpha * (y.load_force_world_n - F_lp_);
     a_ff_world = -k_.load_ff_gain * F_lp_ / plant_.m_kg;
   }
+  // The vertical specific force the rotor carries: g, or with the load's pull g - gain F_z / m,
+  // so that the tilt for a horizontal acceleration accounts for the heavier thrust vector.
+  const double g_tilt = k_.load_ff_enabled && k_.load_ff_tilt_uses_load
+                            ? std::fmax(g - k_.load_ff_gain * F_lp_.z() / plant_.m_kg, 0.5 * g)
+                            : g;
+
+  // Flapping that balances the load's moment (project addition, README item 13). In steady flight
+  // the hub moment (K_beta + T h_mr) [b1, a1] cancels the moment of the joint force about the CG,
+  // l_joint [-F_y, F_x] (FRD, paper eq. 20); the disc is then tilted by [b1, a1] against the
+  // fuselage and the thrust by the same angles, so the fuselage attitude that gives the wanted
+  // thrust direction is the one for a flap-free rotor minus that tilt: theta_d += l F_x / hub,
+  // phi_d -= l F_y / hub (small angles; T = m g_tilt).
+  double dphi_flap = 0.0, dtheta_flap = 0.0;
+  if (k_.load_ff_enabled && k_.load_ff_flap_correction) {
+    const Eigen::Matrix3d R_wb =
+        Eigen::Quaterniond(y.q_world_body[0], y.q_world_body[1], y.q_world_body[2], y.q_world_body[3]).toRotationMatrix();
+    const Eigen::Vector3d F_flu = R_wb.transpose() * (k_.load_ff_gain * F_lp_);
+    const double F_x_frd = F_flu.x(), F_y_frd = -F_flu.y();
+    const double hub = plant_.K_beta_N_m_rad + plant_.m_kg * g_tilt * plant_.h_mr_m;
+    dtheta_flap = plant_.l_joint_m * F_x_frd / hub;
+    dphi_flap = -plant_.l_joint_m * F_y_frd / hub;
+  }
+
+  // Command feed-forward (project addition, README item 13): the dirty derivative of the held
+  // 60 Hz command. The filter starts at the first command (no derivative of the jump from the
+  // zero initial state), runs in landed mode too, and is clamped per axis.
+  if (k_.cmd_ff_enabled) {
+    if (!v_cmd_lp_primed_) {
+      v_cmd_lp_ = cmd.v_world_m_s;
+      v_cmd_lp_primed_ = true;
+    }
+    const double tau = k_.cmd_ff_filter_time_constant_s;
+    v_cmd_lp_ += -std::expm1(-dt / tau) * (cmd.v_world_m_s - v_cmd_lp_);
+    const Eigen::Vector3d a_cmd = ((cmd.v_world_m_s - v_cmd_lp_) / tau)
+                                      .cwiseMax(-k_.cmd_ff_a_max_m_s2)
+                                      .cwiseMin(k_.cmd_ff_a_max_m_s2);
+    a_ff_world += a_cmd;
+  }
+  // The disturbance observer's estimate of the last sample enters like a feed-forward.
+  if (k_.dob_enabled) a_ff_world.head<2>() -= dob_d_;
   const double a_ff_f = c * a_ff_world.x() + s * a_ff_world.y(), a_ff_l = -s * a_ff_world.x() + c * a_ff_world.y();
 
   // On the skids the horizontal, attitude and rate integrators cannot act on the motion:
@@ -196,6 +293,7 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
   if (landed_) {
     // Parked: flat pitch, no cyclic, tail feed-forward for the flat-pitch torque, governor on.
     I_up_ = 0.0;
+    dob_primed_ = false;  // the observer restarts at lift-off
     ServoInputs out;
     out.d_col_rad = clampd(k_.d_col_landed_rad, -plant_.d_col_max_rad, plant_.d_col_max_rad);
     const double e_O = Omega_c_rad_s_ - y.rotor_speed_rad_s;
@@ -222,14 +320,14 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
   const double I_f = c * I_x_ + s * I_y_, I_l = -s * I_x_ + c * I_y_;
   const double a_f_u = k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f + a_ff_f;
   const double a_f = clampd(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2);
-  const double theta_d_u = -std::atan(a_f / g);
+  const double theta_d_u = -std::atan(a_f / g_tilt) + dtheta_flap;
   const double theta_d = clampd(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
   // a positive forward error raises a_f and lowers theta_d: "high" means a_f clamped high or
   // theta_d clamped low.
   const int sat_f = sat_of(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
   const double a_l_u = k_.Kv_1_s * e_l + k_.Kvi_1_s2 * I_l + a_ff_l;
   const double a_l = clampd(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2);
-  const double phi_d_u = std::atan(-a_l / g) + ff_.phi0_rad;
+  const double phi_d_u = std::atan(-a_l / g_tilt) + ff_.phi0_rad + dphi_flap;
   const double phi_d = clampd(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
   const int sat_l = sat_of(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
 
@@ -261,6 +359,10 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
   out.d_lon_rad = clampd(d_lon_u, -plant_.d_lon_max_rad, plant_.d_lon_max_rad);
   out.d_r_cmd_rad = clampd(d_r_u, -plant_.d_r_cmd_max_rad, plant_.d_r_cmd_max_rad);
   out.d_t = clampd(d_t_u, 0.0, 1.0);
+
+  // Disturbance observer update (after the outputs, like the integrators). On the skids the
+  // ground carries the vehicle: the observer restarts from the measured velocity.
+  if (k_.dob_enabled) update_observer(y, Eigen::Vector2d(c * a_f - s * a_l, s * a_f + c * a_l), hold);
 
   // Integrator updates (after the outputs: forward Euler), with anti-windup (8.5).
   if (!hold) {

@@ -48,6 +48,33 @@ struct AdaptationGains {
   // acceleration (-F_z / m).
   bool load_ff_enabled = false;
   double load_ff_gain = 1.0, load_ff_filter_time_constant_s = 0.0;
+  // With the load feed-forward on: the horizontal acceleration is turned into an attitude with
+  // the vertical specific force the rotor actually carries, g - gain F_z / m (the load's weight
+  // included), instead of g (project addition, README item 13).
+  bool load_ff_tilt_uses_load = false;
+  // With the load feed-forward on: the attitude command is shifted by the flapping that balances
+  // the load's moment about the CG (the joint is l_joint below it), so that the rotor disc, not
+  // the fuselage, points where the acceleration needs it (project addition, README item 13).
+  bool load_ff_flap_correction = false;
+  // Command feed-forward (project addition, README item 13): the rate of the world-frame
+  // velocity command, a dirty derivative (v_cmd - v_f) / tau of a first-order low-pass v_f of the
+  // command (time constant tau), clamped per axis to +/- a_max, added to the horizontal
+  // acceleration (before the a_max clamp of the loop) and to the vertical acceleration of the
+  // collective law. A velocity loop with P feedback lags a ramp by 1/Kv (1.4 s at Kv = 0.7); the
+  // feed-forward removes that lag for the smooth commands of formation flight, and its clamp
+  // leaves a step's response to the feedback loop.
+  bool cmd_ff_enabled = false;
+  double cmd_ff_filter_time_constant_s = 0.1, cmd_ff_a_max_m_s2 = 0.5;
+  // Horizontal disturbance observer (project addition, README item 13): the measured horizontal
+  // acceleration (filtered derivative of the measured velocity, time constant tau_d) minus what
+  // the loop asked for (its clamped acceleration command through a first-order model of the
+  // attitude response, time constant tau_m, then the same tau_d filter) minus the measured load's
+  // share (F / m, filtered alike) is the acceleration of the forces nobody measures: the wind's
+  // drag on the airframe, the tilt of the disc against the fuselage, model errors. It is
+  // subtracted from the acceleration command, clamped to +/- a_max per axis. The PI's slow
+  // integral stays for what is left.
+  bool dob_enabled = false;
+  double dob_filter_time_constant_s = 0.5, dob_model_time_constant_s = 0.3, dob_a_max_m_s2 = 2.0;
 };
 AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::string& source_name);
 AdaptationGains load_adaptation_gains(const std::string& path);
@@ -87,10 +114,14 @@ class AdaptationStage {
   /// Controller state, for digests: [I_x, I_y, I_up, I_p, I_q, I_r, I_Omega, I_Omega_landed,
   /// F_x, F_y, F_z]. I_x, I_y: the horizontal velocity integral, held in W (x, y of NWU), see
   /// update(); F: the low-pass filtered load force of the feed-forward (W, N; zero while the
-  /// feed-forward is disabled).
+  /// feed-forward is disabled), then V_x, V_y, V_z: the low-pass filtered velocity command of the
+  /// command feed-forward (W, m/s; zero while it is disabled), then the disturbance observer's
+  /// v_f (2), u_m (2), w_f (2), d (2) (W; zero while it is disabled).
   std::vector<double> to_vector() const;
   /// The filtered load force the feed-forward uses (W, N), as of the last update.
   const Eigen::Vector3d& filtered_load_force_world_n() const { return F_lp_; }
+  /// The disturbance observer's estimate (W, x and y, m/s^2), as of the last update.
+  const Eigen::Vector2d& disturbance_estimate_world_m_s2() const { return dob_d_; }
   /// True if the last update ran in landed mode.
   bool landed() const { return landed_; }
 
@@ -99,10 +130,18 @@ class AdaptationStage {
   AdaptationGains k_;
   Feedforward ff_;
   double Omega_c_rad_s_;
+  void update_observer(const Outputs& y, const Eigen::Vector2d& a_cmd_w, bool hold);
   void integrate_horizontal(double c, double s, double e_f, double e_l, double dt, int sat_f, int sat_l);
 
   double I_x_ = 0, I_y_ = 0, I_up_ = 0, I_p_ = 0, I_q_ = 0, I_r_ = 0, I_Omega_ = 0, I_Omega_landed_ = 0;
   Eigen::Vector3d F_lp_ = Eigen::Vector3d::Zero();  // filtered load force (feed-forward), W, N
+  Eigen::Vector3d v_cmd_lp_ = Eigen::Vector3d::Zero();  // filtered velocity command (command feed-forward), W
+  // Disturbance observer states (W, horizontal): filtered velocity, modelled achieved
+  // acceleration, the same filtered, and the disturbance estimate of the last sample.
+  Eigen::Vector2d dob_v_f_ = Eigen::Vector2d::Zero(), dob_u_m_ = Eigen::Vector2d::Zero(), dob_w_f_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d dob_d_ = Eigen::Vector2d::Zero();
+  bool dob_primed_ = false;
+  bool v_cmd_lp_primed_ = false;
   ServoInputs last_;
   bool landed_ = false;
 };
