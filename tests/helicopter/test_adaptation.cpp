@@ -5,6 +5,8 @@
 
 #include <cstdio>
 
+#include <Eigen/Geometry>
+
 #include "heli_test_util.hpp"
 
 using namespace heli_test;
@@ -183,8 +185,14 @@ TEST(HeliAdaptation, AntiWindupFreezesOnlyTheSaturatedHeadingAxis) {
 }
 
 namespace {
+/// The shipped gains with the pure load-force feed-forward of README item 10 only: the attitude
+/// corrections, the command feed-forward and the disturbance observer (item 13) off.
 AdaptationGains load_ff_gains(bool enabled, double gain, double tau_s) {
   AdaptationGains g = gains();
+  g.load_ff_tilt_uses_load = false;
+  g.load_ff_flap_correction = false;
+  g.cmd_ff_enabled = false;
+  g.dob_enabled = false;
   g.load_ff_enabled = enabled;
   g.load_ff_gain = gain;
   g.load_ff_filter_time_constant_s = tau_s;
@@ -257,7 +265,7 @@ TEST(HeliAdaptation, LoadForceFilterStateIsDigestedAndReset) {
   EXPECT_NEAR((u1.d_col_rad - u1_none.d_col_rad) / (u1_raw.d_col_rad - u1_none.d_col_rad), -std::expm1(-dt / tau), 1e-9);
   for (int n = 2; n <= 100; ++n) ad.update(VelocityCommand{}, y);
   const std::vector<double> v = ad.to_vector();
-  ASSERT_EQ(v.size(), 11u);
+  ASSERT_EQ(v.size(), 22u);
   const double frac = -std::expm1(-100 * dt / tau);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(v[8 + i], F[i] * frac, 1e-12 * F.norm()) << i;
@@ -278,4 +286,36 @@ TEST(HeliAdaptation, LoadForceFilterStateIsDigestedAndReset) {
   AdaptationStage off(params(), load_ff_gains(false, 1.0, tau), f.ff);
   for (int n = 0; n < 10; ++n) off.update(VelocityCommand{}, y);
   for (int i = 8; i < 11; ++i) EXPECT_EQ(off.to_vector()[i], 0.0);
+}
+
+TEST(HeliAdaptation, LoadAttitudeCorrectionsChannels) {
+  // README item 13, one unfiltered sample at the hover trim: with the load feed-forward's two
+  // attitude corrections the attitude targets move from theta_d = -atan(a_f / g),
+  // phi_d = atan(-a_l / g) + phi_0 to the ones with the vertical specific force the rotor carries,
+  // g - F_z / m, and the flapping that balances the joint force's moment about the CG:
+  // theta_d += l F_x / hub, phi_d -= l F_y / hub (FRD body axes, hub = K_beta + m g_tilt h_mr).
+  // The attitude P then passes the change through Kpq Ktheta and Kpp Kphi (rates at trim are 0).
+  Fixture f;
+  const double m = params().m_kg, G = f.ff.g_m_s2, l = params().l_joint_m;
+  for (double psi : {0.0, 60 * kDeg}) {
+    Outputs y = f.hover_at(psi);
+    y.load_force_world_n = Eigen::Vector3d(-4.0, 2.5, -9.0);  // back, to the left, down
+    AdaptationGains plain = load_ff_gains(true, 1.0, 0.0), corrected = plain;
+    corrected.load_ff_tilt_uses_load = corrected.load_ff_flap_correction = true;
+    const ServoInputs u0 = AdaptationStage(params(), plain, f.ff).update(VelocityCommand{}, y);
+    const ServoInputs u1 = AdaptationStage(params(), corrected, f.ff).update(VelocityCommand{}, y);
+    const Eigen::Vector3d a = -y.load_force_world_n / m;
+    const double c = std::cos(y.psi_rad), s = std::sin(y.psi_rad);
+    const double a_f = c * a.x() + s * a.y(), a_l = -s * a.x() + c * a.y();
+    const double g_tilt = G - y.load_force_world_n.z() / m, hub = params().K_beta_N_m_rad + m * g_tilt * params().h_mr_m;
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond(y.q_world_body[0], y.q_world_body[1], y.q_world_body[2], y.q_world_body[3]).toRotationMatrix();
+    const Eigen::Vector3d F_flu = R.transpose() * y.load_force_world_n;
+    const double dtheta = (-std::atan(a_f / g_tilt) + l * F_flu.x() / hub) - (-std::atan(a_f / G));
+    const double dphi = (std::atan(-a_l / g_tilt) + l * F_flu.y() / hub) - std::atan(-a_l / G);  // F_y,FRD = -F_y,FLU
+    EXPECT_NEAR(u1.d_lon_rad - u0.d_lon_rad, gains().Kpq * gains().Ktheta_1_s * dtheta, 1e-12) << psi;
+    EXPECT_NEAR(u1.d_lat_rad - u0.d_lat_rad, gains().Kpp * gains().Kphi_1_s * dphi, 1e-12) << psi;
+    EXPECT_EQ(u1.d_col_rad, u0.d_col_rad) << psi;  // the collective law is unchanged
+    EXPECT_GT(std::fabs(dtheta) + std::fabs(dphi), 1e-3) << psi;  // and the corrections are not negligible here
+  }
 }

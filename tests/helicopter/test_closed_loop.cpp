@@ -531,6 +531,7 @@ struct SuddenForceResult {
   double max_rise_m = 0;        // max of z - z(t_on)
   double final_speed_m_s = 0;   // |v| at the end
   double max_tilt_change_rad = 0;  // max |phi - phi(t_on)| + |theta - theta(t_on)|
+  Eigen::Vector2d final_disturbance_estimate = Eigen::Vector2d::Zero();  // the observer's, W, m/s^2
 };
 SuddenForceResult hover_under_sudden_force(const AdaptationGains& gains_used, const Eigen::Vector3d& force_world_n,
                                            double t_on_s, double T_s) {
@@ -564,6 +565,7 @@ SuddenForceResult hover_under_sudden_force(const AdaptationGains& gains_used, co
     }
   }
   r.final_speed_m_s = cl.outputs().v_world_m_s.norm();
+  r.final_disturbance_estimate = cl.ad.disturbance_estimate_world_m_s2();
   return r;
 }
 }  // namespace
@@ -587,16 +589,63 @@ TEST(HeliClosedLoop, LoadForceFeedforwardCutsTheDriftUnderASuddenLoad) {
     }
     if (F.z() < 0) {
       // 2 kg load: the spec's 8.6 band (sink < 2.5 m) with and without; measured 2.470 m off,
-      // 0.2005 m on.
+      // 0.2003 m on (shipped gains of README item 13: the observer acts on the horizontal only).
       EXPECT_LT(off.max_sink_m, 2.5) << name;
       EXPECT_LT(on.max_sink_m, 0.3) << name;
       EXPECT_LT(on.max_sink_m, 0.15 * off.max_sink_m) << name;
     } else {
-      // 3 N pull: measured 4.435 m off, 0.809 m on.
+      // 3 N pull: measured 0.183 m off, 0.049 m on with the shipped gains (the disturbance
+      // observer rejects the unmeasured pull too); 4.435 m and 0.809 m with the pure PI of item 10.
       EXPECT_LT(on.max_horizontal_m, 1.2) << name;
       EXPECT_LT(on.max_horizontal_m, 0.3 * off.max_horizontal_m) << name;
     }
   }
+}
+
+TEST(HeliClosedLoop, DisturbanceObserverEstimatesAnUnmeasuredPull) {
+  // README item 13. The 3 N pull along -y_W of the test above, with the load feed-forward off so
+  // that nothing measures it: the observer's estimate converges to what the pull costs the
+  // loop, F / m times (1 + T l_joint / hub): the force itself, and the thrust lost to the flapping
+  // (K_beta + T h_mr) b1 = l_joint F that balances its moment about the CG (the joint hangs
+  // l_joint below it). The drift is a fraction of the one without the observer (PI alone).
+  AdaptationGains with = gains_with_load_ff(false), without = with;
+  without.dob_enabled = false;
+  const Eigen::Vector3d F(0, -3.0, 0);
+  const SuddenForceResult on = hover_under_sudden_force(with, F, 1.0, 21.0);
+  const SuddenForceResult off = hover_under_sudden_force(without, F, 1.0, 21.0);
+  const double T = params().m_kg * project_env().g_m_s2, hub = params().K_beta_N_m_rad + T * params().h_mr_m;
+  const Eigen::Vector2d want = F.head<2>() / params().m_kg * (1.0 + T * params().l_joint_m / hub);
+  std::printf("unmeasured 3 N pull: observer estimate [%.4f, %.4f] m/s^2 (predicted [%.4f, %.4f]); max drift %.3f m with, %.3f m without\n",
+              on.final_disturbance_estimate.x(), on.final_disturbance_estimate.y(), want.x(), want.y(), on.max_horizontal_m,
+              off.max_horizontal_m);
+  EXPECT_LT((on.final_disturbance_estimate - want).norm(), 0.05 * want.norm());
+  EXPECT_EQ(off.final_disturbance_estimate, Eigen::Vector2d::Zero());
+  EXPECT_LT(on.max_horizontal_m, 0.3 * off.max_horizontal_m);
+  EXPECT_LT(on.final_speed_m_s, 0.01);
+}
+
+TEST(HeliClosedLoop, CommandFeedforwardRemovesTheRampLag) {
+  // README item 13. A forward velocity ramp of 0.2 m/s^2 from hover (the order of the formation
+  // commands' rates): P feedback alone lags it by a / Kv once the integral has not caught up;
+  // the command's filtered rate fed forward removes most of that lag.
+  const Environment env = project_env();
+  auto lag_at_5s = [&](bool cmd_ff) {
+    AdaptationGains g = gains();
+    g.cmd_ff_enabled = cmd_ff;
+    const InitialCondition ic = initial_state_hover_trim(params(), env, Eigen::Vector3d(0, 0, 50), 0.0);
+    ClosedLoop cl(env, ic, ff_hover(env), g);
+    VelocityCommand c;
+    double e = 0;
+    for (int k = 0; k <= 5000; ++k) {
+      c.v_world_m_s.x() = 0.2 * k * 1e-3;
+      e = c.v_world_m_s.x() - cl.advance(c).v_world_m_s.x();
+    }
+    return e;
+  };
+  const double off = lag_at_5s(false), on = lag_at_5s(true);
+  std::printf("ramp 0.2 m/s^2: velocity lag at 5 s %.4f m/s without, %.4f m/s with the command feed-forward\n", off, on);
+  EXPECT_GT(off, 0.1);  // ~ a / Kv = 0.22 m/s minus what the integral has caught up
+  EXPECT_LT(std::fabs(on), 0.25 * off);
 }
 
 TEST(HeliClosedLoop, LoadForceFeedforwardIsInertWithoutALoad) {

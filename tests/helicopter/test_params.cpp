@@ -157,7 +157,8 @@ TEST(HeliParams, FileErrorsNameTheFile) {
 
 TEST(HeliParams, AdaptationGainsFileAndValidation) {
   const AdaptationGains& g = gains();
-  EXPECT_EQ(g.Kv_1_s, 0.7);
+  EXPECT_EQ(g.Kv_1_s, 0.9);  // README item 13: 0.9 / 0.05 with the disturbance observer (spec 8.4: 0.7 / 0.1)
+  EXPECT_EQ(g.Kvi_1_s2, 0.05);
   EXPECT_EQ(g.Kphi_1_s, 16);
   EXPECT_EQ(g.Kpq, 0.006);
   EXPECT_EQ(g.Kir, 0.25);
@@ -166,6 +167,15 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
   EXPECT_TRUE(g.load_ff_enabled);
   EXPECT_EQ(g.load_ff_gain, 1.0);
   EXPECT_EQ(g.load_ff_filter_time_constant_s, 0.2);
+  EXPECT_TRUE(g.load_ff_tilt_uses_load);
+  EXPECT_TRUE(g.load_ff_flap_correction);
+  EXPECT_TRUE(g.dob_enabled);
+  EXPECT_EQ(g.dob_filter_time_constant_s, 0.3);
+  EXPECT_EQ(g.dob_model_time_constant_s, 0.15);
+  EXPECT_EQ(g.dob_a_max_m_s2, 2.0);
+  EXPECT_TRUE(g.cmd_ff_enabled);
+  EXPECT_EQ(g.cmd_ff_filter_time_constant_s, 0.1);
+  EXPECT_EQ(g.cmd_ff_a_max_m_s2, 0.5);
   const nlohmann::json base = read_json_file(default_adaptation_gains_path());
   nlohmann::json j = base;
   j["rate"]["Kpp"] = 0.005;
@@ -181,12 +191,30 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
   j = base;
   j.erase("load_feedforward");
   EXPECT_NE(gains_error_of(j).find("gains.json: $.load_feedforward: missing"), std::string::npos) << gains_error_of(j);
-  for (const char* key : {"enabled", "gain", "filter_time_constant_s"}) {
+  for (const char* key : {"enabled", "gain", "filter_time_constant_s", "tilt_uses_load", "flap_correction"}) {
     j = base;
     j["load_feedforward"].erase(key);
     EXPECT_NE(gains_error_of(j).find("gains.json: $.load_feedforward." + std::string(key) + ": missing"), std::string::npos)
         << gains_error_of(j);
   }
+  // disturbance_observer and command_feedforward blocks (README item 13): the same strictness
+  for (const auto& [block, keys] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"disturbance_observer", {"enabled", "filter_time_constant_s", "model_time_constant_s", "a_max_m_s2"}},
+           {"command_feedforward", {"enabled", "filter_time_constant_s", "a_max_m_s2"}}}) {
+    j = base;
+    j.erase(block);
+    EXPECT_NE(gains_error_of(j).find("gains.json: $." + block + ": missing"), std::string::npos) << gains_error_of(j);
+    for (const auto& key : keys) {
+      j = base;
+      j[block].erase(key);
+      EXPECT_NE(gains_error_of(j).find("gains.json: $." + block + "." + key + ": missing"), std::string::npos)
+          << gains_error_of(j);
+    }
+  }
+  j = base;
+  j["disturbance_observer"]["filter_time_constant_s"] = 0.0;  // the filtered derivative divides by it
+  EXPECT_NE(gains_error_of(j).find("$.disturbance_observer.filter_time_constant_s: value 0.0 is outside"), std::string::npos)
+      << gains_error_of(j);
   j = base;
   j["load_feedforward"]["tau_s"] = 0.2;
   EXPECT_NE(gains_error_of(j).find("$.load_feedforward.tau_s: unknown key"), std::string::npos) << gains_error_of(j);
@@ -208,6 +236,7 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
   j["load_feedforward"] = true;
   EXPECT_NE(gains_error_of(j).find("$.load_feedforward: expected an object"), std::string::npos) << gains_error_of(j);
   j = base;
-  j["load_feedforward"] = {{"enabled", false}, {"gain", 0.0}, {"filter_time_constant_s", 0.0}};  // the range ends are valid
+  j["load_feedforward"] = {{"enabled", false},        {"gain", 0.0},           {"filter_time_constant_s", 0.0},
+                           {"tilt_uses_load", false}, {"flap_correction", false}};  // the range ends are valid
   EXPECT_EQ(gains_error_of(j), "");
 }

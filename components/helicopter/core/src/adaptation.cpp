@@ -89,11 +89,11 @@ AdaptationGains read_adaptation_gains(config::JsonReader& root) {
     k.load_ff_enabled = s.boolean("enabled");
     k.load_ff_gain = s.number_in("gain", 0, 1);
     k.load_ff_filter_time_constant_s = s.number_in("filter_time_constant_s", 0, 10);
-    k.load_ff_tilt_uses_load = s.has("tilt_uses_load") ? s.boolean("tilt_uses_load") : false;
-    k.load_ff_flap_correction = s.has("flap_correction") ? s.boolean("flap_correction") : false;
+    k.load_ff_tilt_uses_load = s.boolean("tilt_uses_load");
+    k.load_ff_flap_correction = s.boolean("flap_correction");
     s.done();
   }
-  if (root.has("disturbance_observer")) {
+  {
     config::JsonReader s = root.child("disturbance_observer");
     k.dob_enabled = s.boolean("enabled");
     k.dob_filter_time_constant_s = s.number_in("filter_time_constant_s", 0.004, 10);
@@ -101,7 +101,7 @@ AdaptationGains read_adaptation_gains(config::JsonReader& root) {
     k.dob_a_max_m_s2 = s.number_in("a_max_m_s2", 0, 20);
     s.done();
   }
-  if (root.has("command_feedforward")) {
+  {
     config::JsonReader s = root.child("command_feedforward");
     k.cmd_ff_enabled = s.boolean("enabled");
     k.cmd_ff_filter_time_constant_s = s.number_in("filter_time_constant_s", 0.004, 10);
