@@ -77,6 +77,11 @@ endif()
 # Smoke runs: the city for 20 s (500 wall points as obstacles), an asynchronous run of 10 s,
 # and the kinematic vehicles in place of the helicopters.
 tandem_add_it(smoke.city_20s TIMEOUT 300 COMMAND ${it_dir}/smoke.sh city.json 20 lockstep local)
+# The whole city run (150 s simulated, about 30 s of wall time on a quiet machine): avoidance at
+# both buildings, positive clearance of every body, arrival on time (issue 15).
+tandem_add_it(fidelity.city_avoidance_helicopters TIMEOUT 900 LABELS fidelity COMMAND ${it_dir}/city_avoidance.sh)
+tandem_add_it(fidelity.city_avoidance_kinematic TIMEOUT 900 LABELS fidelity
+              COMMAND ${it_dir}/city_avoidance.sh kinematic-single-process.json)
 if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(smoke.async_10s_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/smoke.sh figure-eight.json 10 async cyclonedds)
 endif()
