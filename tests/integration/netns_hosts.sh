@@ -148,7 +148,6 @@ netns_hosts_dropped() {
     awk '/counter packets/ { for (i = 1; i <= NF; i++) if ($i == "packets") n += $(i + 1) } END { print n + 0 }'
 }
 
-
 # netns_hosts_mcast_count: multicast frames that have entered the switch from any host.
 netns_hosts_mcast_count() {
   ip netns exec "$NETNS_SWITCH" nft list counter bridge netns_hosts mcast |
