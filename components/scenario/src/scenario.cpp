@@ -342,7 +342,7 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source) {
   }
   r.done();
   s.effective = eff;
-  s.config_hash = runtime::fnv1a64(eff.dump());
+  s.config_hash = runtime::hash64(eff.dump());
   return s;
 }
 

@@ -91,7 +91,7 @@ struct Scenario {
   uint32_t csv_rate_hz = 60;
 
   nlohmann::json effective;                   // what components read
-  uint64_t config_hash = 0;                   // FNV-1a of effective.dump()
+  uint64_t config_hash = 0;                   // runtime::hash64 of effective.dump()
 
   double rho_at(double t_s) const;
 };

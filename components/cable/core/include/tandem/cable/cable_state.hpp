@@ -42,7 +42,7 @@ struct CableState {
   std::span<const double> flat_view() const { return {flat.data(), static_cast<std::size_t>(flat.size())}; }
 };
 
-/// 64-bit FNV-1a over the bytes of flat_view() (and the mass count), so two states digest
+/// 64-bit XXH3 over the bytes of flat_view() (and the mass count), so two states digest
 /// equal only if every double has the same bits (-0.0 and NaN payloads included).
 uint64_t digest(const CableState& s);
 

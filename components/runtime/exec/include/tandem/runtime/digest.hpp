@@ -1,21 +1,19 @@
-// 64-bit state digests for the lock-step Progress stream: FNV-1a over the exact bytes, so two
-// runs agree only if every bit of the state agrees.
+// 64-bit state digests for the lock-step Progress stream: XXH3-64 over the exact bytes, part
+// by part (tandem/common/hash64.hpp), so two runs agree only if every bit of the state agrees.
 #pragma once
 #include <cstdint>
 #include <cstring>
 #include <string_view>
 #include <vector>
 
+#include "tandem/common/hash64.hpp"
+
 namespace tandem::runtime {
 
 class Digest {
  public:
   Digest& bytes(const void* data, std::size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < n; ++i) {
-      h_ ^= p[i];
-      h_ *= 0x100000001b3ull;
-    }
+    h_ = common::hash64(data, n, h_);
     return *this;
   }
   Digest& f64(double v) { return bytes(&v, sizeof v); }
@@ -25,9 +23,10 @@ class Digest {
   uint64_t value() const { return h_; }
 
  private:
-  uint64_t h_ = 0xcbf29ce484222325ull;
+  uint64_t h_ = 0xcbf29ce484222325ull;  // any fixed start; kept from the FNV-1a offset basis
 };
 
-inline uint64_t fnv1a64(std::string_view s) { return Digest().text(s).value(); }
+/// The digest of one string (e.g. the effective configuration's hash).
+inline uint64_t hash64(std::string_view s) { return Digest().text(s).value(); }
 
 }  // namespace tandem::runtime
