@@ -60,7 +60,7 @@ class ControllerComponent final : public runtime::Component {
     telemetry_out_ = ports.output<msg::FormationTelemetry>("tandem/formation_telemetry", runtime::Schedule::at_rate(kRateHz, 1));
   }
 
-  void initialize(runtime::StepIO&) override {}
+  void initialize(runtime::StepIO&) override { digest_ = state_digest(); }
 
   void step(runtime::StepIO& io) override {
     if (!runtime::Schedule::at_rate(kRateHz).contains(io.k())) return;
@@ -110,14 +110,18 @@ class ControllerComponent final : public runtime::Component {
       io.publish(command_out_[id - 1], c);
     }
     io.publish(telemetry_out_, tm);
+    digest_ = state_digest();
   }
 
-  uint64_t digest() const override { return runtime::Digest().doubles(controller_.state_vector()).value(); }
+  // The state changes only at a tick: the digest is taken there, not at every 1 ms step.
+  uint64_t digest() const override { return digest_; }
 
   /// Set in FormationTelemetry.flags when a tick had to run without all of its inputs (async).
   static constexpr uint32_t kFlagInputsMissing = 1u << 31;
 
  private:
+  uint64_t state_digest() const { return runtime::Digest().doubles(controller_.state_vector()).value(); }
+
   void gather_obstacles(runtime::StepIO& io) {
     obstacles_.clear();
     const int64_t t_ns = io.t_ns();
@@ -159,6 +163,7 @@ class ControllerComponent final : public runtime::Component {
 
   scenario::Scenario scenario_;
   controller::FormationController controller_;
+  uint64_t digest_ = 0;  // of controller_ after the last initialize() or tick
   std::vector<std::pair<uint32_t, uint32_t>> source_rates_;  // (source_id, rate_hz), ascending
   std::vector<controller::ObstacleInput> obstacles_;
   std::vector<msg::ObstacleTrack> sorted_;
