@@ -190,22 +190,26 @@ struct Executor::Impl {
 
   /// Files received frames into the component's input slots, checking the protocol.
   void poll_inputs(Local& l) {
-    auto& slots = l.ports->slots();
     for (auto& [topic, input] : l.ports->topic_inputs()) {
-      input->poll([&](ReceivedFrame&& f) {
+      // Two pointers: the sink fits std::function's small buffer (no allocation per poll).
+      const std::pair<Local*, const std::string*> at{&l, &topic};
+      input->poll([this, &at](ReceivedFrame&& f) {
         if (f.run_id != opt.run_id) return;
-        for (auto& slot : slots) {
-          if (slot.topic != topic) continue;
+        for (auto& slot : at.first->ports->slots()) {
+          if (slot.topic != *at.second) continue;
           if (slot.options.key && *slot.options.key != f.key) continue;
-          file_frame(l, slot, f);
+          file_frame(*at.first, slot, f);
         }
       });
     }
   }
 
   void file_frame(Local& l, InputSlot& slot, const ReceivedFrame& f) {
-    const std::string where = slot.topic + (slot.options.key ? " key " + std::to_string(*slot.options.key) : "") +
-                              " step " + std::to_string(f.step) + " from " + member_name(f.producer_id);
+    // Built only for an error message: filing a frame allocates nothing.
+    const auto where = [&] {
+      return slot.topic + (slot.options.key ? " key " + std::to_string(*slot.options.key) : "") + " step " +
+             std::to_string(f.step) + " from " + member_name(f.producer_id);
+    };
     if (opt.mode == RunMode::Async) {
       if (!slot.latest || f.step >= slot.latest->step) {
         slot.latest = f;
@@ -214,11 +218,11 @@ struct Executor::Impl {
       return;
     }
     if (!slot.options.frames.contains(f.step)) {
-      abort("protocol error: " + l.member.name + " received " + where + ", a step its schedule does not contain");
+      abort("protocol error: " + l.member.name + " received " + where() + ", a step its schedule does not contain");
     } else if (f.step < slot.floor) {
-      abort("protocol error: " + l.member.name + " received regressed frame " + where);
-    } else if (!slot.buffered.emplace(f.step, f).second) {
-      abort("protocol error: " + l.member.name + " received duplicate frame " + where);
+      abort("protocol error: " + l.member.name + " received regressed frame " + where());
+    } else if (!slot.buffered.emplace(f.step, f)) {
+      abort("protocol error: " + l.member.name + " received duplicate frame " + where());
     }
   }
 
@@ -229,7 +233,7 @@ struct Executor::Impl {
 
   static std::string buffered_range(const InputSlot& slot) {
     if (slot.buffered.empty()) return "none";
-    return "steps " + std::to_string(slot.buffered.begin()->first) + ".." + std::to_string(slot.buffered.rbegin()->first) +
+    return "steps " + std::to_string(slot.buffered.first_step()) + ".." + std::to_string(slot.buffered.last_step()) +
            " (" + std::to_string(slot.buffered.size()) + ")";
   }
 
@@ -264,7 +268,7 @@ struct Executor::Impl {
         continue;
       }
       slot.current = slot.buffered.at(*s).sample;
-      slot.buffered.erase(slot.buffered.begin(), slot.buffered.find(*s));
+      slot.buffered.erase_before(*s);
       slot.floor = *s;
     }
   }
@@ -302,7 +306,8 @@ struct Executor::Impl {
 
   void step_local(Local& l) {
     const Step k = l.next_k;
-    l.io->begin(k, false, realtime_ns());
+    // The wall stamp is for async frames only: lock-step stamps are k * dt.
+    l.io->begin(k, false, opt.mode == RunMode::Async ? realtime_ns() : 0);
     l.component->step(*l.io);
     l.last_digest = l.component->digest();
     if (opt.on_digest) opt.on_digest(l.member.component_id, k, l.last_digest);

@@ -14,6 +14,7 @@
 // iteration k (step k + 1): a sequential dependency, as in Gauss-Seidel coupling; the consumer
 // then waits for the producer's iteration k.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -118,14 +119,69 @@ class TopicInput final : public TopicInputBase {
   explicit TopicInput(transport::Reader<T> reader) : reader_(std::move(reader)) {}
   void poll(const std::function<void(ReceivedFrame&&)>& sink) override {
     reader_.take_each([&](const T& m) {
+      std::shared_ptr<T>& held = free_frame();
+      *held = m;  // copy-assign: a frame's sequences keep their capacity
       sink(ReceivedFrame{message_key(m), m.header.step, m.header.producer_id, m.header.run_id, m.header.stamp_ns,
-                         std::make_shared<const T>(m)});
+                         held});
     });
   }
   transport::ReaderStatus status() override { return reader_.status(); }
 
  private:
+  // Frames are recycled, so the step loop allocates none once the pool covers the frames in
+  // flight (those the executor still buffers or hands out): a pooled frame is free again when
+  // the pool holds its only reference.
+  std::shared_ptr<T>& free_frame() {
+    for (std::size_t i = 0; i < pool_.size(); ++i) {
+      std::shared_ptr<T>& p = pool_[(next_ + i) % pool_.size()];
+      if (p.use_count() == 1) {
+        next_ = (next_ + i + 1) % pool_.size();
+        return p;
+      }
+    }
+    pool_.push_back(std::make_shared<T>());
+    return pool_.back();
+  }
   transport::Reader<T> reader_;
+  std::vector<std::shared_ptr<T>> pool_;
+  std::size_t next_ = 0;
+};
+
+/// A slot's buffered frames by step, ascending (lock-step). A sorted vector: frames arrive in
+/// step order, a slot holds at most the flow-control window, and its storage is reused, so
+/// filing and consuming frames allocate nothing in the step loop (a std::map did per frame).
+class FrameBuffer {
+ public:
+  using Entry = std::pair<Step, ReceivedFrame>;
+  /// False if a frame of that step is already buffered.
+  bool emplace(Step step, const ReceivedFrame& f) {
+    auto it = lower(step);
+    if (it != v_.end() && it->first == step) return false;
+    v_.emplace(it, step, f);
+    return true;
+  }
+  std::size_t count(Step step) const { return find(step) ? 1 : 0; }
+  const ReceivedFrame& at(Step step) const {
+    const ReceivedFrame* f = find(step);
+    if (!f) throw std::out_of_range("FrameBuffer::at: no frame of step " + std::to_string(step));
+    return *f;
+  }
+  /// Drops every frame before `step`.
+  void erase_before(Step step) { v_.erase(v_.begin(), lower(step)); }
+  bool empty() const { return v_.empty(); }
+  std::size_t size() const { return v_.size(); }
+  Step first_step() const { return v_.front().first; }
+  Step last_step() const { return v_.back().first; }
+
+ private:
+  std::vector<Entry>::iterator lower(Step step) {
+    return std::lower_bound(v_.begin(), v_.end(), step, [](const Entry& e, Step s) { return e.first < s; });
+  }
+  const ReceivedFrame* find(Step step) const {
+    auto it = std::lower_bound(v_.begin(), v_.end(), step, [](const Entry& e, Step s) { return e.first < s; });
+    return it != v_.end() && it->first == step ? &it->second : nullptr;
+  }
+  std::vector<Entry> v_;
 };
 
 struct InputSlot {
@@ -133,7 +189,7 @@ struct InputSlot {
   InputOptions options;
   int64_t max_age_ns = 0;
   // lock-step
-  std::map<Step, ReceivedFrame> buffered;
+  FrameBuffer buffered;
   Step floor = 0;          // frames below this step were consumed or skipped: one arriving now is a regression
   // both modes: what get() returns during the current iteration
   std::shared_ptr<const void> current;
@@ -177,7 +233,7 @@ class PortSet {
     if (it == topic_inputs_.end()) {
       auto reader = participant_.create_reader<T>(topic, profile);
       it = topic_inputs_.emplace(topic, std::make_unique<TopicInput<T>>(std::move(reader))).first;
-      topic_order_.push_back(topic);
+      topic_order_.emplace_back(topic, it->second.get());
     }
     InputSlot slot;
     slot.topic = topic;
@@ -201,18 +257,14 @@ class PortSet {
   std::vector<std::unique_ptr<OutputBase>>& outputs() { return outputs_; }
   /// Topic readers in the order the component declared them (a fixed poll order).
   TopicInputBase& topic_input(const std::string& topic) { return *topic_inputs_.at(topic); }
-  std::vector<std::pair<std::string, TopicInputBase*>> topic_inputs() {
-    std::vector<std::pair<std::string, TopicInputBase*>> v;
-    for (const auto& t : topic_order_) v.emplace_back(t, topic_inputs_.at(t).get());
-    return v;
-  }
+  const std::vector<std::pair<std::string, TopicInputBase*>>& topic_inputs() const { return topic_order_; }
 
  private:
   transport::Participant& participant_;
   QosResolver qos_;
   RunMode mode_;
   std::map<std::string, std::unique_ptr<TopicInputBase>> topic_inputs_;
-  std::vector<std::string> topic_order_;
+  std::vector<std::pair<std::string, TopicInputBase*>> topic_order_;
   std::vector<InputSlot> slots_;
   std::vector<std::unique_ptr<OutputBase>> outputs_;
 };
