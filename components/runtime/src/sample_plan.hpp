@@ -93,7 +93,7 @@ class SampleChecker {
       return;
     }
     ++received_;
-    const std::string k = key_(&got);
+    const uint64_t k = key_(&got);
     auto it = pending_.find(k);
     if (it == pending_.end() || it->second.empty()) {
       note("sample " + std::to_string(received_) + " has an instance key that was not sent or is already complete");
@@ -133,10 +133,10 @@ class SampleChecker {
     if (first_error_.empty()) first_error_ = e;
   }
   SamplePlan plan_;
-  std::string (*key_)(const void*);
+  uint64_t (*key_)(const void*);
   T sync_;
   bool synced_ = false;
-  std::map<std::string, std::deque<Expected>> pending_;
+  std::map<uint64_t, std::deque<Expected>> pending_;
   std::size_t received_ = 0;
   std::size_t valid_ = 0;
   std::string first_error_;

@@ -41,9 +41,9 @@ Clock::duration to_duration(int64_t ns) { return std::chrono::duration_cast<Cloc
 
 struct Sample {
   uint64_t seq = 0;
-  Clock::time_point written;
+  Clock::time_point written;  // set only when the writer has a finite lifespan
   std::shared_ptr<const void> data;
-  std::string key;
+  uint64_t key = 0;  // TypeOps::key
 };
 
 struct WriterEnt;
@@ -69,8 +69,12 @@ struct WriterEnt {
     std::deque<Sample> kept;
     Clock::time_point deadline_due = Clock::time_point::max();
   };
-  std::unordered_map<std::string, Instance> instances;
+  std::unordered_map<uint64_t, Instance> instances;
   std::size_t kept_total = 0;
+  // Copies of written samples, reused once no reader, history or taker holds them any more:
+  // a write in the step loop allocates no sample.
+  std::vector<std::shared_ptr<void>> pool;
+  std::size_t pool_next = 0;
   bool alive = true;
   Clock::time_point lease_due = Clock::time_point::max();  // MANUAL_BY_TOPIC with a finite lease
 };
@@ -84,13 +88,21 @@ struct ReaderEnt {
   std::vector<WriterEnt*> matched;
   ReaderStatus status;
   // Samples in arrival order, plus each instance's samples (oldest first) for KEEP_LAST eviction.
-  std::list<Sample> order;
+  // Nodes leaving `order` are spliced into `spare` and back, so the list allocates no node
+  // in the step loop.
+  std::list<Sample> order, spare;
   struct Instance {
     std::deque<std::list<Sample>::iterator> samples;
     Clock::time_point deadline_due = Clock::time_point::max();
   };
-  std::unordered_map<std::string, Instance> instances;
+  std::unordered_map<uint64_t, Instance> instances;
 };
+
+// Moves the node at `it` out of r.order into the spare list (its sample's data is released).
+void recycle(ReaderEnt& r, std::list<Sample>::iterator it) {
+  it->data.reset();
+  r.spare.splice(r.spare.end(), r.order, it);
+}
 
 class Bus {
  public:
@@ -139,7 +151,7 @@ class Bus {
 
 // --- matching -----------------------------------------------------------------------------
 
-bool has_room(const ReaderEnt& r, const std::string& key) {
+bool has_room(const ReaderEnt& r, uint64_t key) {
   const auto it = r.instances.find(key);
   const std::size_t in_instance = it == r.instances.end() ? 0 : it->second.samples.size();
   if (it == r.instances.end() && r.qos.max_instances != kUnlimited &&
@@ -162,10 +174,16 @@ void insert(ReaderEnt& r, const Sample& s, Clock::time_point now) {
   }
   auto& inst = r.instances[s.key];
   if (r.qos.history == HistoryKind::KeepLast && inst.samples.size() >= static_cast<std::size_t>(r.qos.history_depth)) {
-    r.order.erase(inst.samples.front());
+    recycle(r, inst.samples.front());
     inst.samples.pop_front();
   }
-  inst.samples.push_back(r.order.insert(r.order.end(), s));
+  if (r.spare.empty()) {
+    r.order.push_back(s);
+  } else {
+    r.spare.front() = s;
+    r.order.splice(r.order.end(), r.spare, r.spare.begin());
+  }
+  inst.samples.push_back(std::prev(r.order.end()));
   if (finite(r.qos.deadline_ns)) {
     inst.deadline_due = now + to_duration(r.qos.deadline_ns);
     Bus::instance().arm_timer(inst.deadline_due);
@@ -328,9 +346,9 @@ class LocalWriter final : public ErasedWriter {
   void write(const void* sample) override {
     Bus& bus = Bus::instance();
     Sample s;
-    s.data = std::shared_ptr<const void>(e_.ops.clone(sample), e_.ops.destroy);
     s.key = e_.ops.key(sample);
     std::unique_lock<std::mutex> lock(bus.mutex);
+    s.data = copy_of(sample);
     const bool new_instance = e_.instances.find(s.key) == e_.instances.end();
     if (new_instance && e_.qos.max_instances != kUnlimited &&
         e_.instances.size() >= static_cast<std::size_t>(e_.qos.max_instances)) {
@@ -340,18 +358,21 @@ class LocalWriter final : public ErasedWriter {
     }
     // RELIABLE: wait up to max_blocking_time until every matched reliable reader has room.
     if (e_.qos.reliability == Reliability::Reliable) {
-      const auto until = Clock::now() + to_duration(e_.qos.max_blocking_time_ns);
       auto all_room = [&] {
         for (ReaderEnt* r : e_.matched)
           if (r->qos.reliability == Reliability::Reliable && !has_room(*r, s.key)) return false;
         return true;
       };
-      if (!bus.room_cv.wait_until(lock, until, all_room)) {
+      if (!all_room() && !bus.room_cv.wait_until(lock, Clock::now() + to_duration(e_.qos.max_blocking_time_ns), all_room)) {
         throw TransportError("local: write on topic '" + e_.topic.name + "' (profile '" + e_.qos.name +
                              "') timed out after max_blocking_time: a reliable reader's history is full");
       }
     }
-    const auto now = Clock::now();
+    // The clock only for the policies that need it (lifespan, deadline, a manual lease).
+    bool timed = finite(e_.qos.lifespan_ns) || finite(e_.qos.deadline_ns) ||
+                 (e_.qos.liveliness == LivelinessKind::ManualByTopic && finite(e_.qos.liveliness_lease_ns));
+    for (const ReaderEnt* r : e_.matched) timed = timed || finite(r->qos.lifespan_ns) || finite(r->qos.deadline_ns);
+    const auto now = timed ? Clock::now() : Clock::time_point{};
     s.seq = ++bus.next_seq;
     s.written = now;
     auto& inst = e_.instances[s.key];
@@ -399,6 +420,21 @@ class LocalWriter final : public ErasedWriter {
   }
 
  private:
+  // A copy of `sample` in a pooled object no one else holds (bus lock held: readers release
+  // their references under it, or in take() after it, which only lowers a count).
+  std::shared_ptr<const void> copy_of(const void* sample) {
+    auto& pool = e_.pool;
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+      std::shared_ptr<void>& p = pool[(e_.pool_next + i) % pool.size()];
+      if (p.use_count() == 1) {
+        e_.pool_next = (e_.pool_next + i + 1) % pool.size();
+        e_.ops.assign(p.get(), sample);
+        return p;
+      }
+    }
+    pool.emplace_back(e_.ops.clone(sample), e_.ops.destroy);
+    return pool.back();
+  }
   WriterEnt e_;
 };
 
@@ -432,23 +468,27 @@ class LocalReader final : public ErasedReader {
   std::size_t take(const std::function<void(const void*)>& sink, std::size_t max_samples) override {
     // Move the samples out under the lock, hand them to the sink outside it (the sink may
     // write to another topic of this bus).
-    std::vector<std::shared_ptr<const void>> taken;
+    std::vector<std::shared_ptr<const void>>& taken = taken_;  // reused: no allocation per take
+    taken.clear();
     Bus& bus = Bus::instance();
     {
       std::lock_guard<std::mutex> lock(bus.mutex);
-      const auto now = Clock::now();
+      const bool lifespan = finite(e_.qos.lifespan_ns);
+      const auto now = lifespan ? Clock::now() : Clock::time_point{};
       while (!e_.order.empty() && taken.size() < max_samples) {
         Sample& s = e_.order.front();
         auto& inst = e_.instances[s.key];
-        const bool expired = finite(e_.qos.lifespan_ns) && now - s.written > to_duration(e_.qos.lifespan_ns);
+        const bool expired = lifespan && now - s.written > to_duration(e_.qos.lifespan_ns);
         if (!expired) taken.push_back(std::move(s.data));
         inst.samples.pop_front();
-        e_.order.pop_front();
+        recycle(e_, e_.order.begin());
       }
     }
     if (!taken.empty()) bus.room_cv.notify_all();
     for (const auto& p : taken) sink(p.get());
-    return taken.size();
+    const std::size_t n = taken.size();
+    taken.clear();  // the references go now, so the writer's pool can reuse the samples
+    return n;
   }
 
   ReaderStatus status() override {
@@ -459,6 +499,7 @@ class LocalReader final : public ErasedReader {
 
  private:
   ReaderEnt e_;
+  std::vector<std::shared_ptr<const void>> taken_;
 };
 
 class LocalParticipant final : public Participant {

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -115,23 +116,48 @@ struct TypeOps {
   std::string type_name;
   void* (*clone)(const void*);
   void (*destroy)(void*);
-  /// The instance key: the bytes of the @key fields in IDL order (empty for unkeyed types).
-  std::string (*key)(const void*);
+  /// The instance key: the bytes of the @key fields in IDL order, packed little end first into
+  /// an integer (0 for unkeyed types). of<T>() refuses a type whose key fields exceed 8 bytes.
+  uint64_t (*key)(const void*);
+  /// Copy-assigns the sample at src onto the one at dst (a backend reusing a sample's storage).
+  void (*assign)(void* dst, const void* src);
 
   template <class T>
   static TypeOps of() {
+    static const std::size_t key_bytes = [] {
+      std::size_t n = 0;
+      const T probe{};
+      T::visit(probe, [&](const auto& info, const auto& field) {
+        using F = std::decay_t<decltype(field)>;
+        if constexpr (std::is_arithmetic_v<F>) {
+          if (info.key) n += sizeof(F);
+        }
+      });
+      return n;
+    }();
+    if (key_bytes > sizeof(uint64_t)) {
+      throw TransportError(std::string("type ") + T::kTypeName + ": its @key fields take " +
+                           std::to_string(key_bytes) + " bytes; the transport packs keys into 8");
+    }
     return TypeOps{T::kTypeName, [](const void* p) -> void* { return new T(*static_cast<const T*>(p)); },
                    [](void* p) { delete static_cast<T*>(p); },
                    [](const void* p) {
-                     std::string k;
+                     uint64_t k = 0;
+                     std::size_t at = 0;
                      T::visit(*static_cast<const T*>(p), [&](const auto& info, const auto& field) {
                        using F = std::decay_t<decltype(field)>;
                        if constexpr (std::is_arithmetic_v<F>) {
-                         if (info.key) k.append(reinterpret_cast<const char*>(&field), sizeof(F));
+                         if (info.key) {
+                           uint64_t bits = 0;
+                           std::memcpy(&bits, &field, sizeof(F));
+                           k |= bits << (8 * at);
+                           at += sizeof(F);
+                         }
                        }
                      });
                      return k;
-                   }};
+                   },
+                   [](void* dst, const void* src) { *static_cast<T*>(dst) = *static_cast<const T*>(src); }};
   }
 };
 
