@@ -46,6 +46,7 @@ PLACEMENTS = [
     ("one process, Fast DDS", "run", "single-process.json", "fastdds"),
     ("per component, Cyclone DDS", "launch", "per-component.json", "cyclonedds"),
     ("per component, Fast DDS", "launch", "per-component.json", "fastdds"),
+    ("helis+cable in one process, Cyclone", "launch", "physics-process.json", "cyclonedds"),
     ("mixed vendors (helicopters Fast)", "launch", "mixed-vendor.json", "cyclonedds"),
 ]
 # The one-way latency that bounds each placement's hop (mixed: the slower vendor).

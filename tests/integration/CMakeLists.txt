@@ -31,7 +31,8 @@ if(TANDEM_WITH_FASTDDS)
 endif()
 if(TANDEM_WITH_CYCLONEDDS)
   list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds:"
-                         "per_component_cyclonedds:launch:per-component.json:cyclonedds:")
+                         "per_component_cyclonedds:launch:per-component.json:cyclonedds:"
+                         "physics_process_cyclonedds:launch:physics-process.json:cyclonedds:")
 endif()
 if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
   list(APPEND placements "mixed_vendor:launch:mixed-vendor.json:cyclonedds:soak")
