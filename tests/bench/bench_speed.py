@@ -200,19 +200,16 @@ def summarise(samples):
         return {"ok": False, "runs": len(samples), "failures": len(samples),
                 "error": samples[-1]["error"] if samples else "not run"}
     rtf = [s["rtf"] for s in ok]
-    step_us = [s["step_wall_s"] / STEPS * 1e6 for s in ok]
     digests = sorted({s.get("final_digest") for s in ok if s.get("final_digest")})
     return {"ok": True, "runs": len(samples), "failures": len(samples) - len(ok), "rtf_median": statistics.median(rtf),
-            "rtf_min": min(rtf), "rtf_max": max(rtf), "step_us_median": statistics.median(step_us),
+            "rtf_min": min(rtf), "rtf_max": max(rtf),
+            # The step-loop wall time per 1 ms step at the median real-time factor.
+            "step_us_median": 1e3 / statistics.median(rtf),
             "command_wall_s_median": statistics.median(s["command_wall_s"] for s in ok), "final_digests": digests,
             "errors": [s["error"] for s in samples if not s["ok"]]}
 
 
-STEPS = 0
-
-
 def main():
-    global STEPS
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seconds", type=float, default=20.0, help="simulated seconds per run (default 20; 240 = the whole figure-eight)")
     ap.add_argument("--repeats", type=int, default=3, help="runs per row, interleaved (default 3)")
@@ -223,7 +220,6 @@ def main():
     ap.add_argument("--only", action="append", default=[], help="run only placements whose name contains this")
     ap.add_argument("--skip-dds", action="store_true", help="no DDS placements or latency (local and floor only)")
     a = ap.parse_args()
-    STEPS = round(a.seconds * 1000)
     build_dir = Path(os.environ.get("TANDEM_BUILD_DIR", REPO / "build"))
     builds = [("this", build_dir)]
     for c in a.compare:

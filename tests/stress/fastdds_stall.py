@@ -224,9 +224,9 @@ def one_run(a, domain, work, i):
            "--dds", a.dds, "--domain", str(domain), "--duration-s", str(a.seconds), "--runs-dir", str(run_dir),
            "--name", "run", "--no-progress"]
     cap = Capture(domain) if not a.no_capture else None
-    # One process per busy loop, bounded by itself (it ends after 60 x the run's length at the
+    # One process per busy loop, bounded by itself (it ends after 3 x the run's length + 60 s at the
     # latest) and killed by its pid when the run is over.
-    busy = f"import time\nend = time.monotonic() + {60 * a.seconds}\nwhile time.monotonic() < end: pass"
+    busy = f"import time\nend = time.monotonic() + {3 * a.seconds + 60}\nwhile time.monotonic() < end: pass"
     loads = [subprocess.Popen([sys.executable, "-c", busy], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
              for _ in range(a.load)]
     t0 = time.monotonic()
