@@ -30,20 +30,8 @@ if [ "$name" = reference ]; then
   exit 0
 fi
 [ -d "$ref_dir/digests" ] || fail "no reference run in $ref_dir"
-# Fast DDS 2.9.1 can stop delivering reliable streams under load (the run then aborts with
-# "stalled", naming the missing frame; see the closing note of issue 6). That is a vendor
-# defect, not a digest mismatch: such a run is retried once, loudly. Any other failure, a
-# second stall or a digest difference fails the test.
-if ! run "$WORK/runs" >"$WORK/out.txt" 2>&1; then
-  cat "$WORK/out.txt"
-  uses_fastdds=false
-  if [ "$dds" = fastdds ] || [ "$deploy" = mixed-vendor.json ]; then uses_fastdds=true; fi
-  if ! $uses_fastdds || ! grep -q "run aborted: stalled for" "$WORK/out.txt"; then
-    fail "$name run failed"
-  fi
-  echo "RETRY: $name stalled (see above); running it once more"
-  rm -rf "$WORK/runs"
-  run "$WORK/runs" >"$WORK/out.txt" 2>&1 || { cat "$WORK/out.txt"; fail "$name run failed twice"; }
-fi
+# No retry: a stall (the Fast DDS 2.9.1 one included, tests/stress/fastdds_stall.py) fails the
+# test like any other failure or digest difference.
+run "$WORK/runs" >"$WORK/out.txt" 2>&1 || { cat "$WORK/out.txt"; fail "$name run failed"; }
 grep -E "done:|real-time factor" "$WORK/out.txt" | head -3 || true
 compare_digests "$ref_dir" "$WORK/runs/run"
