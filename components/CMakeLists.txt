@@ -10,6 +10,7 @@ set(tandem_component_dirs
   kinematic/core
   scenario
   shells
+  security
   app
 )
 foreach(dir IN LISTS tandem_component_dirs)

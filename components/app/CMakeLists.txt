@@ -2,9 +2,9 @@
 # executable. Each CLI verb has its own file (src/verb_*.cpp), listed in main.cpp.
 find_package(CLI11 REQUIRED)
 
-add_library(tandem_app STATIC src/builtin_components.cpp src/deployment.cpp src/run_host.cpp)
+add_library(tandem_app STATIC src/builtin_components.cpp src/deployment.cpp src/run_host.cpp src/security_plan.cpp)
 target_include_directories(tandem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(tandem_app PUBLIC tandem_components tandem_transport)
+target_link_libraries(tandem_app PUBLIC tandem_components tandem_transport tandem_security)
 
-add_executable(tandem src/main.cpp src/verb_run.cpp src/verb_launch.cpp src/verb_info_commands.cpp)
+add_executable(tandem src/main.cpp src/verb_run.cpp src/verb_launch.cpp src/verb_info_commands.cpp src/verb_security.cpp)
 target_link_libraries(tandem PRIVATE tandem_app CLI11::CLI11)

@@ -1,6 +1,7 @@
 # The transport API (headers only, no vendor code) that components, executors and backends use.
 add_library(tandem_transport_api INTERFACE)
-target_include_directories(tandem_transport_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(tandem_transport_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                                     ${PROJECT_SOURCE_DIR}/components/security/include)
 target_link_libraries(tandem_transport_api INTERFACE tandem_msgs)
 
 # Vendor backends: each a static library with its own generated-code include directory, so

@@ -31,6 +31,13 @@ std::vector<runtime::RosterMember> Deployment::roster() const {
   return r;
 }
 
+const ProcessSpec& Deployment::run_owner() const {
+  const std::string& first = components.front().name;
+  for (const auto& p : processes)
+    if (std::find(p.components.begin(), p.components.end(), first) != p.components.end()) return p;
+  throw ConfigError(file + ": component '" + first + "' is in no process");
+}
+
 transport::Vendor default_vendor() {
   const auto v = transport::available_vendors();
   if (std::find(v.begin(), v.end(), transport::Vendor::CycloneDds) != v.end()) return transport::Vendor::CycloneDds;

@@ -35,6 +35,8 @@ struct Deployment {
   const ComponentSpec& component(const std::string& name) const;
   const ProcessSpec& process(const std::string& name) const;
   std::vector<runtime::RosterMember> roster() const;
+  /// The process that publishes RunConfig: the one hosting the first component (id 1).
+  const ProcessSpec& run_owner() const;
 };
 
 /// Loads and checks a deployment: unknown keys, duplicate names, a component placed in no or

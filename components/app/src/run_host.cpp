@@ -17,6 +17,7 @@
 #include "deployment.hpp"
 #include "monitor.hpp"
 #include "progress_display.hpp"
+#include "security_plan.hpp"
 #include "tandem/scenario/scenario.hpp"
 #include "tandem/common/json_reader.hpp"
 #include "tandem/runtime/digest.hpp"
@@ -38,16 +39,20 @@ std::string run_name(const RunArgs& a, const Scenario& s, const Deployment& d) {
   return a.name ? *a.name : s.name + "-" + d.name;
 }
 
+/// The vendor every process of `d` runs on (a "default" process takes --dds, else TANDEM_DDS).
+std::vector<transport::Vendor> process_vendors(const RunArgs& a, const Deployment& d) {
+  std::vector<transport::Vendor> out;
+  for (const auto& p : d.processes) {
+    const std::string v = (p.vendor == "default" && a.dds) ? *a.dds : p.vendor;
+    out.push_back(resolve_vendor(v, d.file + ": process " + p.name));
+  }
+  return out;
+}
+
 int64_t realtime_ns() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-/// The process that publishes RunConfig: the one hosting component id 1.
-bool owns_run_config(const Deployment& d, const ProcessSpec& p) {
-  const std::string& first = d.components.front().name;
-  return std::find(p.components.begin(), p.components.end(), first) != p.components.end();
 }
 
 /// Every process checks that it runs the same configuration as the owner: a process started
@@ -125,7 +130,7 @@ int run_here(const RunArgs& a) {
     const std::string name = run_name(a, scenario, deploy);
     const fs::path run_dir = fs::path(a.runs_dir) / name;
     fs::create_directories(run_dir);
-    const bool owner = owns_run_config(deploy, *proc);
+    const bool owner = &deploy.run_owner() == proc;
     if (owner) {
       std::ofstream(run_dir / "effective-config.json") << scenario.effective.dump(2) << "\n";
     }
@@ -136,6 +141,9 @@ int run_here(const RunArgs& a) {
     popts.domain_id = domain;
     popts.name = "tandem-" + proc->name;
     if (proc->network) popts.network = *proc->network;
+    if (a.secure_dir)
+      popts.security = process_security(*a.secure_dir, deploy, *proc, vendor,
+                                        governance_variant(process_vendors(a, deploy)));
     auto participant = transport::make_participant(popts);
 
     runtime::RunOptions ro;
@@ -235,9 +243,11 @@ int launch(const RunArgs& a, const std::string& self_exe) {
     // Check everything before starting anything: a bad file must not leave half a run behind.
     Scenario scenario = load_scenario(a.scenario_path, a.overrides, a.duration_s);
     Deployment deploy = load_deployment(a.deploy_path);
-    for (const auto& p : deploy.processes) {
-      const std::string v = (p.vendor == "default" && a.dds) ? *a.dds : p.vendor;
-      resolve_vendor(v, deploy.file + ": process " + p.name);
+    const std::vector<transport::Vendor> vendors = process_vendors(a, deploy);
+    if (a.secure_dir) {
+      const std::string variant = governance_variant(vendors);
+      for (std::size_t i = 0; i < deploy.processes.size(); ++i)
+        process_security(*a.secure_dir, deploy, deploy.processes[i], vendors[i], variant);
     }
     const transport::QosProfiles qos_profiles = transport::load_qos_or_default(a.qos_path);
     transport::default_topic_table().check_profiles(qos_profiles);
@@ -262,6 +272,7 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       if (a.dds) argv.insert(argv.end(), {"--dds", *a.dds});
       if (a.domain) argv.insert(argv.end(), {"--domain", std::to_string(*a.domain)});
       if (a.qos_path) argv.insert(argv.end(), {"--qos", *a.qos_path});
+      if (a.secure_dir) argv.insert(argv.end(), {"--secure", *a.secure_dir});
       if (a.duration_s) argv.insert(argv.end(), {"--duration-s", std::to_string(*a.duration_s)});
       for (const auto& o : a.overrides) argv.insert(argv.end(), {"--set", o});
       if (p.name != progress_process) argv.push_back("--no-progress");

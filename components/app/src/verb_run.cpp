@@ -23,6 +23,9 @@ void add_run_options(CLI::App& cmd, RunArgs& a, std::string& mode) {
   cmd.add_option("--run-id", a.run_id, "run id shared by every process of one run (set by tandem launch)");
   cmd.add_option("--set", a.overrides, "override a scenario value: dotted.path=json-value (repeatable)");
   cmd.add_flag("!--no-progress", a.progress, "do not show progress");
+  cmd.add_option("--secure", a.secure_dir,
+                 "run secured with DDS Security: the directory made by `tandem security init` for this deployment")
+      ->check(CLI::ExistingDirectory);
   cmd.add_flag("!--no-digests", a.digests, "do not write per-step state digests");
 }
 

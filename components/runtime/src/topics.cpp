@@ -81,8 +81,8 @@ TopicTable parse_topic_table(std::string_view text, const std::string& source) {
     if (!e.is_object()) fail(where, "expected an object");
     if (e.contains("name") && e["name"].is_string()) where += " ('" + e["name"].get<std::string>() + "')";
     for (const auto& [k, v] : e.items()) {
-      if (k != "name" && k != "type" && k != "key" && k != "rate_hz" && k != "qos")
-        fail(where, "unknown field '" + k + "' (allowed: name, type, key, rate_hz, qos)");
+      if (k != "name" && k != "type" && k != "key" && k != "rate_hz" && k != "qos" && k != "writers")
+        fail(where, "unknown field '" + k + "' (allowed: name, type, key, rate_hz, qos, writers)");
     }
     for (const char* req : {"name", "type", "key", "rate_hz", "qos"}) {
       if (!e.contains(req)) fail(where, std::string("missing field '") + req + "'");
@@ -126,6 +126,16 @@ TopicTable parse_topic_table(std::string_view text, const std::string& source) {
     }
     t.qos_lockstep = q["lockstep"].get<std::string>();
     t.qos_async = q["async"].get<std::string>();
+    if (e.contains("writers")) {
+      const json& w = e["writers"];
+      if (!w.is_array()) fail(where, "field 'writers': expected an array of component kinds or @roles");
+      t.writers.emplace();
+      for (const json& x : w) {
+        if (!x.is_string() || x.get<std::string>().empty())
+          fail(where, "field 'writers': expected an array of component kinds or @roles");
+        t.writers->push_back(x.get<std::string>());
+      }
+    }
     table.topics_.push_back(std::move(t));
   }
   if (table.topics_.empty()) fail("topics", "the table lists no topic");

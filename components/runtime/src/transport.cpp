@@ -63,13 +63,19 @@ Vendor vendor_from_env(Vendor fallback) {
   return *v;
 }
 
+bool vendor_initiates_secure_handshakes(Vendor v) { return v == Vendor::CycloneDds; }
+
 std::unique_ptr<Participant> make_participant(const ParticipantOptions& options) {
   if (options.domain_id > kMaxDomainId) {
     throw TransportError(std::string(to_string(options.vendor)) + ": domain id " + std::to_string(options.domain_id) +
                          " is out of range (0.." + std::to_string(kMaxDomainId) + ")");
   }
   switch (options.vendor) {
-    case Vendor::Local: return make_local_participant(options);
+    case Vendor::Local:
+      if (options.security)
+        throw TransportError("local: a secured participant was asked for, but the local transport has no network to "
+                             "secure; use a DDS vendor");
+      return make_local_participant(options);
     case Vendor::FastDds:
 #ifdef TANDEM_HAVE_FASTDDS
       return make_fastdds_participant(options);

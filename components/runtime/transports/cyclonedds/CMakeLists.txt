@@ -38,6 +38,7 @@ add_library(tandem_transport_cyclonedds STATIC
   src/cyclonedds_participant.cpp
   src/cyclonedds_domain.cpp
   src/cyclonedds_qos.cpp
+  src/cyclonedds_security.cpp
   ${cyc_types_cpp})
 target_include_directories(tandem_transport_cyclonedds
   PRIVATE

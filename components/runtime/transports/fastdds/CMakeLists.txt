@@ -58,6 +58,7 @@ add_custom_command(
 add_library(tandem_transport_fastdds STATIC
   src/fastdds_backend.cpp
   src/fastdds_qos.cpp
+  src/fastdds_security.cpp
   ${fdds_glue_dir}/tandem_fastdds_registry.cpp
   ${fdds_fastddsgen_dir}/tandem_msgs_fastdds.cxx
   ${fdds_fastddsgen_dir}/tandem_msgs_fastddsPubSubTypes.cxx)

@@ -31,6 +31,11 @@ struct TopicInfo {
   int32_t rate_hz = 0;           // default publishing rate; 0 = on event
   std::string qos_lockstep;      // "lockstep::Frame"
   std::string qos_async;         // "async::State"
+  // Who may publish it in a secured run (DDS Security permissions): component kinds
+  // ("controller") and roles ("@member": every roster member, "@run_owner": the process that
+  // publishes RunConfig, "@obstacle_source": an external identity made for injecting tracks).
+  // Absent = not stated; `tandem security init` refuses a table with such a topic.
+  std::optional<std::vector<std::string>> writers;
 
   const std::string& qos_profile(RunMode m) const { return m == RunMode::Lockstep ? qos_lockstep : qos_async; }
   TopicSpec spec() const { return TopicSpec{name, type_name}; }

@@ -23,6 +23,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "tandem/security/identity_files.hpp"
 #include "tandem/transport/qos.hpp"
 
 namespace tandem::transport {
@@ -56,7 +57,18 @@ struct ParticipantOptions {
   uint32_t domain_id = 0;
   std::string name = "tandem";  // participant / entity name, shown in vendor tools
   NetworkConfig network;
+  /// DDS Security: when set, the participant authenticates with this identity, is access
+  /// controlled by its permissions and protects traffic as the governance says (builtin
+  /// PKI-DH, Permissions, AES-GCM-GMAC plugins). Unset: an unsecured participant. The local
+  /// backend has no network and refuses it.
+  std::optional<security::IdentityFiles> security;
 };
+
+/// For mixed-vendor secured runs: whether this vendor's identities must sort into the lower half
+/// of the adjusted-GUID order (so that they start every handshake with the other vendor).
+/// On Debian 12, Cyclone 0.10 fails as handshake replier to Fast DDS 2.9.1 ("Failed to convert
+/// octet sequence to ASN1 integer"), so Cyclone must initiate (dds-runtime.md B.4.3).
+bool vendor_initiates_secure_handshakes(Vendor v);
 
 struct TopicSpec {
   std::string name;       // e.g. "tandem/vehicle_state" (from idl/topics.json)

@@ -22,6 +22,7 @@
 #include "backends.hpp"
 #include "cyclonedds_domain.hpp"
 #include "cyclonedds_qos.hpp"
+#include "cyclonedds_security.hpp"
 #include "cyclonedds_types.hpp"
 #include "dds/dds.h"
 
@@ -269,6 +270,7 @@ class CycloneParticipant final : public Participant {
       : options_(options), domain_(options.domain_id, options.network) {
     cyclonedds::QosPtr qos(dds_create_qos());
     dds_qset_entity_name(qos.get(), options.name.c_str());
+    if (options.security) cyclonedds::set_security_properties(qos.get(), *options.security);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), qos.get(), nullptr);
     if (participant_ < 0)
       fail_rc("cyclonedds: participant '" + options.name + "' on domain " + std::to_string(options.domain_id),

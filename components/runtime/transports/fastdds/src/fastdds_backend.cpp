@@ -40,6 +40,7 @@
 #include "backends.hpp"
 #include "fastdds_internal.hpp"
 #include "fastdds_qos.hpp"
+#include "fastdds_security.hpp"
 #include "tandem_fastdds_knobs.hpp"
 #include "tandem_fastdds_registry.hpp"
 
@@ -413,12 +414,16 @@ class FastParticipant final : public Participant {
     pq.transport().use_builtin_transports = false;  // no SHM, no unpinned default UDPv4
     pq.transport().user_transports.clear();
     pq.transport().user_transports.push_back(udp);
+    if (o.security) fastdds_detail::add_security_properties(pq, *o.security);
 
     participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(o.domain_id, pq, nullptr,
                                                                                     dds::StatusMask::none());
     if (participant_ == nullptr)
       throw TransportError("fastdds: create_participant failed on domain " + std::to_string(o.domain_id) +
-                           " (interface " + net.interface_address + ")");
+                           " (interface " + net.interface_address + ")" +
+                           (o.security ? "; the security plugins refused the identity " + o.security->identity_certificate +
+                                             " or its governance/permissions (Fast DDS logs why)"
+                                       : std::string()));
     publisher_ = participant_->create_publisher(dds::PublisherQos(), nullptr, dds::StatusMask::none());
     subscriber_ = participant_->create_subscriber(dds::SubscriberQos(), nullptr, dds::StatusMask::none());
     if (publisher_ == nullptr || subscriber_ == nullptr) {

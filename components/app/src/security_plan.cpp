@@ -1,0 +1,121 @@
+#include "security_plan.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "tandem/common/json_reader.hpp"
+#include "tandem/runtime/component.hpp"
+
+namespace tandem::app {
+
+using config::ConfigError;
+using security::HandshakeHalf;
+using security::IdentitySpec;
+using transport::Vendor;
+
+namespace {
+
+const char* const kRoles[] = {"@member", "@run_owner", "@obstacle_source"};
+
+bool is_role(const std::string& w) { return std::find(std::begin(kRoles), std::end(kRoles), w) != std::end(kRoles); }
+
+/// Topics whose writers include any of `who` (kinds and roles).
+std::vector<std::string> topics_written_by(const transport::TopicTable& topics, const std::set<std::string>& who) {
+  std::vector<std::string> out;
+  for (const auto& t : topics.topics()) {
+    if (!t.writers)
+      throw ConfigError(topics.source() + ": topic '" + t.name +
+                        "' has no 'writers': a secured run cannot say who may publish it");
+    for (const auto& w : *t.writers) {
+      if (!is_role(w) && !(w[0] != '@' && runtime::ComponentRegistry::instance().has(w)))
+        throw ConfigError(topics.source() + ": topic '" + t.name + "': writer '" + w +
+                          "' is neither a component kind of this build nor a role (@member, @run_owner, @obstacle_source)");
+      if (who.count(w)) {
+        out.push_back(t.name);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+HandshakeHalf half_of(Vendor v) {
+  return transport::vendor_initiates_secure_handshakes(v) ? HandshakeHalf::Lower : HandshakeHalf::Upper;
+}
+
+void check_dds_vendor(Vendor v, const std::string& where) {
+  if (v == Vendor::Local)
+    throw ConfigError(where + ": the local transport has no network to secure; --secure needs fastdds or cyclonedds");
+}
+
+IdentitySpec recorder_grant() { return {"tandem-recorder", "tandem-recorder", HandshakeHalf::Any, {}, {"*"}}; }
+
+IdentitySpec source_grant(const std::string& name, const transport::TopicTable& topics) {
+  return {name, name, HandshakeHalf::Any, topics_written_by(topics, {"@obstacle_source"}),
+          {"tandem/run_config", "tandem/progress"}};
+}
+
+std::vector<IdentitySpec> both_halves(IdentitySpec id) {
+  IdentitySpec lower = id, upper = id;
+  lower.half = HandshakeHalf::Lower;
+  upper.half = HandshakeHalf::Upper;
+  lower.name += ".lower";
+  upper.name += ".upper";
+  return {lower, upper};
+}
+
+}  // namespace
+
+std::string governance_variant(const std::vector<Vendor>& vendors) {
+  std::set<Vendor> dds(vendors.begin(), vendors.end());
+  dds.erase(Vendor::Local);
+  return dds.size() > 1 ? "mixed" : "encrypt";
+}
+
+std::string identity_name(const std::string& base, Vendor vendor) {
+  return base + "." + security::to_string(half_of(vendor));
+}
+
+IdentitySpec process_grant(const Deployment& d, const ProcessSpec& process, const transport::TopicTable& topics) {
+  std::set<std::string> who = {"@member"};
+  for (const auto& c : process.components) who.insert(d.component(c).kind);
+  if (&d.run_owner() == &process) who.insert("@run_owner");
+  const std::string base = "tandem-" + process.name;
+  return {base, base, HandshakeHalf::Any, topics_written_by(topics, who), {"*"}};
+}
+
+security::PkiSpec security_plan(const Deployment& d, const transport::TopicTable& topics,
+                                const std::vector<std::string>& obstacle_sources) {
+  security::PkiSpec spec;
+  // One variant per kind of run: full protection when one vendor serves every process; for
+  // mixed vendors, what was measured to deliver across Fast DDS 2.9.1 and Cyclone 0.10
+  // (README, "Security": the limit and the test that shows it).
+  spec.governance = {{"encrypt", "ENCRYPT", "ENCRYPT", "ENCRYPT", "ENCRYPT"},
+                     {"mixed", "SIGN", "SIGN", "ENCRYPT", "ENCRYPT"}};
+  std::vector<IdentitySpec> ids;
+  for (const auto& p : d.processes) ids.push_back(process_grant(d, p, topics));
+  ids.push_back(recorder_grant());
+  for (const auto& s : obstacle_sources) {
+    if (s.empty() || s.find_first_of("/ ,=") != std::string::npos || s.rfind("tandem-", 0) == 0)
+      throw ConfigError("--obstacle-source '" + s + "': expected a plain name (no '/', ' ', ',', '=', no 'tandem-' prefix)");
+    ids.push_back(source_grant(s, topics));
+  }
+  for (auto& id : ids)
+    for (auto& h : both_halves(id)) spec.identities.push_back(std::move(h));
+  return spec;
+}
+
+security::IdentityFiles process_security(const std::string& dir, const Deployment& d, const ProcessSpec& process,
+                                         Vendor vendor, const std::string& variant) {
+  check_dds_vendor(vendor, d.file + ": process " + process.name);
+  const IdentitySpec want = process_grant(d, process, transport::default_topic_table());
+  return security::check_identity(dir, identity_name(want.name, vendor), variant, &want);
+}
+
+security::IdentityFiles tool_security(const std::string& dir, const std::string& base, Vendor vendor,
+                                      const std::string& variant) {
+  check_dds_vendor(vendor, "identity " + base);
+  return security::check_identity(dir, identity_name(base, vendor), variant);
+}
+
+}  // namespace tandem::app

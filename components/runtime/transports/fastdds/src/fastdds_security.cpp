@@ -1,0 +1,20 @@
+#include "fastdds_security.hpp"
+
+namespace tandem::transport::fastdds_detail {
+
+void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& pq, const security::IdentityFiles& f) {
+  auto& props = pq.properties().properties();
+  auto set = [&](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
+  const auto uri = [](const std::string& path) { return "file://" + path; };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.identity_certificate));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.permissions_ca));
+  set("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+}  // namespace tandem::transport::fastdds_detail
