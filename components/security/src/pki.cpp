@@ -237,7 +237,7 @@ std::string governance_xml(const GovernanceVariant& v) {
        "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
        "  <domain_access_rules>\n"
        "    <domain_rule>\n"
-       "      <domains><id_range><min>0</min><max>232</max></id_range></domains>\n"
+       "      <domains><id_range><min>0</min><max>230</max></id_range></domains>\n"
        "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
        "      <enable_join_access_control>true</enable_join_access_control>\n"
        "      <discovery_protection_kind>" << v.discovery_protection << "</discovery_protection_kind>\n"
@@ -276,7 +276,7 @@ std::string permissions_xml(const IdentitySpec& id, const std::string& subject, 
        "      <subject_name>" << xml_escape(subject) << "</subject_name>\n"
        "      <validity><not_before>" << not_before << "</not_before><not_after>" << not_after << "</not_after></validity>\n"
        "      <allow_rule>\n"
-       "        <domains><id_range><min>0</min><max>232</max></id_range></domains>\n";
+       "        <domains><id_range><min>0</min><max>230</max></id_range></domains>\n";
   // An empty <publish> would be a schema error: an identity that writes nothing has none.
   if (!id.publish.empty()) x << "        <publish>\n" << topics(id.publish) << "        </publish>\n";
   if (!id.subscribe.empty()) x << "        <subscribe>\n" << topics(id.subscribe) << "        </subscribe>\n";

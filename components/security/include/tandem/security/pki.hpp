@@ -63,7 +63,7 @@ struct PkiSpec {
 void create_pki(const std::string& dir, const PkiSpec& spec);
 
 /// The governance document of one variant: authentication required, unauthenticated
-/// participants refused, join/read/write access control on, every domain id 0..232 (test
+/// participants refused, join/read/write access control on, every domain id 0..230 (Cyclone 0.10 rejects a larger bound; test
 /// domains are handed out at run time).
 std::string governance_xml(const GovernanceVariant& v);
 /// The permissions document of one identity with `subject` (RFC 2253, as in the certificate).
