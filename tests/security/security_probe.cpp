@@ -1,0 +1,185 @@
+// security_probe: one participant of the DDS Security attack tests (tests/security/attacks.sh),
+// as its own process, secured with an identity of a `tandem security init` directory or not at
+// all. It is the attacker, the legitimate peer and the counting reader; nothing is mocked.
+//
+//   security_probe sub --dds V --domain D [--secure DIR --identity BASE --variant VAR]
+//                      [--topics all|T,T...] [--report N]
+//     Reads the topics (their lock-step QoS) until stdin closes. Prints "GOT topic=T marker=M n=N"
+//     when the count of samples with header.run_id == M on T reaches N (--report), then
+//     "RESULT topic=T samples=S matched=W marker.M=C ..." per topic.
+//   security_probe pub --dds V --domain D [--secure ...] --topic T --marker M
+//                      [--count N | --until-eof] [--match-timeout-s S]
+//     Creates a writer (prints "RESULT writer=refused: <why>" and exits 3 if the vendor refuses
+//     it), waits up to S for a matched reader, then writes samples with header.run_id = M every
+//     10 ms: N of them, or until stdin closes. Prints "WRITING" at the first write and
+//     "RESULT writer=created matched=W written=N" at the end.
+#include <poll.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "security_plan.hpp"
+#include "tandem/transport/qos_loader.hpp"
+#include "tandem/transport/topic_types.hpp"
+#include "tandem/transport/topics.hpp"
+#include "tandem/transport/transport.hpp"
+
+namespace {
+
+using namespace tandem;
+using namespace tandem::transport;
+using Clock = std::chrono::steady_clock;
+
+bool stdin_closed(int timeout_ms) {
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  if (poll(&p, 1, timeout_ms) <= 0) return false;
+  char buf[256];
+  return read(STDIN_FILENO, buf, sizeof buf) <= 0;
+}
+
+template <class T>
+uint64_t marker_of(const T& s) {
+  if constexpr (requires { s.header.run_id; }) return s.header.run_id;
+  return 0;
+}
+
+template <class T>
+T make_sample(uint64_t marker, uint64_t i) {
+  T s{};
+  if constexpr (requires { s.header.run_id; }) {
+    s.header.run_id = marker;
+    s.header.step = i;
+  }
+  if constexpr (requires { s.vehicle_id; }) s.vehicle_id = 1;
+  if constexpr (requires { s.source_id; }) s.source_id = 1;
+  if constexpr (requires { s.tracks.emplace_back(); }) s.tracks.emplace_back();  // one obstacle
+  return s;
+}
+
+struct TopicCount {
+  std::unique_ptr<ErasedReader> reader;
+  std::size_t samples = 0;
+  std::map<uint64_t, std::size_t> by_marker;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"security_probe: a secured or unsecured participant of the security attack tests"};
+  std::string role, dds, topics_arg = "all", topic, identity, variant = "encrypt";
+  std::optional<std::string> secure;
+  uint32_t domain = 0;
+  uint64_t marker = 0;
+  std::size_t count = 0, report = 0;
+  bool until_eof = false;
+  double match_timeout_s = 30;
+  app.add_option("role", role)->required()->check(CLI::IsMember({"pub", "sub"}));
+  app.add_option("--dds", dds)->required()->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+  app.add_option("--domain", domain)->required();
+  app.add_option("--secure", secure);
+  app.add_option("--identity", identity);
+  app.add_option("--variant", variant);
+  app.add_option("--topics", topics_arg);
+  app.add_option("--topic", topic);
+  app.add_option("--marker", marker);
+  app.add_option("--count", count);
+  app.add_option("--report", report);
+  app.add_flag("--until-eof", until_eof);
+  app.add_option("--match-timeout-s", match_timeout_s);
+  CLI11_PARSE(app, argc, argv);
+  std::cout.setf(std::ios::unitbuf);
+
+  try {
+    ParticipantOptions po;
+    po.vendor = *parse_vendor(dds);
+    po.domain_id = domain;
+    po.name = identity.empty() ? "security-probe" : identity;
+    if (secure) po.security = app::tool_security(*secure, identity, po.vendor, variant);
+    auto participant = make_participant(po);
+    const TopicTable& table = default_topic_table();
+    const QosProfiles profiles = load_qos_or_default(std::nullopt);
+    auto qos = [&](const std::string& t) { return table.qos(t, RunMode::Lockstep, profiles); };
+
+    if (role == "sub") {
+      std::vector<std::string> names;
+      if (topics_arg == "all") {
+        for (const auto& t : table.topics()) names.push_back(t.name);
+      } else {
+        std::stringstream ss(topics_arg);
+        for (std::string t; std::getline(ss, t, ',');) names.push_back(t);
+      }
+      std::map<std::string, TopicCount> counts;
+      std::map<std::string, std::function<void()>> takers;
+      for (const auto& n : names) {
+        const TopicInfo& info = table.at(n);
+        with_topic_type(info.type_name, [&]<class T>(TypeTag<T>) {
+          auto& c = counts[n];
+          c.reader = participant->create_reader_erased(info.spec(), TypeOps::of<T>(), qos(n));
+          takers[n] = [&c, n, report] {
+            c.reader->take([&](const void* p) {
+              ++c.samples;
+              const uint64_t m = marker_of(*static_cast<const T*>(p));
+              if (++c.by_marker[m] == report) std::cout << "GOT topic=" << n << " marker=" << m << " n=" << report << "\n";
+            }, SIZE_MAX);
+          };
+        });
+      }
+      for (;;) {
+        for (auto& [n, take] : takers) take();
+        if (stdin_closed(5)) break;
+      }
+      for (auto& [n, take] : takers) take();
+      for (auto& [n, c] : counts) {
+        std::cout << "RESULT topic=" << n << " samples=" << c.samples << " matched=" << c.reader->status().matched_writers;
+        for (const auto& [m, k] : c.by_marker) std::cout << " marker." << m << "=" << k;
+        std::cout << "\n";
+      }
+      return 0;
+    }
+
+    const TopicInfo& info = table.at(topic);
+    int rc = 0;
+    with_topic_type(info.type_name, [&]<class T>(TypeTag<T>) {
+      std::unique_ptr<ErasedWriter> w;
+      try {
+        w = participant->create_writer_erased(info.spec(), TypeOps::of<T>(), qos(topic));
+      } catch (const TransportError& e) {
+        std::cout << "RESULT writer=refused: " << e.what() << "\n";
+        rc = 3;
+        return;
+      }
+      const auto t0 = Clock::now();
+      while (w->status().matched_readers == 0 &&
+             Clock::now() - t0 < std::chrono::duration<double>(match_timeout_s))
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::size_t written = 0;
+      for (;; ++written) {
+        if (!until_eof && written == count) break;
+        const T s = make_sample<T>(marker, written);
+        w->write(&s);
+        if (written == 0) std::cout << "WRITING\n";
+        if (until_eof ? stdin_closed(10) : (std::this_thread::sleep_for(std::chrono::milliseconds(10)), false)) {
+          ++written;
+          break;
+        }
+      }
+      // Reliable delivery of the last samples needs the writer alive a moment longer; a pub
+      // with --count stays until stdin closes.
+      if (!until_eof)
+        while (!stdin_closed(50)) {
+        }
+      std::cout << "RESULT writer=created matched=" << w->status().matched_readers << " written=" << written << "\n";
+    });
+    return rc;
+  } catch (const std::exception& e) {
+    std::cout << "RESULT error: " << e.what() << "\n";
+    return 2;
+  }
+}
