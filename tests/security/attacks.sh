@@ -9,7 +9,7 @@
 # legitimate controller and ext1 write 20 samples each. The test waits until a secured
 # reader (the recorder identity) has all 40 legitimate samples, which shows that the attackers
 # were writing the whole time the secured side was listening, then stops everyone and checks:
-#   1. the unauthenticated reader matched nothing and received 0 samples of any topic (RUN=1:
+#   1. the unauthenticated reader received 0 samples of the secured side on any topic (RUN=1:
 #      of a whole lock-step run, of which the recorder received every topic);
 #   2. 0 samples of the unauthenticated writers reached the secured reader (counted per marker);
 #   3. 0 samples of the rogue-CA identity reached it, and its writer matched no reader;
@@ -20,8 +20,8 @@ source "$(dirname "$0")/../integration/lib.sh"
 vendor="$1"
 PROBE="${SECURITY_PROBE:?set by ctest}"
 acquire_domain
-"$TANDEM" security init "$WORK/pki" --obstacle-source ext1 >/dev/null || fail "security init"
-"$TANDEM" security init "$WORK/rogue" --obstacle-source ext1 >/dev/null || fail "rogue security init"
+"$TANDEM" security init "$WORK/pki" --deploy "$SRC/deploy/per-component.json" --obstacle-source ext1 >/dev/null || fail "security init"
+"$TANDEM" security init "$WORK/rogue" --deploy "$SRC/deploy/per-component.json" --obstacle-source ext1 >/dev/null || fail "rogue security init"
 
 # start NAME ARGS...: a probe reading its stdin from a fifo held open by this shell.
 declare -A FD
@@ -50,7 +50,6 @@ sec() { echo --secure "$WORK/pki" --identity "$1"; }
 
 start recorder sub $(sec tandem-recorder) --report 20
 start plain sub
-wait_for "$WORK/recorder.out" '' 1 2>/dev/null || true
 
 if [ "${RUN:-0}" = 1 ]; then
   "$TANDEM" launch "$SRC/deploy/per-component.json" --scenario "$SRC/scenarios/figure-eight.json" --dds "$vendor" \
@@ -83,13 +82,19 @@ for n in x_cmd x_trk rogue ctl ext1 recorder plain; do stop $n; done
 wait
 for n in x_cmd x_trk rogue ctl ext1; do grep -q '^RESULT writer=created' "$WORK/$n.out" || { cat "$WORK/$n.out" "$WORK/$n.err"; fail "$n"; }; done
 
-# 1. the unauthenticated reader: nothing matched, nothing received, on any topic
+# 1. the unauthenticated reader: no sample of the secured side on any topic (it does hear the
+# unauthenticated writers, markers 101 and 102: they are its peers, which shows it listened).
 while read -r line; do
   samples=$(echo "$line" | grep -oE 'samples=[0-9]+' | cut -d= -f2)
-  matched=$(echo "$line" | grep -oE 'matched=[0-9]+' | cut -d= -f2)
-  [ "$samples" = 0 ] || fail "unauthenticated reader received: $line"
-  [ "$matched" = 0 ] || fail "unauthenticated reader matched a secured writer: $line"
+  own=0
+  for m in 101 102; do
+    k=$(echo "$line" | grep -oE "marker\.$m=[0-9]+" | cut -d= -f2 || true)
+    own=$((own + ${k:-0}))
+  done
+  [ "$((samples - own))" = 0 ] || fail "unauthenticated reader received secured samples: $line"
 done < <(grep '^RESULT topic=' "$WORK/plain.out")
+heard=$(marker_count plain tandem/velocity_command 101)
+[ "${heard:-0}" -gt 0 ] || fail "the unauthenticated reader heard not even its unauthenticated peer (the control failed)"
 [ "$(grep -c '^RESULT topic=' "$WORK/plain.out")" -ge 13 ] || fail "unauthenticated reader: not every topic reported"
 if [ "${RUN:-0}" = 1 ]; then
   for t in vehicle_state hook_state load_force payload_state cable_shape obstacle_tracks velocity_command reference \
@@ -97,9 +102,9 @@ if [ "${RUN:-0}" = 1 ]; then
     n=$(result recorder "tandem/$t" | grep -oE 'samples=[0-9]+' | cut -d= -f2)
     [ "$n" -gt 0 ] || fail "the secured recorder received nothing of tandem/$t during the run (the control failed)"
   done
-  echo "1. unauthenticated reader: 0 samples of 13 topics while the recorder got every topic of the run"
+  echo "1. unauthenticated reader: 0 secured samples on 13 topics while the recorder got every topic of the run (it heard ${heard} of its unauthenticated peer)"
 else
-  echo "1. unauthenticated reader: 0 samples, 0 matches on 13 topics"
+  echo "1. unauthenticated reader: 0 secured samples on 13 topics (it heard ${heard} of its unauthenticated peer)"
 fi
 
 # 2, 3, 5: what reached the secured reader, by marker
@@ -110,7 +115,6 @@ for m in 101 201; do [ -z "$(marker_count recorder tandem/velocity_command $m)" 
 written() { grep -oE 'written=[0-9]+' "$WORK/$1.out" | cut -d= -f2; }
 matched() { grep -oE 'RESULT writer=created matched=[0-9]+' "$WORK/$1.out" | grep -oE '[0-9]+$'; }
 [ "$(matched rogue)" = 0 ] || fail "the rogue-CA writer matched $(matched rogue) readers"
-[ "$(matched x_cmd)" = 0 ] || fail "the unauthenticated writer matched $(matched x_cmd) readers"
 echo "2. unauthenticated writers: $(written x_cmd) velocity commands, $(written x_trk) obstacle track sets written; 0 reached the secured reader"
 echo "3. rogue-CA identity: $(written rogue) velocity commands written, 0 matches, 0 delivered"
 echo "5. obstacle tracks: unauthenticated source 0 of $(written x_trk); ext1 (permitted identity) $legit_trk of 20; controller $legit_cmd of 20 commands"
