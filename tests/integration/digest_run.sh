@@ -3,22 +3,28 @@
 # in lock-step with that placement and vendor, and compares every component's per-step digest
 # with the in-process reference run (local transport) made by the same script with DDS=local.
 # COUPLING (default jacobi) sets lockstep.coupling; each coupling has its own reference.
+# SECURE=1 runs it with DDS Security (a PKI from `tandem security init` for that deployment).
 source "$(dirname "$0")/lib.sh"
 name="$1" how="$2" deploy="$3" dds="$4"
 duration="${DURATION:-20}"
 coupling="${COUPLING:-jacobi}"
 ref_dir="${TANDEM_BINARY_DIR:?}/integration-runs/reference-local-${coupling}-${duration}s"
 acquire_domain
+secure_args=()
+if [ "${SECURE:-0}" = 1 ]; then
+  "$TANDEM" security init "$WORK/pki" --deploy "$SRC/deploy/$deploy" >/dev/null || fail "security init"
+  secure_args=(--secure "$WORK/pki")
+fi
 run() {
   local runs_dir="$1"
   if [ "$how" = run ]; then
     "$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --deploy "$SRC/deploy/$deploy" --dds "$dds" \
       --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress \
-      --set "lockstep.coupling=$coupling"
+      --set "lockstep.coupling=$coupling" "${secure_args[@]}"
   else
     "$TANDEM" launch "$SRC/deploy/$deploy" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" \
       --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress \
-      --set "lockstep.coupling=$coupling"
+      --set "lockstep.coupling=$coupling" "${secure_args[@]}"
   fi
 }
 if [ "$name" = reference ]; then

@@ -15,8 +15,44 @@ target_link_libraries(security_probe PRIVATE tandem_app CLI11::CLI11)
 set(sec_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};SECURITY_PROBE=$<TARGET_FILE:security_probe>")
 foreach(vendor cyclonedds fastdds)
   if((vendor STREQUAL "cyclonedds" AND TANDEM_WITH_CYCLONEDDS) OR (vendor STREQUAL "fastdds" AND TANDEM_WITH_FASTDDS))
+    # On Cyclone a secured 2 s lock-step run shares the domain (RUN=1); on Fast DDS 2.9.1 secured
+    # lock-step runs stall (README, "Security"), so its attack test uses the probes alone.
+    set(run 0)
+    if(vendor STREQUAL "cyclonedds")
+      set(run 1)
+    endif()
     add_test(NAME security.attacks_${vendor} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/attacks.sh ${vendor})
-    set_tests_properties(security.attacks_${vendor} PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
+    set_tests_properties(security.attacks_${vendor} PROPERTIES ENVIRONMENT "${sec_env};RUN=${run}" TIMEOUT 600
                          LABELS "security;integration" RUN_SERIAL TRUE)
   endif()
+endforeach()
+
+# Secured lock-step runs: every component's per-step digests equal the unsecured in-process
+# reference (the integration tests' digest5s.reference_local fixture), one process per component.
+# Fast DDS and mixed vendors secured are soak: they do not complete on these versions (README).
+set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
+set(secured_runs "")
+if(TANDEM_WITH_CYCLONEDDS)
+  list(APPEND secured_runs "per_component_cyclonedds:launch:per-component.json:cyclonedds:")
+endif()
+if(TANDEM_WITH_FASTDDS)
+  list(APPEND secured_runs "per_component_fastdds:launch:per-component.json:fastdds:soak")
+endif()
+if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+  list(APPEND secured_runs "mixed_vendor:launch:mixed-vendor.json:cyclonedds:soak")
+endif()
+foreach(r IN LISTS secured_runs)
+  string(REPLACE ":" ";" parts "${r}")
+  list(GET parts 0 pname)
+  list(GET parts 1 how)
+  list(GET parts 2 deploy)
+  list(GET parts 3 dds)
+  list(LENGTH parts n)
+  set(label "")
+  if(n GREATER 4)
+    list(GET parts 4 label)
+  endif()
+  add_test(NAME security.digest5s_${pname} COMMAND ${it_dir}/digest_run.sh ${pname} ${how} ${deploy} ${dds})
+  set_tests_properties(security.digest5s_${pname} PROPERTIES ENVIRONMENT "${sec_env};DURATION=5;SECURE=1" TIMEOUT 900
+                       LABELS "security;integration;${label}" RUN_SERIAL TRUE FIXTURES_REQUIRED digest_ref_5)
 endforeach()
