@@ -15,8 +15,9 @@ target_link_libraries(security_probe PRIVATE tandem_app CLI11::CLI11)
 set(sec_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};SECURITY_PROBE=$<TARGET_FILE:security_probe>")
 foreach(vendor cyclonedds fastdds)
   if((vendor STREQUAL "cyclonedds" AND TANDEM_WITH_CYCLONEDDS) OR (vendor STREQUAL "fastdds" AND TANDEM_WITH_FASTDDS))
-    # On Cyclone a secured 2 s lock-step run shares the domain (RUN=1); on Fast DDS 2.9.1 secured
-    # lock-step runs stall (README, "Security"), so its attack test uses the probes alone.
+    # On Cyclone a secured 2 s lock-step run (one process per component) shares the domain
+    # (RUN=1); Fast DDS 2.9.1 secured does not complete that deployment (README, "Security"), so
+    # its attack test uses the probes alone.
     set(run 0)
     if(vendor STREQUAL "cyclonedds")
       set(run 1)
@@ -28,18 +29,23 @@ foreach(vendor cyclonedds fastdds)
 endforeach()
 
 # Secured lock-step runs: every component's per-step digests equal the unsecured in-process
-# reference (the integration tests' digest5s.reference_local fixture), one process per component.
-# Fast DDS and mixed vendors secured are soak: they do not complete on these versions (README).
+# reference (the integration tests' digest5s.reference_local fixture). One process per component
+# on Cyclone; on Fast DDS and mixed vendors two processes (physics | control), because Fast DDS
+# 2.9.1 secured does not complete one process per component (README, "Security"): those two runs
+# are kept under soak to show it.
 set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
+set(here ../tests/security)  # digest_run.sh takes deployments relative to deploy/
 set(secured_runs "")
 if(TANDEM_WITH_CYCLONEDDS)
   list(APPEND secured_runs "per_component_cyclonedds:launch:per-component.json:cyclonedds:")
 endif()
 if(TANDEM_WITH_FASTDDS)
-  list(APPEND secured_runs "per_component_fastdds:launch:per-component.json:fastdds:soak")
+  list(APPEND secured_runs "two_process_fastdds:launch:${here}/two-process-fastdds.json:fastdds:"
+                           "per_component_fastdds:launch:per-component.json:fastdds:soak")
 endif()
 if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
-  list(APPEND secured_runs "mixed_vendor:launch:mixed-vendor.json:cyclonedds:soak")
+  list(APPEND secured_runs "two_process_mixed:launch:${here}/two-process-mixed.json:cyclonedds:"
+                           "mixed_vendor:launch:mixed-vendor.json:cyclonedds:soak")
 endif()
 foreach(r IN LISTS secured_runs)
   string(REPLACE ":" ";" parts "${r}")

@@ -2,7 +2,7 @@
 // as its own process, secured with an identity of a `tandem security init` directory or not at
 // all. It is the attacker, the legitimate peer and the counting reader; nothing is mocked.
 //
-//   security_probe sub --dds V --domain D [--secure DIR --identity BASE --variant VAR]
+//   security_probe sub --dds V --domain D [--secure DIR --identity BASE]
 //                      [--topics all|T,T...] [--report N]
 //     Reads the topics (their lock-step QoS) until stdin closes. Prints "GOT topic=T marker=M n=N"
 //     when the count of samples with header.run_id == M on T reaches N (--report), then
@@ -11,7 +11,7 @@
 //                      [--count N | --until-eof] [--match-timeout-s S]
 //     Creates a writer (prints "RESULT writer=refused: <why>" and exits 3 if the vendor refuses
 //     it), waits up to S for a matched reader, then writes samples with header.run_id = M every
-//     10 ms: N of them, or until stdin closes. Prints "WRITING" at the first write and
+//     --period-ms (10): N of them, or until stdin closes. Prints "WRITING" at the first write and
 //     "RESULT writer=created matched=W written=N" at the end.
 #include <poll.h>
 #include <unistd.h>
@@ -73,19 +73,19 @@ struct TopicCount {
 
 int main(int argc, char** argv) {
   CLI::App app{"security_probe: a secured or unsecured participant of the security attack tests"};
-  std::string role, dds, topics_arg = "all", topic, identity, variant = "encrypt";
+  std::string role, dds, topics_arg = "all", topic, identity;
   std::optional<std::string> secure;
   uint32_t domain = 0;
   uint64_t marker = 0;
   std::size_t count = 0, report = 0;
   bool until_eof = false;
   double match_timeout_s = 30;
+  int period_ms = 10;
   app.add_option("role", role)->required()->check(CLI::IsMember({"pub", "sub"}));
   app.add_option("--dds", dds)->required()->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--domain", domain)->required();
   app.add_option("--secure", secure);
   app.add_option("--identity", identity);
-  app.add_option("--variant", variant);
   app.add_option("--topics", topics_arg);
   app.add_option("--topic", topic);
   app.add_option("--marker", marker);
@@ -93,6 +93,7 @@ int main(int argc, char** argv) {
   app.add_option("--report", report);
   app.add_flag("--until-eof", until_eof);
   app.add_option("--match-timeout-s", match_timeout_s);
+  app.add_option("--period-ms", period_ms);
   CLI11_PARSE(app, argc, argv);
   std::cout.setf(std::ios::unitbuf);
 
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
     po.vendor = *parse_vendor(dds);
     po.domain_id = domain;
     po.name = identity.empty() ? "security-probe" : identity;
-    if (secure) po.security = app::tool_security(*secure, identity, po.vendor, variant);
+    if (secure) po.security = app::tool_security(*secure, identity, po.vendor);
     auto participant = make_participant(po);
     const TopicTable& table = default_topic_table();
     const QosProfiles profiles = load_qos_or_default(std::nullopt);
@@ -165,7 +166,7 @@ int main(int argc, char** argv) {
         const T s = make_sample<T>(marker, written);
         w->write(&s);
         if (written == 0) std::cout << "WRITING\n";
-        if (until_eof ? stdin_closed(10) : (std::this_thread::sleep_for(std::chrono::milliseconds(10)), false)) {
+        if (until_eof ? stdin_closed(period_ms) : (std::this_thread::sleep_for(std::chrono::milliseconds(period_ms)), false)) {
           ++written;
           break;
         }

@@ -63,19 +63,17 @@ TEST(SecurityPlan, RecorderReadsAllWritesNothingAndSourcesWriteTracksOnly) {
   EXPECT_THROW(security_plan(d, transport::default_topic_table(), std::vector<std::string>{"bad/name"}), config::ConfigError);
 }
 
-TEST(SecurityPlan, VendorsPickHalvesAndVariants) {
+TEST(SecurityPlan, CycloneIdentitiesSortLowerSoThatCycloneStartsMixedHandshakes) {
   using transport::Vendor;
   EXPECT_EQ(identity_name("tandem-heli1", Vendor::CycloneDds), "tandem-heli1.lower");
   EXPECT_EQ(identity_name("tandem-heli1", Vendor::FastDds), "tandem-heli1.upper");
-  EXPECT_EQ(governance_variant({Vendor::CycloneDds, Vendor::CycloneDds}), "encrypt");
-  EXPECT_EQ(governance_variant({Vendor::FastDds, Vendor::CycloneDds}), "mixed");
 }
 
 TEST(SecurityPlan, AnotherDeploymentsPkiIsRefusedNamingTheTopic) {
   const Deployment d = per_component();
   const fs::path dir = fs::temp_directory_path() / ("tandem-plan-test-" + std::to_string(getpid()));
   security::create_pki(dir.string(), security_plan(d, transport::default_topic_table(), {}));
-  EXPECT_NO_THROW(process_security(dir.string(), d, d.process("controller"), transport::Vendor::CycloneDds, "encrypt"));
+  EXPECT_NO_THROW(process_security(dir.string(), d, d.process("controller"), transport::Vendor::CycloneDds));
   // The same processes, but the mission now runs inside the controller's process.
   nlohmann::json j = config::read_json_file(d.file);
   auto& procs = j["processes"];
@@ -88,14 +86,14 @@ TEST(SecurityPlan, AnotherDeploymentsPkiIsRefusedNamingTheTopic) {
     if (p["name"] == "controller") p["components"].push_back("mission");
   const Deployment merged = parse_deployment(j, "merged.json");
   try {
-    process_security(dir.string(), merged, merged.process("controller"), transport::Vendor::CycloneDds, "encrypt");
+    process_security(dir.string(), merged, merged.process("controller"), transport::Vendor::CycloneDds);
     ADD_FAILURE() << "no error";
   } catch (const security::SecurityError& e) {
     EXPECT_NE(std::string(e.what()).find("does not match the deployment: its publish rule lacks 'tandem/reference'"),
               std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(process_security(dir.string(), d, d.process("heli1"), transport::Vendor::Local, "encrypt"),
+  EXPECT_THROW(process_security(dir.string(), d, d.process("heli1"), transport::Vendor::Local),
                config::ConfigError);
   fs::remove_all(dir);
 }

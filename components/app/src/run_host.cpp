@@ -141,9 +141,7 @@ int run_here(const RunArgs& a) {
     popts.domain_id = domain;
     popts.name = "tandem-" + proc->name;
     if (proc->network) popts.network = *proc->network;
-    if (a.secure_dir)
-      popts.security = process_security(*a.secure_dir, deploy, *proc, vendor,
-                                        governance_variant(process_vendors(a, deploy)));
+    if (a.secure_dir) popts.security = process_security(*a.secure_dir, deploy, *proc, vendor);
     auto participant = transport::make_participant(popts);
 
     runtime::RunOptions ro;
@@ -244,11 +242,9 @@ int launch(const RunArgs& a, const std::string& self_exe) {
     Scenario scenario = load_scenario(a.scenario_path, a.overrides, a.duration_s);
     Deployment deploy = load_deployment(a.deploy_path);
     const std::vector<transport::Vendor> vendors = process_vendors(a, deploy);
-    if (a.secure_dir) {
-      const std::string variant = governance_variant(vendors);
+    if (a.secure_dir)
       for (std::size_t i = 0; i < deploy.processes.size(); ++i)
-        process_security(*a.secure_dir, deploy, deploy.processes[i], vendors[i], variant);
-    }
+        process_security(*a.secure_dir, deploy, deploy.processes[i], vendors[i]);
     const transport::QosProfiles qos_profiles = transport::load_qos_or_default(a.qos_path);
     transport::default_topic_table().check_profiles(qos_profiles);
     const std::string name = run_name(a, scenario, deploy);

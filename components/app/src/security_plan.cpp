@@ -66,12 +66,6 @@ std::vector<IdentitySpec> both_halves(IdentitySpec id) {
 
 }  // namespace
 
-std::string governance_variant(const std::vector<Vendor>& vendors) {
-  std::set<Vendor> dds(vendors.begin(), vendors.end());
-  dds.erase(Vendor::Local);
-  return dds.size() > 1 ? "mixed" : "encrypt";
-}
-
 std::string identity_name(const std::string& base, Vendor vendor) {
   return base + "." + security::to_string(half_of(vendor));
 }
@@ -87,11 +81,7 @@ IdentitySpec process_grant(const Deployment& d, const ProcessSpec& process, cons
 security::PkiSpec security_plan(const Deployment& d, const transport::TopicTable& topics,
                                 const std::vector<std::string>& obstacle_sources) {
   security::PkiSpec spec;
-  // One variant per kind of run: full protection when one vendor serves every process; for
-  // mixed vendors, what was measured to deliver across Fast DDS 2.9.1 and Cyclone 0.10
-  // (README, "Security": the limit and the test that shows it).
-  spec.governance = {{"encrypt", "ENCRYPT", "ENCRYPT", "ENCRYPT", "ENCRYPT"},
-                     {"mixed", "SIGN", "SIGN", "ENCRYPT", "ENCRYPT"}};
+  spec.governance = {{kGovernance, "ENCRYPT", "ENCRYPT", "ENCRYPT", "ENCRYPT"}};
   std::vector<IdentitySpec> ids;
   for (const auto& p : d.processes) ids.push_back(process_grant(d, p, topics));
   ids.push_back(recorder_grant());
@@ -106,16 +96,15 @@ security::PkiSpec security_plan(const Deployment& d, const transport::TopicTable
 }
 
 security::IdentityFiles process_security(const std::string& dir, const Deployment& d, const ProcessSpec& process,
-                                         Vendor vendor, const std::string& variant) {
+                                         Vendor vendor) {
   check_dds_vendor(vendor, d.file + ": process " + process.name);
   const IdentitySpec want = process_grant(d, process, transport::default_topic_table());
-  return security::check_identity(dir, identity_name(want.name, vendor), variant, &want);
+  return security::check_identity(dir, identity_name(want.name, vendor), kGovernance, &want);
 }
 
-security::IdentityFiles tool_security(const std::string& dir, const std::string& base, Vendor vendor,
-                                      const std::string& variant) {
+security::IdentityFiles tool_security(const std::string& dir, const std::string& base, Vendor vendor) {
   check_dds_vendor(vendor, "identity " + base);
-  return security::check_identity(dir, identity_name(base, vendor), variant);
+  return security::check_identity(dir, identity_name(base, vendor), kGovernance);
 }
 
 }  // namespace tandem::app

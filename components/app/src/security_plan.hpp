@@ -21,9 +21,11 @@
 
 namespace tandem::app {
 
-/// The governance variant a run on these vendors uses: "encrypt" when one DDS vendor serves
-/// every process, "mixed" when both do (dds-runtime.md B.4.3; see the README's security section).
-std::string governance_variant(const std::vector<transport::Vendor>& vendors);
+/// The one governance variant: authentication, access control, discovery, liveliness,
+/// submessages and payloads encrypted, on either vendor and mixed. Mixed-vendor runs need no other
+/// governance, only identities in the right handshake half (identity_name); a SIGN payload
+/// variant was measured not to deliver between the vendors (README, "Security").
+inline constexpr const char* kGovernance = "encrypt";
 
 /// The identity file stem of `base` ("tandem-heli1") on `vendor`: base + ".lower" or ".upper".
 std::string identity_name(const std::string& base, transport::Vendor vendor);
@@ -36,13 +38,12 @@ security::IdentitySpec process_grant(const Deployment& d, const ProcessSpec& pro
 security::PkiSpec security_plan(const Deployment& d, const transport::TopicTable& topics,
                                 const std::vector<std::string>& obstacle_sources);
 
-/// The checked files `process` uses on `vendor` in a run of `variant`: its certificate, key and
-/// signed permissions must match what the deployment needs (security::check_identity).
+/// The checked files `process` uses on `vendor`: its certificate, key and signed permissions
+/// must match what the deployment needs (security::check_identity).
 security::IdentityFiles process_security(const std::string& dir, const Deployment& d, const ProcessSpec& process,
-                                         transport::Vendor vendor, const std::string& variant);
+                                         transport::Vendor vendor);
 
 /// The checked files of a non-process identity (recorder, external source) on `vendor`.
-security::IdentityFiles tool_security(const std::string& dir, const std::string& base, transport::Vendor vendor,
-                                      const std::string& variant);
+security::IdentityFiles tool_security(const std::string& dir, const std::string& base, transport::Vendor vendor);
 
 }  // namespace tandem::app

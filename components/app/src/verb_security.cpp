@@ -36,7 +36,7 @@ Verb add_security_verb(CLI::App& app) {
               spec.validity_days = s->days;
               security::create_pki(s->dir, spec);
               std::cout << "security: " << spec.identities.size() << " identities for " << d.name << " in " << s->dir
-                        << " (CA ca.cert.pem; governance variants encrypt, mixed; manifest pki.json)\n";
+                        << " (CA ca.cert.pem, governance-encrypt.p7s, manifest pki.json)\n";
               return 0;
             } catch (const std::exception& e) {
               std::cerr << "security init: error: " << e.what() << "\n";
