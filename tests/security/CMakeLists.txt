@@ -62,3 +62,10 @@ foreach(r IN LISTS secured_runs)
   set_tests_properties(security.digest5s_${pname} PROPERTIES ENVIRONMENT "${sec_env};DURATION=5;SECURE=1" TIMEOUT 900
                        LABELS "security;integration;${label}" RUN_SERIAL TRUE FIXTURES_REQUIRED digest_ref_5)
 endforeach()
+
+# Encrypted traffic across the vendors in both directions, and the handshake-order workaround.
+if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+  add_test(NAME security.mixed_vendor_handshake COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mixed_handshake.sh)
+  set_tests_properties(security.mixed_vendor_handshake PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
+                       LABELS "security;integration;interop" RUN_SERIAL TRUE)
+endif()

@@ -7,6 +7,7 @@
 //     Reads the topics (their lock-step QoS) until stdin closes. Prints "GOT topic=T marker=M n=N"
 //     when the count of samples with header.run_id == M on T reaches N (--report), then
 //     "RESULT topic=T samples=S matched=W marker.M=C ..." per topic.
+//   (--half lower|upper: the identity of that handshake half instead of the vendor's own.)
 //   security_probe pub --dds V --domain D [--secure ...] --topic T --marker M
 //                      [--count N | --until-eof] [--match-timeout-s S]
 //     Creates a writer (prints "RESULT writer=refused: <why>" and exits 3 if the vendor refuses
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
   bool until_eof = false;
   double match_timeout_s = 30;
   int period_ms = 10;
+  std::string half;
   app.add_option("role", role)->required()->check(CLI::IsMember({"pub", "sub"}));
   app.add_option("--dds", dds)->required()->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--domain", domain)->required();
@@ -94,6 +96,8 @@ int main(int argc, char** argv) {
   app.add_flag("--until-eof", until_eof);
   app.add_option("--match-timeout-s", match_timeout_s);
   app.add_option("--period-ms", period_ms);
+  app.add_option("--half", half, "use the identity of this handshake half instead of the vendor's own")
+      ->check(CLI::IsMember({"lower", "upper"}));
   CLI11_PARSE(app, argc, argv);
   std::cout.setf(std::ios::unitbuf);
 
@@ -102,7 +106,9 @@ int main(int argc, char** argv) {
     po.vendor = *parse_vendor(dds);
     po.domain_id = domain;
     po.name = identity.empty() ? "security-probe" : identity;
-    if (secure) po.security = app::tool_security(*secure, identity, po.vendor);
+    if (secure && half.empty()) po.security = app::tool_security(*secure, identity, po.vendor);
+    // --half: the identity of the other half, to show what the handshake order does.
+    if (secure && !half.empty()) po.security = security::check_identity(*secure, identity + "." + half, app::kGovernance);
     auto participant = make_participant(po);
     const TopicTable& table = default_topic_table();
     const QosProfiles profiles = load_qos_or_default(std::nullopt);
