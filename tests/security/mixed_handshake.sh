@@ -27,7 +27,7 @@ pair() {
   exec {in}>"$WORK/$name.in"  # both probes have opened it for reading: now this does not block
   # Until the reader has all 20, or the writer has given up waiting for a match and written.
   local deadline=$((SECONDS + 120))
-  until grep -q "GOT topic" "$WORK/$name.sub" || { [ -n "${4:-}" ] && grep -q WRITING "$WORK/$name.pub"; }; do
+  until grep -qs "GOT topic" "$WORK/$name.sub" || { [ -n "${4:-}" ] && grep -qs WRITING "$WORK/$name.pub"; }; do
     [ $SECONDS -lt $deadline ] || { cat "$WORK/$name.pub" "$WORK/$name.sub"; fail "$name: timeout"; }
     sleep 0.1
   done
