@@ -46,6 +46,9 @@ Vendor vendor_from_env(Vendor fallback);
 /// Where the participant's traffic may go. The default pins everything to loopback: both
 /// vendors multicast on every interface out of the box (dds-runtime.md, Network hygiene).
 /// Only a deployment that names real hosts sets another interface and its peers.
+/// A deployment's host (deploy/README.md) sets interface_address to the host's address, peers
+/// to its own and its peers' addresses, and multicast_on_interface to false: discovery then
+/// goes only by unicast to the peers, and no multicast leaves the host.
 struct NetworkConfig {
   std::string interface_address = "127.0.0.1";
   std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery peers
