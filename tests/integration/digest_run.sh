@@ -43,7 +43,7 @@ fi
 if ! run "$WORK/runs" >"$WORK/out.txt" 2>&1; then
   cat "$WORK/out.txt"
   uses_fastdds=false
-  if [ "$dds" = fastdds ] || [ "$deploy" = mixed-vendor.json ]; then uses_fastdds=true; fi
+  if [ "$dds" = fastdds ] || [[ "$deploy" == *mixed* ]]; then uses_fastdds=true; fi
   if ! $uses_fastdds || ! grep -q "run aborted: stalled for" "$WORK/out.txt"; then
     fail "$name run failed"
   fi

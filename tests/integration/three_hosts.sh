@@ -14,6 +14,8 @@
 #   cli               launch's errors for a multi-host deployment, outside any namespace
 #
 # DURATION (default 5) simulated seconds, against digest_run.sh's reference of that duration.
+# SECURE=1: every host runs secured (DDS Security, a PKI from `tandem security init` for the
+# deployment, shared by the hosts as if copied to each).
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/netns_hosts.sh"
 case_name="$1"
@@ -48,6 +50,11 @@ netns_hosts_require
 acquire_domain
 netns_hosts_create air1=10.11.0.1 air2=10.11.0.2 ground=10.11.0.3
 HOSTS=(air1 air2 ground)
+secure_args=()
+if [ "${SECURE:-0}" = 1 ]; then
+  "$TANDEM" security init "$WORK/pki" --deploy "$deploy" >/dev/null || fail "security init"
+  secure_args=(--secure "$WORK/pki")
+fi
 
 # run_hosts DIR MODE V1 V2 V3: one launcher per host, started together; waits for all. Each
 # host writes its own DIR/<host>/run (as separate machines would). Sets WALL_S.
@@ -59,7 +66,7 @@ run_hosts() {
   for i in 0 1 2; do
     netns_hosts_exec "${HOSTS[$i]}" "$TANDEM" launch "$deploy" --host "${HOSTS[$i]}" --scenario "$scenario" \
       --dds "${vendors[$i]}" --domain "$DOMAIN" --mode "$mode" --duration-s "$duration" \
-      --runs-dir "$dir/${HOSTS[$i]}" --name run --no-progress >"$dir.${HOSTS[$i]}.log" 2>&1 &
+      --runs-dir "$dir/${HOSTS[$i]}" --name run --no-progress "${secure_args[@]}" >"$dir.${HOSTS[$i]}.log" 2>&1 &
     pids+=("$!")
     PIDS+=("$!")
   done

@@ -69,3 +69,20 @@ if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
   set_tests_properties(security.mixed_vendor_handshake PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
                        LABELS "security;integration;interop" RUN_SERIAL TRUE)
 endif()
+
+# Three network-namespace hosts (tests/integration/three_hosts.sh), secured: digests equal the
+# in-process reference. Skipped (77) only where namespaces cannot be made.
+foreach(v cyclonedds fastdds)
+  if((v STREQUAL "cyclonedds" AND TANDEM_WITH_CYCLONEDDS) OR (v STREQUAL "fastdds" AND TANDEM_WITH_FASTDDS))
+    add_test(NAME security.hosts5s_digest_${v} COMMAND ${it_dir}/three_hosts.sh digest ${v} ${v} ${v})
+    set_tests_properties(security.hosts5s_digest_${v} PROPERTIES ENVIRONMENT "${sec_env};DURATION=5;SECURE=1"
+                         TIMEOUT 600 LABELS "security;integration;hosts" RUN_SERIAL TRUE
+                         FIXTURES_REQUIRED digest_ref_5 SKIP_RETURN_CODE 77)
+  endif()
+endforeach()
+if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+  add_test(NAME security.hosts5s_digest_mixed COMMAND ${it_dir}/three_hosts.sh digest fastdds cyclonedds cyclonedds)
+  set_tests_properties(security.hosts5s_digest_mixed PROPERTIES ENVIRONMENT "${sec_env};DURATION=5;SECURE=1"
+                       TIMEOUT 600 LABELS "security;integration;hosts" RUN_SERIAL TRUE
+                       FIXTURES_REQUIRED digest_ref_5 SKIP_RETURN_CODE 77)
+endif()
