@@ -141,6 +141,8 @@ TEST(TopicTable, StrictErrors) {
       {R"({"topics": [], "extra": 1})", "unknown top-level field"},
       {R"({"topics": []})", "lists no topic"},
       {entry(R"(, "colour": "red")"), "topics[0] ('x/y'): unknown field 'colour'"},
+      {entry(R"(, "writers": "controller")"), "topics[0] ('x/y'): field 'writers': expected an array"},
+      {entry(R"(, "writers": [""])"), "topics[0] ('x/y'): field 'writers': expected an array"},
       {R"({"topics": [{"name": "x/y", "type": "tandem::msg::VehicleState", "key": ["vehicle_id"], "qos": {}}]})",
        "missing field 'rate_hz'"},
       {R"({"topics": [{"name": "x/y", "type": "tandem::msg::Nope", "key": [], "rate_hz": 1, "qos": {"lockstep": "a::b", "async": "a::b"}}]})",

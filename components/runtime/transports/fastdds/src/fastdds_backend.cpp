@@ -330,7 +330,7 @@ class FastReader final : public ErasedReader {
 
 class FastParticipant final : public Participant {
  public:
-  explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain_id) {
+  explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain_id), secured_(o.security.has_value()) {
     const NetworkConfig& net = o.network;
     if (o.domain_id > kMaxDomainId)
       throw TransportError("fastdds: domain id " + std::to_string(o.domain_id) + " is out of range 0.." +
@@ -428,9 +428,13 @@ class FastParticipant final : public Participant {
     dds::DataWriter* dw = publisher_->create_datawriter(t, wq, w->listener(), dds::StatusMask::all());
     if (dw == nullptr)
       throw TransportError("fastdds: create_datawriter failed for topic '" + topic.name + "' with QoS profile '" +
-                           qos.name + "' (Fast DDS refused the QoS or the type)");
+                           qos.name + "' (Fast DDS refused the QoS or the type" + refusal_hint() + ")");
     w->attach(dw);
     return w;
+  }
+
+  std::string refusal_hint() const {
+    return secured_ ? ", or this identity's permissions do not allow it" : "";
   }
 
   std::unique_ptr<ErasedReader> create_reader_erased(const TopicSpec& topic, const TypeOps&,
@@ -444,7 +448,7 @@ class FastParticipant final : public Participant {
     dds::DataReader* dr = subscriber_->create_datareader(t, rq, r->listener(), dds::StatusMask::all());
     if (dr == nullptr)
       throw TransportError("fastdds: create_datareader failed for topic '" + topic.name + "' with QoS profile '" +
-                           qos.name + "' (Fast DDS refused the QoS or the type)");
+                           qos.name + "' (Fast DDS refused the QoS or the type" + refusal_hint() + ")");
     r->attach(dr);
     return r;
   }
@@ -490,6 +494,7 @@ class FastParticipant final : public Participant {
   }
 
   uint32_t domain_;
+  bool secured_;  // DDS Security: a refused entity may be one the permissions do not allow
   Notifier notifier_;
   std::shared_ptr<Lifeline> life_ = std::make_shared<Lifeline>();
   std::mutex mutex_;
