@@ -10,6 +10,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   cyclonedds-dev cyclonedds-tools
   libxxhash-dev
+  libddsc0debian openssl libssl-dev   # DDS Security: Cyclone's libdds_security_* plugins; the test PKI
   iproute2 procps nftables
 )
 

@@ -10,6 +10,7 @@ set(tandem_test_dirs
   components
   integration
   bench
+  security
 )
 foreach(dir IN LISTS tandem_test_dirs)
   tandem_dir_selected(${dir} selected)

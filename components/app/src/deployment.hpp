@@ -54,6 +54,8 @@ struct Deployment {
   /// The processes placed on `host` (every process when `host` is empty).
   std::vector<const ProcessSpec*> processes_on(const std::string& host) const;
   std::vector<runtime::RosterMember> roster() const;
+  /// The process that publishes RunConfig: the one hosting the first component (id 1).
+  const ProcessSpec& run_owner() const;
 };
 
 /// Loads and checks a deployment: unknown keys, duplicate names, a component placed in no or

@@ -36,6 +36,7 @@
 #include "backends.hpp"
 #include "fastdds_internal.hpp"
 #include "fastdds_qos.hpp"
+#include "fastdds_security.hpp"
 #include "tandem_fastdds_knobs.hpp"
 #include "tandem_fastdds_registry.hpp"
 #include "tandem/transport/net_address.hpp"
@@ -329,7 +330,7 @@ class FastReader final : public ErasedReader {
 
 class FastParticipant final : public Participant {
  public:
-  explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain_id) {
+  explicit FastParticipant(const ParticipantOptions& o) : domain_(o.domain_id), secured_(o.security.has_value()) {
     const NetworkConfig& net = o.network;
     if (o.domain_id > kMaxDomainId)
       throw TransportError("fastdds: domain id " + std::to_string(o.domain_id) + " is out of range 0.." +
@@ -391,12 +392,16 @@ class FastParticipant final : public Participant {
     pq.transport().use_builtin_transports = false;  // no SHM, no unpinned default UDPv4
     pq.transport().user_transports.clear();
     pq.transport().user_transports.push_back(udp);
+    if (o.security) fastdds_detail::add_security_properties(pq, *o.security);
 
     participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(o.domain_id, pq, nullptr,
                                                                                     dds::StatusMask::none());
     if (participant_ == nullptr)
       throw TransportError("fastdds: create_participant failed on domain " + std::to_string(o.domain_id) +
-                           " (interface " + net.interface_address + ")");
+                           " (interface " + net.interface_address + ")" +
+                           (o.security ? "; the security plugins refused the identity " + o.security->identity_certificate +
+                                             " or its governance/permissions (Fast DDS logs why)"
+                                       : std::string()));
     publisher_ = participant_->create_publisher(dds::PublisherQos(), nullptr, dds::StatusMask::none());
     subscriber_ = participant_->create_subscriber(dds::SubscriberQos(), nullptr, dds::StatusMask::none());
     if (publisher_ == nullptr || subscriber_ == nullptr) {
@@ -423,9 +428,13 @@ class FastParticipant final : public Participant {
     dds::DataWriter* dw = publisher_->create_datawriter(t, wq, w->listener(), dds::StatusMask::all());
     if (dw == nullptr)
       throw TransportError("fastdds: create_datawriter failed for topic '" + topic.name + "' with QoS profile '" +
-                           qos.name + "' (Fast DDS refused the QoS or the type)");
+                           qos.name + "' (Fast DDS refused the QoS or the type" + refusal_hint() + ")");
     w->attach(dw);
     return w;
+  }
+
+  std::string refusal_hint() const {
+    return secured_ ? ", or this identity's permissions do not allow it" : "";
   }
 
   std::unique_ptr<ErasedReader> create_reader_erased(const TopicSpec& topic, const TypeOps&,
@@ -439,7 +448,7 @@ class FastParticipant final : public Participant {
     dds::DataReader* dr = subscriber_->create_datareader(t, rq, r->listener(), dds::StatusMask::all());
     if (dr == nullptr)
       throw TransportError("fastdds: create_datareader failed for topic '" + topic.name + "' with QoS profile '" +
-                           qos.name + "' (Fast DDS refused the QoS or the type)");
+                           qos.name + "' (Fast DDS refused the QoS or the type" + refusal_hint() + ")");
     r->attach(dr);
     return r;
   }
@@ -485,6 +494,7 @@ class FastParticipant final : public Participant {
   }
 
   uint32_t domain_;
+  bool secured_;  // DDS Security: a refused entity may be one the permissions do not allow
   Notifier notifier_;
   std::shared_ptr<Lifeline> life_ = std::make_shared<Lifeline>();
   std::mutex mutex_;
