@@ -7,8 +7,10 @@ add_library(tandem_components STATIC
   ${PROJECT_SOURCE_DIR}/components/kinematic/component/src/kinematic_vehicle_component.cpp
   ${PROJECT_SOURCE_DIR}/components/mission/src/mission_component.cpp
   ${PROJECT_SOURCE_DIR}/components/obstacles/src/obstacles_component.cpp
+  ${PROJECT_SOURCE_DIR}/components/obstacles/src/track_inputs.cpp
   ${PROJECT_SOURCE_DIR}/components/wind/src/wind_component.cpp
-  ${PROJECT_SOURCE_DIR}/components/monitor/src/monitor.cpp)
+  ${PROJECT_SOURCE_DIR}/components/monitor/src/monitor.cpp
+  ${PROJECT_SOURCE_DIR}/components/monitor/src/monitor_deployment.cpp)
 target_include_directories(tandem_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                     ${PROJECT_SOURCE_DIR}/components/monitor/src
                                                     ${PROJECT_SOURCE_DIR}/components/mission/include)

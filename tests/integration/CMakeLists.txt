@@ -74,6 +74,11 @@ if(TANDEM_WITH_FASTDDS)
   tandem_add_it(abort.kill_member_fastdds TIMEOUT 120 COMMAND ${it_dir}/kill_member.sh fastdds)
 endif()
 
+# Asynchronous runs that fail safe (issue 11): one process per component starts calmly.
+if(TANDEM_WITH_CYCLONEDDS)
+  tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
+endif()
+
 # Smoke runs: the city for 20 s (500 wall points as obstacles), an asynchronous run of 10 s,
 # and the kinematic vehicles in place of the helicopters.
 tandem_add_it(smoke.city_20s TIMEOUT 300 COMMAND ${it_dir}/smoke.sh city.json 20 lockstep local)

@@ -183,6 +183,19 @@ int run_here(const RunArgs& a) {
 
     const runtime::RunResult result = exec.run();
     display.finish();
+    if (mode == transport::RunMode::Async) {
+      auto name_of = [&deploy](uint32_t id) {
+        for (const auto& m : deploy.roster())
+          if (m.component_id == id) return m.name;
+        return std::to_string(id);
+      };
+      for (const auto& [id, held] : result.startup.held_s)
+        std::cerr << pfx << "start-up: " << name_of(id) << " held its initial state for " << held
+                  << " s until its inputs arrived\n";
+      if (result.startup.all_running_after_s)
+        std::cerr << pfx << "start-up: every member running after " << *result.startup.all_running_after_s << " s\n";
+      for (const auto& e : result.events) std::cerr << pfx << "async: " << e << "\n";
+    }
     for (auto& [id, f] : digest_files) f.close();
     if (monitor) {
       const nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);

@@ -5,5 +5,6 @@ tandem_add_core(tandem_controller_core
   src/task_geometry.cpp
   src/reference_trajectory.cpp
   src/formation_controller.cpp
+  src/track_fusion.cpp
 )
 target_link_libraries(tandem_controller_core PUBLIC tandem_common)

@@ -23,7 +23,10 @@ Monitor::Monitor(const runtime::ComponentContext& ctx)
     : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
       run_dir_(ctx.settings.value("run_dir", std::string("."))),
       samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)),
-      detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz) {
+      detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz),
+      fusion_(make_track_fusion(scenario_, ctx.mode)),
+      scenario_mode_async_(ctx.mode == runtime::RunMode::Async),
+      roster_(ctx.roster) {
   for (std::size_t i = 0; i < scenario_.rho_schedule.size(); ++i) {
     Phase p;
     p.t_start_s = scenario_.rho_schedule[i].t_s;
@@ -42,8 +45,14 @@ void Monitor::declare_ports(runtime::PortSet& ports) {
   telemetry_ = ports.input<msg::FormationTelemetry>("tandem/formation_telemetry",
                                                     {.frames = runtime::Schedule::at_rate(60, 1), .needed_at = samples_});
   reference_ = ports.input<msg::Reference>("tandem/reference", {.frames = runtime::Schedule::at_rate(60), .needed_at = samples_});
+  if (ports.mode() == runtime::RunMode::Async) {
+    all_sets_ = ports.input<msg::ObstacleTrackSet>("tandem/obstacle_tracks", {.external = true, .every_sample = true});
+    all_singles_ = ports.input<msg::ObstacleTrack>("tandem/obstacle_track", {.external = true, .every_sample = true});
+    return;
+  }
   std::vector<std::pair<uint32_t, uint32_t>> sources;
   for (const auto& s : scenario_.obstacles) sources.emplace_back(s.source_id, s.rate_hz);
+  for (uint32_t id : played_external_sources(scenario_, roster_)) sources.emplace_back(id, kTrackPlayerRateHz);
   std::sort(sources.begin(), sources.end());
   for (const auto& [id, rate] : sources) {
     tracks_.push_back(ports.input<msg::ObstacleTrackSet>(
@@ -62,6 +71,10 @@ void Monitor::initialize(runtime::StepIO&) {
 }
 
 void Monitor::step(runtime::StepIO& io) {
+  if (io.mode() == runtime::RunMode::Async) {
+    ingest_track_sets(fusion_, io.get_all(all_sets_), io.t_ns(), io.stamp_now_ns(), scratch_);
+    ingest_single_tracks(fusion_, io.get_all(all_singles_), io.t_ns(), io.stamp_now_ns());
+  }
   if (!samples_.contains(io.k())) return;
   const auto* v1 = io.get(vehicle_[0]);
   const auto* v2 = io.get(vehicle_[1]);
@@ -70,6 +83,11 @@ void Monitor::step(runtime::StepIO& io) {
   const auto* f2 = io.get(force_[1]);
   const auto* tm = io.get(telemetry_);
   const auto* ref = io.get(reference_);
+  if (tm) {
+    for (std::size_t c = 0; c < tracks_rejected_.size(); ++c) tracks_rejected_[c] = std::max(tracks_rejected_[c], tm->tracks_rejected[c]);
+    last_tracks_used_ = tm->tracks_used;
+    ticks_inputs_missing_ = std::max(ticks_inputs_missing_, tm->ticks_inputs_missing);
+  }
   if (!(v1 && v2 && pl && f1 && f2 && ref)) return;  // async start-up, or before the first telemetry
   const double t = static_cast<double>(io.k()) * 1e-3;
   const Eigen::Vector3d p1 = to_eigen(v1->p_world_m), p2 = to_eigen(v2->p_world_m), pp = to_eigen(pl->p_world_m);
@@ -102,22 +120,23 @@ void Monitor::step(runtime::StepIO& io) {
   // a detection at this instant is attributed).
   double nearest = 1e300;
   std::pair<uint32_t, uint32_t> nearest_track{0, 0};
-  for (const auto& h : tracks_) {
-    const auto* set = io.get(h);
-    if (!set) continue;
-    for (const auto& tr : set->tracks) {
-      const double dt = static_cast<double>(io.t_ns() - tr.stamp_ns) * 1e-9;
-      const Eigen::Vector3d po = to_eigen(tr.p_world_m) + to_eigen(tr.v_world_m_s) * dt;
-      Track& rec = obstacle_distance_[{tr.source_id, tr.track_id}];
-      const double dist = (centre - po).norm();
-      if (dist < rec.min_distance_m) {
-        rec.min_distance_m = dist;
-        rec.t_min_s = t;
-      }
-      if (dist < nearest) {
-        nearest = dist;
-        nearest_track = {tr.source_id, tr.track_id};
-      }
+  if (io.mode() == runtime::RunMode::Lockstep) {
+    std::vector<const msg::ObstacleTrackSet*> sets;
+    for (const auto& h : tracks_)
+      if (const auto* set = io.get(h)) sets.push_back(set);
+    ingest_track_sets(fusion_, sets, io.t_ns(), io.t_ns(), scratch_);
+  }
+  fusion_.obstacles_at(io.t_ns(), io.stamp_now_ns(), fused_, &fused_keys_);
+  for (std::size_t i = 0; i < fused_.size(); ++i) {
+    Track& rec = obstacle_distance_[fused_keys_[i]];
+    const double dist = (centre - fused_[i].p_world_m).norm();
+    if (dist < rec.min_distance_m) {
+      rec.min_distance_m = dist;
+      rec.t_min_s = t;
+    }
+    if (dist < nearest) {
+      nearest = dist;
+      nearest_track = fused_keys_[i];
     }
   }
   detections_.observe(t, tm && tm->active_obstacles > 0, nearest, nearest_track.first, nearest_track.second);
@@ -184,6 +203,7 @@ nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const st
   hex << std::hex << std::setw(16) << std::setfill('0') << result.final_digest;
   s["final_digest"] = hex.str();
   s["exit"] = result.exit_code == 0 ? "done" : "aborted: " + result.message;
+  add_deployment_summary(s, result);  // issue 11: external tracks, async start-up and failsafes
   std::ofstream(std::filesystem::path(run_dir_) / "summary.json") << s.dump(2) << "\n";
   return s;
 }

@@ -15,6 +15,7 @@
 #include "tandem/scenario/scenario.hpp"
 #include "tandem/runtime/component.hpp"
 #include "tandem/runtime/executor.hpp"
+#include "tandem/shells/track_inputs.hpp"
 
 namespace tandem::shells {
 
@@ -66,6 +67,13 @@ class Monitor final : public runtime::Component {
                                const std::string& deployment) const;
 
  private:
+  /// The summary's block on real deployments (monitor_deployment.cpp): validation of obstacle
+  /// tracks by cause, async start-up, stale and missed inputs, members lost and rejoined.
+  void add_deployment_summary(nlohmann::json& s, const runtime::RunResult& result) const;
+
+ public:
+
+ private:
   struct Track {
     double min_distance_m = 1e300;
     double t_min_s = 0;
@@ -85,7 +93,21 @@ class Monitor final : public runtime::Component {
   runtime::InputHandle<msg::PayloadState> payload_;
   runtime::InputHandle<msg::FormationTelemetry> telemetry_;
   runtime::InputHandle<msg::Reference> reference_;
-  std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;
+  std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;  // lock-step: one per source
+  runtime::InputHandle<msg::ObstacleTrackSet> all_sets_;              // async: every set
+  runtime::InputHandle<msg::ObstacleTrack> all_singles_;              // async: every single update
+  // The same validation as the controller's, for the distances to the tracks it would use.
+  controller::TrackFusion fusion_;
+  std::vector<controller::ObstacleInput> fused_;
+  std::vector<std::pair<uint32_t, uint32_t>> fused_keys_;
+  std::vector<controller::TrackObservation> scratch_;
+  bool scenario_mode_async_ = false;
+  std::vector<runtime::RosterMember> roster_;
+  // From the controller's telemetry: validation counts by cause, ticks without fresh inputs.
+  static constexpr auto& kTrackRejectCauses = controller::kTrackRejectNames;
+  controller::TrackRejectCounts tracks_rejected_{};
+  uint32_t last_tracks_used_ = 0;
+  uint64_t ticks_inputs_missing_ = 0;
 
   uint64_t n_ = 0, n_settled_ = 0;
   double sq_err_[3] = {0, 0, 0}, sq_err_settled_[3] = {0, 0, 0};

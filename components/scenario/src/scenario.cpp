@@ -323,6 +323,42 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source) {
     }
   }
   {
+    // Written to the effective configuration only when declared: scenarios without external
+    // sources keep their configuration hash.
+    if (r.has("external_sources")) {
+      eff["external_sources"] = nlohmann::json::array();
+      auto xs = r.child("external_sources");
+      for (std::size_t i = 0; i < xs.array_size(); ++i) {
+        auto o = xs.element(i);
+        ExternalSource src;
+        src.source_id = static_cast<uint32_t>(o.integer_in("source_id", 1, 1'000'000));
+        src.name = o.string("name");
+        if (src.name.size() > 32) o.fail_key("name", "at most 32 characters (IDL string<32>)");
+        src.rate_hz = o.number_in("rate_hz", 0.01, 1000.0);
+        const double max_age_s = o.number_in("max_age_s", 1e-3, 3600.0, 3.0 / src.rate_hz);
+        src.max_age_ns = static_cast<int64_t>(std::llround(max_age_s * 1e9));
+        nlohmann::json e = {{"source_id", src.source_id}, {"name", src.name}, {"rate_hz", src.rate_hz},
+                            {"max_age_s", max_age_s}};
+        if (o.has("bounds")) {
+          auto b = o.child("bounds");
+          const Eigen::Vector3d lo = vec3(b, "min_world_m"), hi = vec3(b, "max_world_m");
+          b.done();
+          if (!(hi.array() > lo.array()).all()) b.fail_key("max_world_m", "must exceed min_world_m on every axis");
+          src.bounds = std::make_pair(lo, hi);
+          e["bounds"] = {{"min_world_m", to_json(lo)}, {"max_world_m", to_json(hi)}};
+        }
+        o.done();
+        for (const auto& other : s.obstacles)
+          if (other.source_id == src.source_id)
+            o.fail_key("source_id", "source_id " + std::to_string(src.source_id) + " is already a scripted obstacle source");
+        for (const auto& other : s.external_sources)
+          if (other.source_id == src.source_id) o.fail_key("source_id", "duplicate source_id " + std::to_string(src.source_id));
+        s.external_sources.push_back(std::move(src));
+        eff["external_sources"].push_back(e);
+      }
+    }
+  }
+  {
     auto l = r.child("lockstep");
     s.window_steps = static_cast<uint32_t>(l.integer_in("window_steps", 1, 1000));
     s.progress_every_steps = static_cast<uint32_t>(l.integer_in("progress_every_steps", 1, 64));

@@ -3,8 +3,13 @@
 // Consumes, at the ticks k_j = floor(j * 1000 / 60), latency 0: tandem/vehicle_state key 1, 2;
 //   tandem/payload_state; tandem/load_force key 1, 2; tandem/reference (60 Hz frames); and
 //   tandem/obstacle_tracks of every obstacle source of the scenario (its own rate; the latest
-//   frame at or before k_j). Obstacles enter sorted by (source_id, track_id), extrapolated to
-//   t_{k_j}, and only while valid.
+//   frame at or before k_j) and, in lock-step, of every external source a roster member plays
+//   (a track_player named "tracks-<id>", 60 Hz sets). Async runs instead read both obstacle
+//   topics whole, every sample, from anyone: tandem/obstacle_tracks sets and
+//   tandem/obstacle_track single updates, without run id or lock-step headers (external
+//   sources cannot know them). Every track is validated and fused by (source_id, track_id)
+//   (controller/track_fusion.hpp); the obstacles enter sorted by (source_id, track_id),
+//   extrapolated to t_{k_j}, and only while valid.
 // Produces, tagged k_j + 1: tandem/velocity_command key 1, 2 (valid from k_j + 1 + latency) and
 //   tandem/formation_telemetry.
 #include <algorithm>
@@ -13,6 +18,7 @@
 #include "tandem/shells/shells.hpp"
 #include "tandem/scenario/scenario.hpp"
 #include "tandem/controller/formation_controller.hpp"
+#include "tandem/shells/track_inputs.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
@@ -39,8 +45,10 @@ class ControllerComponent final : public runtime::Component {
   explicit ControllerComponent(const runtime::ComponentContext& ctx)
       : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
         controller_(controller::ControllerParams::from_json(ctx.scenario.at("controller"),
-                                                            "effective configuration: $.controller")) {
+                                                            "effective configuration: $.controller")),
+        fusion_(make_track_fusion(scenario_, ctx.mode)) {
     for (const auto& src : scenario_.obstacles) source_rates_.emplace_back(src.source_id, src.rate_hz);
+    for (uint32_t id : played_external_sources(scenario_, ctx.roster)) source_rates_.emplace_back(id, kTrackPlayerRateHz);
     std::sort(source_rates_.begin(), source_rates_.end());
   }
 
@@ -53,9 +61,14 @@ class ControllerComponent final : public runtime::Component {
     }
     payload_ = ports.input<msg::PayloadState>("tandem/payload_state", {.needed_at = ticks});
     reference_ = ports.input<msg::Reference>("tandem/reference", {.frames = ticks, .needed_at = ticks});
-    for (const auto& [id, rate] : source_rates_) {
-      tracks_.push_back(ports.input<msg::ObstacleTrackSet>(
-          "tandem/obstacle_tracks", {.key = id, .frames = runtime::Schedule::at_rate(rate), .needed_at = ticks}));
+    if (ports.mode() == runtime::RunMode::Lockstep) {
+      for (const auto& [id, rate] : source_rates_) {
+        tracks_.push_back(ports.input<msg::ObstacleTrackSet>(
+            "tandem/obstacle_tracks", {.key = id, .frames = runtime::Schedule::at_rate(rate), .needed_at = ticks}));
+      }
+    } else {
+      all_sets_ = ports.input<msg::ObstacleTrackSet>("tandem/obstacle_tracks", {.external = true, .every_sample = true});
+      all_singles_ = ports.input<msg::ObstacleTrack>("tandem/obstacle_track", {.external = true, .every_sample = true});
     }
     telemetry_out_ = ports.output<msg::FormationTelemetry>("tandem/formation_telemetry", runtime::Schedule::at_rate(kRateHz, 1));
   }
@@ -63,6 +76,11 @@ class ControllerComponent final : public runtime::Component {
   void initialize(runtime::StepIO&) override {}
 
   void step(runtime::StepIO& io) override {
+    if (io.mode() == runtime::RunMode::Async) {
+      // Every sample that arrived since the last iteration, ticks or not.
+      ingest_track_sets(fusion_, io.get_all(all_sets_), io.t_ns(), io.stamp_now_ns(), scratch_);
+      ingest_single_tracks(fusion_, io.get_all(all_singles_), io.t_ns(), io.stamp_now_ns());
+    }
     if (!runtime::Schedule::at_rate(kRateHz).contains(io.k())) return;
     const msg::VehicleState* v1 = io.get(vehicle_[0]);
     const msg::VehicleState* v2 = io.get(vehicle_[1]);
@@ -88,7 +106,13 @@ class ControllerComponent final : public runtime::Component {
       in.reference.a_m_s2 = to_eigen(ref->a_m_s2);
       in.reference.j_m_s3 = to_eigen(ref->j_m_s3);
       in.reference.rho = ref->rho;
-      gather_obstacles(io);
+      if (io.mode() == runtime::RunMode::Lockstep) {
+        std::vector<const msg::ObstacleTrackSet*> sets;  // sources in ascending source_id
+        for (const auto& h : tracks_)
+          if (const auto* set = io.get(h)) sets.push_back(set);
+        ingest_track_sets(fusion_, sets, io.t_ns(), io.t_ns(), scratch_);
+      }
+      fusion_.obstacles_at(io.t_ns(), io.stamp_now_ns(), obstacles_);
       in.obstacles = obstacles_;
       const controller::ControllerOutput out = controller_.tick(in);
       v_c = out.v_c;
@@ -97,8 +121,12 @@ class ControllerComponent final : public runtime::Component {
       // Async only (lock-step always hands every input): without a complete picture the
       // vehicles are told to hold position, and the telemetry says so.
       tm.flags = kFlagInputsMissing;
+      ++ticks_inputs_missing_;
     }
     tm.sample = sample;
+    tm.tracks_used = static_cast<uint32_t>(obstacles_.size());
+    for (std::size_t c = 0; c < tm.tracks_rejected.size(); ++c) tm.tracks_rejected[c] = fusion_.rejected()[c];
+    tm.ticks_inputs_missing = ticks_inputs_missing_;
     for (uint32_t id = 1; id <= 2; ++id) {
       msg::VelocityCommand c;
       c.vehicle_id = id;
@@ -118,26 +146,6 @@ class ControllerComponent final : public runtime::Component {
   static constexpr uint32_t kFlagInputsMissing = 1u << 31;
 
  private:
-  void gather_obstacles(runtime::StepIO& io) {
-    obstacles_.clear();
-    const int64_t t_ns = io.t_ns();
-    for (const auto& h : tracks_) {  // sources in ascending source_id
-      const msg::ObstacleTrackSet* set = io.get(h);
-      if (!set) continue;
-      sorted_.assign(set->tracks.begin(), set->tracks.end());
-      std::sort(sorted_.begin(), sorted_.end(), [](const auto& a, const auto& b) { return a.track_id < b.track_id; });
-      for (const auto& t : sorted_) {
-        if (t_ns < t.valid_from_ns || t_ns > t.valid_until_ns) continue;
-        const double dt = static_cast<double>(t_ns - t.stamp_ns) * 1e-9;
-        controller::ObstacleInput o;
-        o.v_world_m_s = to_eigen(t.v_world_m_s);
-        o.p_world_m = to_eigen(t.p_world_m) + o.v_world_m_s * dt;
-        o.varsigma = t.varsigma;
-        obstacles_.push_back(o);
-      }
-    }
-  }
-
   static void fill_telemetry(const controller::ControllerTelemetry& t, msg::FormationTelemetry& m) {
     m.potential_V = t.potential_V;
     m.active_obstacles = t.active_obstacles;
@@ -160,13 +168,17 @@ class ControllerComponent final : public runtime::Component {
   scenario::Scenario scenario_;
   controller::FormationController controller_;
   std::vector<std::pair<uint32_t, uint32_t>> source_rates_;  // (source_id, rate_hz), ascending
+  controller::TrackFusion fusion_;
   std::vector<controller::ObstacleInput> obstacles_;
-  std::vector<msg::ObstacleTrack> sorted_;
+  std::vector<controller::TrackObservation> scratch_;
+  uint64_t ticks_inputs_missing_ = 0;
   runtime::InputHandle<msg::VehicleState> vehicle_[2];
   runtime::InputHandle<msg::LoadForce> force_[2];
   runtime::InputHandle<msg::PayloadState> payload_;
   runtime::InputHandle<msg::Reference> reference_;
-  std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;
+  std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;  // lock-step: one per source
+  runtime::InputHandle<msg::ObstacleTrackSet> all_sets_;              // async: every set, from anyone
+  runtime::InputHandle<msg::ObstacleTrack> all_singles_;              // async: every single update
   runtime::OutputHandle<msg::VelocityCommand> command_out_[2];
   runtime::OutputHandle<msg::FormationTelemetry> telemetry_out_;
 };

@@ -44,6 +44,9 @@ struct Executor::Local {
   uint64_t last_digest = 0;
   std::vector<uint64_t> unpublished_digests;  // lock-step: steps completed since the last Progress
   msg::ProgressState state = msg::ProgressState::PROGRESS_READY;
+  // async start-up: the component holds its initial state until every input it needs arrived
+  bool started = false;
+  Clock::time_point last_republish{};
 };
 
 struct Executor::Impl {
@@ -58,6 +61,12 @@ struct Executor::Impl {
   std::chrono::nanoseconds lease{std::chrono::seconds(2)};
   Clock::time_point last_heartbeat{};
   std::string abort_reason;
+  // async start-up: when each member was first seen stepping, from this process's t_steps
+  std::optional<Clock::time_point> t_steps;
+  std::map<uint32_t, double> first_running_s;
+  std::map<uint32_t, double> held_s;  // local members: how long each held its initial state
+  std::map<uint32_t, bool> lost;      // async: members reported lost (the run goes on)
+  std::vector<std::string> events;    // async: losses and rejoins, in order
 
   Impl(transport::Participant& p, QosResolver q, std::vector<RosterMember> r, RunOptions o)
       : participant(p), qos(std::move(q)), roster(std::move(r)), opt(std::move(o)) {
@@ -137,6 +146,12 @@ struct Executor::Impl {
       m.heard = true;
       m.last_completed_step = p.last_completed_step;
       m.state = p.state;
+      if (p.state != msg::ProgressState::PROGRESS_READY) note_running(p.component_id);
+      if (lost[p.component_id]) {
+        lost[p.component_id] = false;
+        events.push_back("member " + member_name(p.component_id) + " rejoined at step " +
+                         std::to_string(p.last_completed_step));
+      }
       m.digest = p.digest;
       m.reason = p.reason;
       last_heard[p.component_id] = Clock::now();
@@ -166,6 +181,11 @@ struct Executor::Impl {
     return what;
   }
 
+  void note_running(uint32_t id) {
+    if (first_running_s.count(id)) return;
+    first_running_s[id] = t_steps ? seconds_since(*t_steps) : 0.0;
+  }
+
   bool is_local(uint32_t id) const {
     return std::any_of(locals.begin(), locals.end(), [&](const auto& l) { return l->member.component_id == id; });
   }
@@ -175,7 +195,7 @@ struct Executor::Impl {
   void check_silence() {
     const auto now = Clock::now();
     for (auto& [id, m] : members) {
-      if (is_local(id) || !m.heard || m.state == msg::ProgressState::PROGRESS_DONE) continue;
+      if (is_local(id) || !m.heard || m.state == msg::ProgressState::PROGRESS_DONE || lost[id]) continue;
       const auto silent = now - last_heard[id];
       if (silent > lease) {
         std::ostringstream s;
@@ -183,7 +203,14 @@ struct Executor::Impl {
         s << std::fixed << "member " << member_name(id) << " lost: no progress for "
           << std::chrono::duration<double>(silent).count() << " s (lease "
           << std::chrono::duration<double>(lease).count() << " s) at step " << m.last_completed_step;
-        abort(s.str());
+        if (opt.mode == RunMode::Async) {
+          // Async runs fail safe instead: the consumers of the lost member's streams see them
+          // go stale and hold (hover, no commands); a restarted member rejoins.
+          lost[id] = true;
+          events.push_back(s.str());
+        } else {
+          abort(s.str());
+        }
       }
     }
   }
@@ -193,10 +220,12 @@ struct Executor::Impl {
     auto& slots = l.ports->slots();
     for (auto& [topic, input] : l.ports->topic_inputs()) {
       input->poll([&](ReceivedFrame&& f) {
-        if (f.run_id != opt.run_id) return;
+        const bool other_run = f.run_id != opt.run_id;
         for (auto& slot : slots) {
           if (slot.topic != topic) continue;
           if (slot.options.key && *slot.options.key != f.key) continue;
+          // Only tandem's own streams carry the run id; an external source cannot know it.
+          if (other_run && !(opt.mode == RunMode::Async && slot.options.external)) continue;
           file_frame(l, slot, f);
         }
       });
@@ -207,9 +236,18 @@ struct Executor::Impl {
     const std::string where = slot.topic + (slot.options.key ? " key " + std::to_string(*slot.options.key) : "") +
                               " step " + std::to_string(f.step) + " from " + member_name(f.producer_id);
     if (opt.mode == RunMode::Async) {
-      if (!slot.latest || f.step >= slot.latest->step) {
+      if (slot.options.every_sample) {
+        slot.events.push_back(f.sample);
+        return;
+      }
+      // Newest step wins. An external source's header means nothing (arrival order wins), and
+      // a stale latest frame gives way to any fresh one: a restarted producer counts again.
+      const int64_t now = realtime_ns();
+      const bool latest_stale = slot.latest && slot.max_age_ns != transport::kInfiniteNs &&
+                                now - slot.latest->stamp_ns > slot.max_age_ns;
+      if (!slot.latest || slot.options.external || f.step >= slot.latest->step || latest_stale) {
         slot.latest = f;
-        slot.latest_received_ns = realtime_ns();
+        slot.latest_received_ns = now;
       }
       return;
     }
@@ -272,14 +310,35 @@ struct Executor::Impl {
   void resolve_inputs_async(Local& l) {
     const int64_t now = realtime_ns();
     for (auto& slot : l.ports->slots()) {
+      if (slot.options.every_sample) {
+        slot.current_events.swap(slot.events);
+        slot.events.clear();
+        continue;
+      }
       if (!slot.latest) {
         slot.current.reset();
         continue;
       }
+      // Staleness by the age of the sample's header stamp (B.2.2), beside DDS deadline and
+      // liveliness, which the reader status counts.
       const int64_t age = now - slot.latest->stamp_ns;
       const bool fresh = slot.max_age_ns == transport::kInfiniteNs || age <= slot.max_age_ns;
+      if (!fresh) ++slot.stale_total;
       slot.current = fresh ? slot.latest->sample : nullptr;
     }
+  }
+
+  /// Async start-up: a component acts only on inputs it has received. Until a frame of every
+  /// input of tandem's own (external sources may never publish) has arrived, it holds its
+  /// initial state: a default value in place of a missing one (a hook at the origin) would
+  /// fling the vehicles.
+  static bool all_inputs_arrived(Local& l, std::string* missing) {
+    for (auto& slot : l.ports->slots()) {
+      if (slot.options.external || slot.options.every_sample || slot.latest) continue;
+      if (missing) *missing = slot.topic + (slot.options.key ? " key " + std::to_string(*slot.options.key) : "");
+      return false;
+    }
+    return true;
   }
 
   /// Flow control: nobody starts iteration k before every member has completed k - 1 - W.
@@ -309,15 +368,17 @@ struct Executor::Impl {
     ++l.next_k;
     l.done = l.next_k >= opt.steps;
     // RUNNING from the first step on, also in a Progress that goes out before the first batch.
-    if (l.state == msg::ProgressState::PROGRESS_READY) l.state = msg::ProgressState::PROGRESS_RUNNING;
-    // Lock-step: every P steps, with their digests. Async runs publish at 10 Hz: there
-    // Progress only carries liveliness and the latest digest.
+    const bool first = l.state == msg::ProgressState::PROGRESS_READY;
+    if (first) l.state = msg::ProgressState::PROGRESS_RUNNING;
+    // Lock-step: every P steps, with their digests. Async runs publish at 10 Hz (and at the
+    // first step, so that the others learn when the run has started): there Progress only
+    // carries liveliness and the latest digest.
     bool due = l.done;
     if (opt.mode == RunMode::Lockstep) {
       l.unpublished_digests.push_back(l.last_digest);
       due = due || l.unpublished_digests.size() >= opt.progress_every_steps;
     } else {
-      due = due || k % 100 == 0;
+      due = due || first || k % 100 == 0;
     }
     if (due) {
       publish_progress(l, static_cast<int64_t>(k),
@@ -337,6 +398,35 @@ struct Executor::Impl {
       all.u64(members.at(m.component_id).digest);
     }
     r.final_digest = all.value();
+    if (opt.mode == RunMode::Async) {
+      r.startup.held_s = held_s;
+      bool all_running = true;
+      double latest = 0;
+      for (const auto& m : roster) {
+        auto it = first_running_s.find(m.component_id);
+        if (it == first_running_s.end()) {
+          all_running = false;
+        } else {
+          latest = std::max(latest, it->second);
+        }
+      }
+      if (all_running) r.startup.all_running_after_s = latest;
+      r.events = events;
+    }
+    for (const auto& l : locals) {
+      for (const auto& slot : l->ports->slots()) {
+        InputStats st;
+        st.component = l->member.name;
+        st.topic = slot.topic;
+        st.key = slot.options.key;
+        st.stale_total = slot.stale_total;
+        const transport::ReaderStatus rs = l->ports->topic_input(slot.topic).status();
+        st.deadline_missed_total = rs.deadline_missed_total;
+        st.samples_rejected_total = rs.samples_rejected_total;
+        st.samples_lost_total = rs.samples_lost_total;
+        r.inputs.push_back(st);
+      }
+    }
     if (!abort_reason.empty()) {
       r.exit_code = 2;
       r.message = abort_reason;
@@ -371,8 +461,9 @@ struct Executor::Impl {
       poll_progress();
       heartbeat_if_due();
       if (!abort_reason.empty()) return;
-      const bool all_done = std::all_of(members.begin(), members.end(), [](const auto& kv) {
-        return kv.second.state == msg::ProgressState::PROGRESS_DONE;
+      // A member lost in an async run (and not back) is not waited for.
+      const bool all_done = std::all_of(members.begin(), members.end(), [&](const auto& kv) {
+        return kv.second.state == msg::ProgressState::PROGRESS_DONE || lost[kv.first];
       });
       if (all_done) {
         // Linger for half a lease, re-announcing DONE: a member that left at once could take
@@ -449,29 +540,65 @@ struct Executor::Impl {
   RunResult run_async(Clock::time_point t0) {
     wait_all_ready(t0);
     if (!abort_reason.empty()) return finish(t0, 0);
-    const auto t_steps = Clock::now();
+    poll_progress();
+    // A process that joins a run already under way (a restarted component) starts at the
+    // run's current step, not at 0: the others' Progress says where the run is.
+    Step k_join = 0;
+    for (const auto& [id, m] : members)
+      if (!is_local(id) && m.state == msg::ProgressState::PROGRESS_RUNNING && m.last_completed_step >= 0)
+        k_join = std::max<Step>(k_join, static_cast<Step>(m.last_completed_step + 1));
+    if (k_join > 0) events.push_back("joined a run under way at step " + std::to_string(k_join));
+    const double rtf = std::max(1e-6, opt.realtime_factor);
+    const auto t_steps_now = Clock::now();
+    t_steps = t_steps_now;
+    const auto t_steps_origin = t_steps_now - std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(k_join) * kStepNs / rtf));
+    first_running_s.clear();
+    for (const auto& [id, m] : members)
+      if (!is_local(id) && m.state != msg::ProgressState::PROGRESS_READY) note_running(id);
     auto last_report = Clock::now();
-    for (Step k = 0; k < opt.steps && abort_reason.empty(); ++k) {
-      const auto due = t_steps + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(k) * kStepNs /
-                                                                                std::max(1e-6, opt.realtime_factor)));
+    for (Step k = k_join; k < opt.steps && abort_reason.empty(); ++k) {
+      const auto due = t_steps_origin + std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(k) * kStepNs / rtf));
       std::this_thread::sleep_until(due);
       poll_progress();
       check_silence();
       for (auto& l : locals) {
         poll_inputs(*l);
+        if (!l->started) {
+          if (!all_inputs_arrived(*l, nullptr)) {
+            // Holding: the step-0 frames again, every 5 ms, for readers that matched late.
+            const auto now = Clock::now();
+            if (now - l->last_republish >= std::chrono::milliseconds(5)) {
+              l->last_republish = now;
+              const int64_t stamp = realtime_ns();
+              for (auto& out : l->ports->outputs()) out->republish_initial(stamp);
+            }
+            if (Clock::now() - t_steps_now > opt.start_timeout) {
+              std::string missing;
+              all_inputs_arrived(*l, &missing);
+              abort("start: " + l->member.name + " never received " + missing + " within " +
+                    std::to_string(opt.start_timeout.count() / 1000) + " s");
+            }
+            continue;
+          }
+          l->started = true;
+          held_s[l->member.component_id] = seconds_since(t_steps_now);
+          note_running(l->member.component_id);
+        }
         resolve_inputs_async(*l);
+        l->next_k = k;
         step_local(*l);
       }
       heartbeat_if_due();
       if (opt.on_progress && Clock::now() - last_report > std::chrono::milliseconds(500)) {
         last_report = Clock::now();
-        opt.on_progress(k + 1, opt.steps, seconds_since(t_steps));
+        opt.on_progress(k + 1, opt.steps, seconds_since(t_steps_now));
       }
     }
-    const double step_wall = seconds_since(t_steps);
+    const double step_wall = seconds_since(t_steps_now);
     if (abort_reason.empty()) {
       if (opt.on_progress) opt.on_progress(opt.steps, opt.steps, step_wall);
       for (auto& l : locals) {
+        l->next_k = opt.steps;
         if (l->state != msg::ProgressState::PROGRESS_DONE)
           publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, msg::ProgressState::PROGRESS_DONE);
         members.at(l->member.component_id).state = msg::ProgressState::PROGRESS_DONE;

@@ -53,6 +53,21 @@ struct ObstacleSource {
   std::vector<Building> buildings;
 };
 
+/// A source of obstacle tracks outside the scenario's scripts: a tracker, a script, another
+/// team's DDS application (`tandem inject`, the external client of the tests). It publishes
+/// on tandem/obstacle_tracks (sets, keyed by source_id) or tandem/obstacle_track (single
+/// updates). The controller fuses its tracks after validation: finite fields, inside `bounds`
+/// (when given), stamp not in the future, not stale (past valid_until_ns or older than
+/// max_age_ns). In lock-step runs it is read only when a roster member plays it (a
+/// track_player named "tracks-<source_id>"); live sources are for async runs.
+struct ExternalSource {
+  uint32_t source_id = 0;
+  std::string name;
+  double rate_hz = 10.0;            // expected rate; the default max age is three periods
+  int64_t max_age_ns = 0;           // [ns] a track older than this is stale
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> bounds;  // (min, max) [m], W
+};
+
 /// Reference of the payload: the paper's figure-eight, or rest-to-rest quintic segments
 /// through timed waypoints (position, velocity, acceleration and jerk all analytic).
 struct ReferenceSpec {
@@ -81,6 +96,7 @@ struct Scenario {
   std::vector<RhoStep> rho_schedule;          // t strictly increasing, first at t = 0
   physics::WindField wind;
   std::vector<ObstacleSource> obstacles;
+  std::vector<ExternalSource> external_sources;  // optional key "external_sources"
   uint32_t window_steps = 16;                 // lock-step flow-control window W
   uint32_t progress_every_steps = 8;          // lock-step Progress batching P (RunOptions)
   uint32_t command_latency_steps = 0;         // extra latency of the velocity commands (0 = next step)

@@ -69,6 +69,15 @@ struct InputOptions {
   int64_t latency_steps = 0;                     // L >= -1: use the frame for k - L
   std::optional<int64_t> max_age_ns;             // async runs: older frames count as missing
                                                  // (default: the topic profile's deadline)
+  /// Async runs: a source outside tandem (a tracker, another team's application). Its samples
+  /// are accepted without the run id and without lock-step headers (step, producer, stamp):
+  /// an outside application cannot know them. The component judges their content itself, so
+  /// the header's age does not apply, and the component does not wait for it to start.
+  bool external = false;
+  /// Async runs: hand the component every sample received since its last iteration
+  /// (StepIO::get_all), not only the latest: event topics whose samples are updates of
+  /// different instances under one slot key (single obstacle tracks).
+  bool every_sample = false;
 };
 
 // ---- helpers over the generated structs -------------------------------------------------
@@ -112,14 +121,18 @@ class TopicInputBase {
   virtual transport::ReaderStatus status() = 0;
 };
 
-template <FramedMessage T>
+template <class T>
 class TopicInput final : public TopicInputBase {
  public:
   explicit TopicInput(transport::Reader<T> reader) : reader_(std::move(reader)) {}
   void poll(const std::function<void(ReceivedFrame&&)>& sink) override {
     reader_.take_each([&](const T& m) {
-      sink(ReceivedFrame{message_key(m), m.header.step, m.header.producer_id, m.header.run_id, m.header.stamp_ns,
-                         std::make_shared<const T>(m)});
+      if constexpr (FramedMessage<T>) {
+        sink(ReceivedFrame{message_key(m), m.header.step, m.header.producer_id, m.header.run_id, m.header.stamp_ns,
+                           std::make_shared<const T>(m)});
+      } else {  // a type without a frame header (events from outside): only an async external input
+        sink(ReceivedFrame{message_key(m), 0, 0, 0, 0, std::make_shared<const T>(m)});
+      }
     });
   }
   transport::ReaderStatus status() override { return reader_.status(); }
@@ -140,11 +153,18 @@ struct InputSlot {
   // async
   std::optional<ReceivedFrame> latest;
   int64_t latest_received_ns = 0;
+  std::vector<std::shared_ptr<const void>> events;   // every_sample: received since the last iteration
+  std::vector<std::shared_ptr<const void>> current_events;
+  uint64_t stale_total = 0;                          // iterations at which the latest frame was too old
 };
 
 class OutputBase {
  public:
   virtual ~OutputBase() = default;
+  /// Async start-up: writes the frames published in initialize() again, stamped now. A
+  /// component that holds its initial state until its inputs arrive keeps them visible to
+  /// readers that matched after initialize() (the async streams are volatile).
+  virtual void republish_initial(int64_t stamp_ns) = 0;
   std::string topic;
   Schedule frames;
 };
@@ -153,7 +173,14 @@ template <FramedMessage T>
 class Output final : public OutputBase {
  public:
   explicit Output(transport::Writer<T> w) : writer(std::move(w)) {}
+  void republish_initial(int64_t stamp_ns) override {
+    for (T& m : initial) {
+      m.header.stamp_ns = stamp_ns;
+      writer.write(m);
+    }
+  }
   transport::Writer<T> writer;
+  std::vector<T> initial;  // the step-0 frames
 };
 
 /// Resolves a topic name to its QoS profile in the current run mode (from idl/topics.json and
@@ -167,8 +194,12 @@ class PortSet {
   PortSet(transport::Participant& participant, QosResolver qos, RunMode mode)
       : participant_(participant), qos_(std::move(qos)), mode_(mode) {}
 
-  template <FramedMessage T>
+  template <class T>
   InputHandle<T> input(const std::string& topic, InputOptions options) {
+    if constexpr (!FramedMessage<T>) {
+      if (!options.external || mode_ != RunMode::Async)
+        throw std::logic_error("input " + topic + ": a type without a frame header is only an external async input");
+    }
     if (options.latency_steps < -1)
       throw std::logic_error("input " + topic + ": latency_steps " + std::to_string(options.latency_steps) +
                              " is below -1 (a frame the producer has not computed yet)");
@@ -182,7 +213,7 @@ class PortSet {
     InputSlot slot;
     slot.topic = topic;
     slot.options = options;
-    slot.max_age_ns = options.max_age_ns.value_or(profile.deadline_ns);
+    slot.max_age_ns = options.external ? transport::kInfiniteNs : options.max_age_ns.value_or(profile.deadline_ns);
     slots_.push_back(std::move(slot));
     return InputHandle<T>{slots_.size() - 1};
   }
@@ -237,6 +268,17 @@ class StepIO {
   const T* get(InputHandle<T> h) const {
     return static_cast<const T*>(ports_.slots().at(h.index).current.get());
   }
+  /// Async inputs with every_sample: the samples received since the last iteration, in
+  /// arrival order.
+  template <class T>
+  std::vector<const T*> get_all(InputHandle<T> h) const {
+    std::vector<const T*> v;
+    for (const auto& p : ports_.slots().at(h.index).current_events) v.push_back(static_cast<const T*>(p.get()));
+    return v;
+  }
+  /// [ns] the time base of sample stamps: simulated time in lock-step, the wall clock
+  /// (CLOCK_REALTIME at the start of the iteration, from the executor) in async runs.
+  int64_t stamp_now_ns() const { return mode_ == RunMode::Lockstep ? t_ns() : wall_stamp_ns_; }
 
   template <FramedMessage T>
   void publish(OutputHandle<T> h, T sample) {
@@ -250,7 +292,9 @@ class StepIO {
     sample.header.step = step;
     sample.header.run_id = run_id_;
     sample.header.stamp_ns = stamp_for(step);
-    static_cast<Output<T>&>(base).writer.write(sample);
+    auto& out = static_cast<Output<T>&>(base);
+    if (initializing_ && mode_ == RunMode::Async) out.initial.push_back(sample);
+    out.writer.write(sample);
   }
 
   // executor side

@@ -19,6 +19,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,22 @@ struct MemberStatus {
   bool heard = false;
 };
 
+/// What one input of a local component saw (async failsafes; also filled in lock-step).
+struct InputStats {
+  std::string component, topic;
+  std::optional<uint32_t> key;
+  uint64_t stale_total = 0;             // iterations at which the latest frame was older than its max age
+  int32_t deadline_missed_total = 0;    // DDS requested-deadline misses of the topic's reader
+  int32_t samples_rejected_total = 0;   // samples the reader rejected (resource limits)
+  int32_t samples_lost_total = 0;
+};
+
+/// Async start-up, measured from this process's first iteration.
+struct StartupReport {
+  std::map<uint32_t, double> held_s;           // local members: how long each held its initial state
+  std::optional<double> all_running_after_s;   // every roster member seen stepping (none: never)
+};
+
 struct RunResult {
   int exit_code = 0;       // 0 done; 2 aborted
   std::string message;     // why it aborted, naming the culprit
@@ -63,6 +80,9 @@ struct RunResult {
   std::vector<MemberStatus> members;  // as last heard, in roster order
   /// Digest over every member's last digest, in roster order (equal across placements).
   uint64_t final_digest = 0;
+  StartupReport startup;                 // async runs
+  std::vector<InputStats> inputs;        // every input slot of the local components
+  std::vector<std::string> events;       // async: members lost and rejoined
 };
 
 class Executor {
