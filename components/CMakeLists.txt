@@ -8,6 +8,7 @@ set(tandem_component_dirs
   cable/core
   controller/core
   kinematic/core
+  obstacles/core
   scenario
   shells
   app

@@ -8,10 +8,11 @@ add_library(tandem_components STATIC
   ${PROJECT_SOURCE_DIR}/components/mission/src/mission_component.cpp
   ${PROJECT_SOURCE_DIR}/components/obstacles/src/obstacles_component.cpp
   ${PROJECT_SOURCE_DIR}/components/obstacles/src/track_inputs.cpp
+  ${PROJECT_SOURCE_DIR}/components/obstacles/src/track_player_component.cpp
   ${PROJECT_SOURCE_DIR}/components/wind/src/wind_component.cpp
   ${PROJECT_SOURCE_DIR}/components/monitor/src/monitor.cpp
   ${PROJECT_SOURCE_DIR}/components/monitor/src/monitor_deployment.cpp)
 target_include_directories(tandem_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                     ${PROJECT_SOURCE_DIR}/components/monitor/src
                                                     ${PROJECT_SOURCE_DIR}/components/mission/include)
-target_link_libraries(tandem_components PUBLIC tandem_scenario tandem_runtime)
+target_link_libraries(tandem_components PUBLIC tandem_scenario tandem_runtime tandem_obstacles_core)

@@ -13,6 +13,7 @@ void register_builtin_components() {
   shells::register_kinematic_vehicle_component(reg);
   shells::register_mission_component(reg);
   shells::register_obstacles_component(reg);
+  shells::register_track_player_component(reg);
   shells::register_wind_component(reg);
   shells::register_monitor_component(reg);
 }

@@ -173,6 +173,7 @@ int run_here(const RunArgs& a) {
       ctx.scenario = scenario.effective;
       ctx.settings = c.settings;
       ctx.settings["run_dir"] = run_dir.string();
+      if (c.kind == "track_player" && a.track_file) ctx.settings["file"] = *a.track_file;
       ctx.roster = deploy.roster();
       ctx.mode = mode;
       ctx.seed = runtime::Digest().u64(scenario.seed).u64(c.component_id).value();

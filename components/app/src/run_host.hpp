@@ -26,6 +26,7 @@ struct RunArgs {
   bool progress = true;                 // show progress (the launcher keeps it to one process)
   bool digests = true;                  // write runs/<name>/digests/<component>.u64
   std::string log_prefix;               // "[process] " on every message of a launched process
+  std::optional<std::string> track_file;  // tandem inject --lockstep: the file every track_player here plays
 };
 
 /// Hosts the chosen process's components; returns the exit code (0 done, 2 aborted, 1 error).

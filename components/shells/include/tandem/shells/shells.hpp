@@ -13,6 +13,7 @@ void register_controller_component(runtime::ComponentRegistry& reg);
 void register_kinematic_vehicle_component(runtime::ComponentRegistry& reg);
 void register_mission_component(runtime::ComponentRegistry& reg);
 void register_obstacles_component(runtime::ComponentRegistry& reg);
+void register_track_player_component(runtime::ComponentRegistry& reg);
 void register_wind_component(runtime::ComponentRegistry& reg);
 void register_monitor_component(runtime::ComponentRegistry& reg);
 
