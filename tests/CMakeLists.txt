@@ -8,6 +8,7 @@ set(tandem_test_dirs
   transport
   interop
   components
+  external
   integration
 )
 foreach(dir IN LISTS tandem_test_dirs)

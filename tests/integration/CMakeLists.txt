@@ -77,6 +77,18 @@ endif()
 # Asynchronous runs that fail safe (issue 11): one process per component starts calmly.
 if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
+  # Malformed tracks played by a roster member change no digest and are counted by cause.
+  tandem_add_it(tracks.flood_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/track_flood.sh cyclonedds)
+endif()
+
+# An outside application injects an obstacle into an async run on the other vendor (issue 11):
+# the plain-C Cyclone client (tests/external, linked to libddsc only) into a Fast DDS run, and
+# tandem inject on Fast DDS into a Cyclone run.
+if(TANDEM_WITH_CYCLONEDDS AND TANDEM_WITH_FASTDDS)
+  tandem_add_it(external.c_client_cyclonedds_into_fastdds_run TIMEOUT 180
+                COMMAND ${it_dir}/external_client.sh fastdds $<TARGET_FILE:cyclone_obstacle_client>)
+  tandem_add_it(external.inject_fastdds_into_cyclonedds_run TIMEOUT 180
+                COMMAND ${it_dir}/external_client.sh cyclonedds inject-fastdds)
 endif()
 
 # Smoke runs: the city for 20 s (500 wall points as obstacles), an asynchronous run of 10 s,
