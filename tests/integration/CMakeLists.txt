@@ -77,6 +77,9 @@ endif()
 # Asynchronous runs that fail safe (issue 11): one process per component starts calmly.
 if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
+  # Failsafes: stale commands -> hover and resume; stale payload -> the controller stops
+  # commanding and says so; a restarted controller rejoins and the run goes on.
+  tandem_add_it(async.failsafe_three_processes_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/async_failsafe.sh cyclonedds)
   # Malformed tracks played by a roster member change no digest and are counted by cause.
   tandem_add_it(tracks.flood_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/track_flood.sh cyclonedds)
 endif()

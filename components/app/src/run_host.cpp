@@ -196,6 +196,14 @@ int run_here(const RunArgs& a) {
       if (result.startup.all_running_after_s)
         std::cerr << pfx << "start-up: every member running after " << *result.startup.all_running_after_s << " s\n";
       for (const auto& e : result.events) std::cerr << pfx << "async: " << e << "\n";
+      std::cerr << pfx << "async: simulated t = 0 at CLOCK_REALTIME " << result.startup.t0_realtime_ns << " ns\n";
+      for (const auto& in : result.inputs) {
+        if (in.stale_total == 0 && in.deadline_missed_total == 0 && in.samples_rejected_total == 0) continue;
+        std::cerr << pfx << "async: input " << in.component << " " << in.topic
+                  << (in.key ? " key " + std::to_string(*in.key) : std::string()) << ": " << in.stale_total
+                  << " stale iterations, " << in.deadline_missed_total << " deadline misses, "
+                  << in.samples_rejected_total << " samples rejected\n";
+      }
     }
     for (auto& [id, f] : digest_files) f.close();
     if (monitor) {

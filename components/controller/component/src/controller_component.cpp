@@ -91,7 +91,8 @@ class ControllerComponent final : public runtime::Component {
     const uint64_t sample = *runtime::Schedule::at_rate(kRateHz).last_index_at_or_before(static_cast<int64_t>(io.k()));
     controller::Vector8 v_c = controller::Vector8::Zero();
     msg::FormationTelemetry tm;
-    if (v1 && v2 && pl && f1 && f2 && ref) {
+    const bool commanding = v1 && v2 && pl && f1 && f2 && ref;
+    if (commanding) {
       controller::ControllerInput in;
       in.q << v1->p_world_m[0], v1->p_world_m[1], v1->p_world_m[2], v1->psi_rad, v2->p_world_m[0], v2->p_world_m[1],
           v2->p_world_m[2], v2->psi_rad;
@@ -118,8 +119,9 @@ class ControllerComponent final : public runtime::Component {
       v_c = out.v_c;
       fill_telemetry(out.telemetry, tm);
     } else {
-      // Async only (lock-step always hands every input): without a complete picture the
-      // vehicles are told to hold position, and the telemetry says so.
+      // Async only (lock-step always hands every input): without a fresh vehicle, payload,
+      // force or reference sample the controller stops commanding, and its telemetry says so;
+      // the vehicles' own failsafe (stale commands: hold position) takes over.
       tm.flags = kFlagInputsMissing;
       ++ticks_inputs_missing_;
     }
@@ -127,7 +129,7 @@ class ControllerComponent final : public runtime::Component {
     tm.tracks_used = static_cast<uint32_t>(obstacles_.size());
     for (std::size_t c = 0; c < tm.tracks_rejected.size(); ++c) tm.tracks_rejected[c] = fusion_.rejected()[c];
     tm.ticks_inputs_missing = ticks_inputs_missing_;
-    for (uint32_t id = 1; id <= 2; ++id) {
+    for (uint32_t id = 1; id <= 2 && commanding; ++id) {
       msg::VelocityCommand c;
       c.vehicle_id = id;
       const int o = static_cast<int>(id - 1) * 4;

@@ -12,6 +12,7 @@
 #include "tandem/cable/cable_params.hpp"
 #include "tandem/helicopter/adaptation.hpp"
 #include "tandem/helicopter/model.hpp"
+#include "tandem/helicopter/position_hold.hpp"
 #include "tandem/helicopter/trim.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
@@ -71,14 +72,18 @@ class HelicopterComponent final : public runtime::Component {
     if (const msg::HookState* h = io.get(hook_in_)) {
       hook_.node1_world = {to_eigen(h->p_world_m), to_eigen(h->v_world_m_s)};
     }
-    if (const msg::VelocityCommand* c = io.get(command_in_)) {
+    const msg::VelocityCommand* c = io.get(command_in_);
+    if (c) {
       command_.v_world_m_s = to_eigen(c->v_world_m_s);
       command_.psi_dot_rad_s = c->psi_dot_rad_s;
-    } else if (io.mode() == runtime::RunMode::Async) {
-      command_ = {};  // no fresh command: hold position (hover)
     }
     if (const msg::WindField* w = io.get(wind_in_)) wind_ = wind_from_msg(*w);
     const helicopter::Outputs measured = helicopter::world_outputs(params_, state_, last_load_world_n_);
+    if (io.mode() == runtime::RunMode::Async) {
+      // Stale commands (older than the topic's 50 ms deadline, or none): hold position and
+      // altitude; fresh ones release the hold. Lock-step always hands the scheduled command.
+      command_ = hold_.command(c ? std::optional(command_) : std::nullopt, measured.p_world_m);
+    }
     if (helicopter::AdaptationStage::runs_on_step(static_cast<int64_t>(io.k()))) {
       servos_ = adaptation_.update(command_, measured);
     }
@@ -119,6 +124,7 @@ class HelicopterComponent final : public runtime::Component {
   helicopter::State state_;
   helicopter::ServoInputs servos_;
   helicopter::VelocityCommand command_;
+  helicopter::PositionHold hold_;  // async failsafe
   physics::WindField wind_;
   Eigen::Vector3d last_load_world_n_ = Eigen::Vector3d::Zero();
   runtime::InputHandle<msg::HookState> hook_in_;

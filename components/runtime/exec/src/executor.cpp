@@ -67,6 +67,7 @@ struct Executor::Impl {
   std::map<uint32_t, double> held_s;  // local members: how long each held its initial state
   std::map<uint32_t, bool> lost;      // async: members reported lost (the run goes on)
   std::vector<std::string> events;    // async: losses and rejoins, in order
+  int64_t t0_realtime_ns = 0;
 
   Impl(transport::Participant& p, QosResolver q, std::vector<RosterMember> r, RunOptions o)
       : participant(p), qos(std::move(q)), roster(std::move(r)), opt(std::move(o)) {
@@ -140,8 +141,16 @@ struct Executor::Impl {
               std::to_string(p.last_completed_step) + " has a last step digest that differs from its digest");
       }
       if (m.heard && p.last_completed_step < m.last_completed_step) {
-        abort("protocol error: " + member_name(p.component_id) + " progress regressed from step " +
-              std::to_string(m.last_completed_step) + " to " + std::to_string(p.last_completed_step));
+        if (opt.mode == RunMode::Async) {
+          // A restarted member starts over (READY, then the run's current step): async runs
+          // take it back; in lock-step a regression is a protocol error.
+          events.push_back("member " + member_name(p.component_id) + " restarted (progress from step " +
+                           std::to_string(m.last_completed_step) + " to " + std::to_string(p.last_completed_step) + ")");
+          lost[p.component_id] = false;
+        } else {
+          abort("protocol error: " + member_name(p.component_id) + " progress regressed from step " +
+                std::to_string(m.last_completed_step) + " to " + std::to_string(p.last_completed_step));
+        }
       }
       m.heard = true;
       m.last_completed_step = p.last_completed_step;
@@ -400,6 +409,7 @@ struct Executor::Impl {
     r.final_digest = all.value();
     if (opt.mode == RunMode::Async) {
       r.startup.held_s = held_s;
+      r.startup.t0_realtime_ns = t0_realtime_ns;
       bool all_running = true;
       double latest = 0;
       for (const auto& m : roster) {
@@ -552,6 +562,7 @@ struct Executor::Impl {
     const auto t_steps_now = Clock::now();
     t_steps = t_steps_now;
     const auto t_steps_origin = t_steps_now - std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(k_join) * kStepNs / rtf));
+    t0_realtime_ns = realtime_ns() - static_cast<int64_t>(static_cast<double>(k_join) * kStepNs / rtf);
     first_running_s.clear();
     for (const auto& [id, m] : members)
       if (!is_local(id) && m.state != msg::ProgressState::PROGRESS_READY) note_running(id);

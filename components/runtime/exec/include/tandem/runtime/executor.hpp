@@ -70,6 +70,7 @@ struct InputStats {
 struct StartupReport {
   std::map<uint32_t, double> held_s;           // local members: how long each held its initial state
   std::optional<double> all_running_after_s;   // every roster member seen stepping (none: never)
+  int64_t t0_realtime_ns = 0;                  // CLOCK_REALTIME at this process's simulated t = 0
 };
 
 struct RunResult {

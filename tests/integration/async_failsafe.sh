@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# async_failsafe.sh DDS: an asynchronous run fails safe, and goes on.
+#
+# Three processes (controller | cable | helicopters, mission, obstacles, wind, monitor), 16 s
+# of figure-eight.json at real time. During the run:
+#  1. the controller process is stopped (SIGSTOP) for 1.5 s: the helicopters' velocity
+#     commands go stale beyond their 50 ms deadline, so each holds its position and altitude
+#     (hover) and resumes when the commands return;
+#  2. the cable process is stopped for 0.5 s: the payload state goes stale, so the controller
+#     stops commanding and says so (telemetry flag, counted in the summary);
+#  3. the controller process is killed (-9) and started again: it rejoins (the RunConfig is
+#     transient-local: late-joiner durability), starts at the run's current step, and the run
+#     completes.
+source "$(dirname "$0")/lib.sh"
+dds="$1"
+acquire_domain
+python3 - "$SRC/deploy/per-component.json" "$WORK/deploy.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+names = [c["name"] for c in d["components"]]
+d["name"] = "failsafe-three-processes"
+d["processes"] = [
+    {"name": "ctrl", "vendor": "default", "components": ["controller"]},
+    {"name": "cable", "vendor": "default", "components": ["cable"]},
+    {"name": "rest", "vendor": "default", "components": [n for n in names if n not in ("controller", "cable")]},
+]
+json.dump(d, open(sys.argv[2], "w"), indent=2)
+PY
+common=(--scenario "$SRC/scenarios/figure-eight.json" --deploy "$WORK/deploy.json" --dds "$dds" --mode async --rtf 1
+        --domain "$DOMAIN" --duration-s 16 --runs-dir "$WORK/runs" --name run --run-id 4242 --no-progress --no-digests)
+"$TANDEM" run "${common[@]}" --process rest >"$WORK/rest.txt" 2>&1 &
+rest=$!; PIDS+=("$rest")
+"$TANDEM" run "${common[@]}" --process cable >"$WORK/cable.txt" 2>&1 &
+cable=$!; PIDS+=("$cable")
+"$TANDEM" run "${common[@]}" --process ctrl >"$WORK/ctrl.txt" 2>&1 &
+ctrl=$!; PIDS+=("$ctrl")
+now() { date +%s%N; }
+# Wait until the run steps (the controller process reports its start-up when the run ends, so
+# watch the wall clock from the moment all three are up instead).
+sleep 4
+t_stop1=$(now); kill -STOP "$ctrl"; sleep 1.5; t_cont1=$(now); kill -CONT "$ctrl"
+sleep 2.5
+t_stop2=$(now); kill -STOP "$cable"; sleep 0.5; t_cont2=$(now); kill -CONT "$cable"
+sleep 2
+t_kill=$(now); kill -9 "$ctrl"; wait "$ctrl" 2>/dev/null || true
+"$TANDEM" run "${common[@]}" --process ctrl >"$WORK/ctrl2.txt" 2>&1 &
+ctrl2=$!; PIDS+=("$ctrl2")
+for p in "$rest" "$cable" "$ctrl2"; do
+  wait "$p" || { for f in rest cable ctrl ctrl2; do echo "== $f"; tail -n 20 "$WORK/$f.txt"; done; fail "a process failed"; }
+done
+grep -h "async:\|start-up: every" "$WORK/rest.txt" "$WORK/cable.txt" "$WORK/ctrl2.txt" | head -30
+python3 - "$WORK" "$t_stop1" "$t_cont1" "$t_stop2" "$t_cont2" "$t_kill" <<'PY' || fail "check"
+import csv, json, math, re, sys
+work = sys.argv[1]
+t_stop1, t_cont1, t_stop2, t_cont2, t_kill = (int(x) for x in sys.argv[2:7])
+rest = open(f"{work}/rest.txt").read()
+t0 = int(re.search(r"simulated t = 0 at CLOCK_REALTIME (\d+) ns", rest).group(1))
+sim = lambda wall_ns: (wall_ns - t0) * 1e-9  # the rest process's simulated time (RTF 1)
+rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(f"{work}/runs/run/timeseries.csv"))]
+def pos(r, i): return [r[f"v{i}_{a}_m"] for a in "xyz"]
+def moved(t_a, t_b, i):
+    w = [r for r in rows if t_a <= r["t_s"] <= t_b]
+    assert len(w) > 10, f"only {len(w)} samples in [{t_a:.2f}, {t_b:.2f}] s"
+    return max(math.dist(pos(r, i), pos(w[0], i)) for r in w)
+# 1. Stale commands: hover. From 0.2 s after the stop (deadline 50 ms, plus the reaction of
+# the hold loop) to the continue, each vehicle stays within HOLD_M of where it was then
+# (measured: 0.23 m at a load average of 35 on this 2-core machine); after the commands
+# returned, it moves on, farther than while it held.
+HOLD_M = 0.35
+a, b = sim(t_stop1) + 0.2, sim(t_cont1)
+for i in (1, 2):
+    before, held, after = moved(a - 1.5, a - 0.2, i), moved(a, b, i), moved(b + 0.3, b + 2.8, i)
+    print(f"vehicle {i}: moved {before:.3f} m in the 1.3 s before, {held:.3f} m while holding "
+          f"({a:.2f}..{b:.2f} s), {after:.3f} m in 2.5 s after the commands returned")
+    assert held < HOLD_M, f"vehicle {i} did not hold: {held:.3f} m"
+    assert after > held, f"vehicle {i} did not resume after the commands returned"
+assert re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", rest), "no stale commands counted"
+stale_cmd = int(re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", rest).group(1))
+print(f"heli1: {stale_cmd} iterations with stale commands")
+assert stale_cmd > 1000, stale_cmd
+# 2. Stale payload state: the controller stopped commanding and said so.
+s = json.load(open(f"{work}/runs/run/summary.json"))
+missing = s["obstacle_tracks"]["controller_ticks_without_fresh_inputs"]
+print(f"controller ticks without fresh inputs (summary): {missing}")
+assert missing >= 15, "the controller did not report the stale payload state (0.5 s = 30 ticks)"
+# 3. The restarted controller rejoined and the run completed.
+assert "lost: no progress" in rest and "rejoined" in rest, "the rest process did not see the controller leave and rejoin"
+ctrl2 = open(f"{work}/ctrl2.txt").read()
+assert "joined a run under way at step" in ctrl2, ctrl2
+assert s["exit"] == "done", s["exit"]
+# The restarted controller commanded again: telemetry without the inputs-missing flag after it.
+after_restart = [r for r in rows if r["t_s"] >= sim(t_kill) + 1.0 and r["ctrl_flags"] < 2**31]
+print(f"samples with a commanding controller after the restart: {len(after_restart)}")
+assert len(after_restart) >= 30, "the restarted controller did not command"
+print("summary exit:", s["exit"])
+PY
