@@ -9,6 +9,7 @@ set(tandem_test_dirs
   interop
   components
   external
+  bench
   integration
 )
 foreach(dir IN LISTS tandem_test_dirs)
