@@ -10,6 +10,7 @@ tandem_add_gtest(test_controller_core
     test_errata.cpp
     test_determinism.cpp
     test_allocation.cpp
+    test_track_fusion.cpp
   LIBS tandem_controller_core tandem_kinematic_core
   LABELS core
   TIMEOUT 120)

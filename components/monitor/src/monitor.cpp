@@ -25,7 +25,7 @@ Monitor::Monitor(const runtime::ComponentContext& ctx)
       samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)),
       detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz),
       fusion_(make_track_fusion(scenario_, ctx.mode)),
-      scenario_mode_async_(ctx.mode == runtime::RunMode::Async),
+      async_run_(ctx.mode == runtime::RunMode::Async),
       roster_(ctx.roster) {
   for (std::size_t i = 0; i < scenario_.rho_schedule.size(); ++i) {
     Phase p;

@@ -101,7 +101,7 @@ class Monitor final : public runtime::Component {
   std::vector<controller::ObstacleInput> fused_;
   std::vector<std::pair<uint32_t, uint32_t>> fused_keys_;
   std::vector<controller::TrackObservation> scratch_;
-  bool scenario_mode_async_ = false;
+  bool async_run_ = false;
   std::vector<runtime::RosterMember> roster_;
   // From the controller's telemetry: validation counts by cause, ticks without fresh inputs.
   static constexpr auto& kTrackRejectCauses = controller::kTrackRejectNames;

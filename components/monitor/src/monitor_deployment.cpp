@@ -20,7 +20,7 @@ void Monitor::add_deployment_summary(nlohmann::json& s, const runtime::RunResult
   tracks["sources"] = sources;
   s["obstacle_tracks"] = tracks;
 
-  if (scenario_mode_async_) {
+  if (async_run_) {
     nlohmann::json st;
     st["all_inputs_after_s"] = result.startup.all_running_after_s ? nlohmann::json(*result.startup.all_running_after_s)
                                                                    : nlohmann::json(nullptr);
