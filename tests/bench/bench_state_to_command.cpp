@@ -23,6 +23,7 @@
 #include "bench_machine.hpp"
 #include "tandem/controller/formation_controller.hpp"
 #include "tandem/controller/reference_trajectory.hpp"
+#include "tandem/msg/messages.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
 #include "tandem/transport/transport.hpp"
@@ -57,9 +58,9 @@ tr::QosProfile qos(const std::string& topic) {
     const uint64_t gen = p->notifier().generation();
     states.take_each([&](const msg::VehicleState& s) {
       ctl::ControllerInput in;
-      in.q << s.p_world_m.x, s.p_world_m.y, s.p_world_m.z, s.psi_rad, s.p_world_m.x - 2.0, s.p_world_m.y, s.p_world_m.z, 0.0;
+      in.q << s.p_world_m[0], s.p_world_m[1], s.p_world_m[2], s.psi_rad, s.p_world_m[0] - 2.0, s.p_world_m[1], s.p_world_m[2], 0.0;
       in.q_dot.setZero();
-      in.payload_p_world_m = ctl::Vector3(s.p_world_m.x - 1.0, s.p_world_m.y, s.p_world_m.z - 3.5);
+      in.payload_p_world_m = ctl::Vector3(s.p_world_m[0] - 1.0, s.p_world_m[1], s.p_world_m[2] - 3.5);
       in.payload_v_world_m_s.setZero();
       in.f1_n = 9.8;
       in.f2_n = 9.8;
