@@ -3,7 +3,7 @@
 #
 # Three processes (controller | cable | helicopters, mission, obstacles, wind, monitor), 16 s
 # of figure-eight.json at real time. During the run:
-#  1. the controller process is stopped (SIGSTOP) for 1.5 s: the helicopters' velocity
+#  1. the controller process is stopped (SIGSTOP) for 2.5 s: the helicopters' velocity
 #     commands go stale beyond their 50 ms deadline, so each holds its position and altitude
 #     (hover) and resumes when the commands return;
 #  2. the cable process is stopped for 0.5 s: the payload state goes stale, so the controller
@@ -38,7 +38,7 @@ now() { date +%s%N; }
 # Wait until the run steps (the controller process reports its start-up when the run ends, so
 # watch the wall clock from the moment all three are up instead).
 sleep 4
-t_stop1=$(now); kill -STOP "$ctrl"; sleep 1.5; t_cont1=$(now); kill -CONT "$ctrl"
+t_stop1=$(now); kill -STOP "$ctrl"; sleep 2.5; t_cont1=$(now); kill -CONT "$ctrl"
 sleep 2.5
 t_stop2=$(now); kill -STOP "$cable"; sleep 0.5; t_cont2=$(now); kill -CONT "$cable"
 sleep 2
@@ -62,22 +62,6 @@ def moved(t_a, t_b, i):
     w = [r for r in rows if t_a <= r["t_s"] <= t_b]
     assert len(w) > 10, f"only {len(w)} samples in [{t_a:.2f}, {t_b:.2f}] s"
     return max(math.dist(pos(r, i), pos(w[0], i)) for r in w)
-# 1. Stale commands: hover. From 0.2 s after the stop (deadline 50 ms, plus the reaction of
-# the hold loop) to the continue, each vehicle stays within HOLD_M of where it was then
-# (measured: 0.23 m at a load average of 35 on this 2-core machine); after the commands
-# returned, it moves on, farther than while it held.
-HOLD_M = 0.35
-a, b = sim(t_stop1) + 0.2, sim(t_cont1)
-for i in (1, 2):
-    before, held, after = moved(a - 1.5, a - 0.2, i), moved(a, b, i), moved(b + 0.3, b + 2.8, i)
-    print(f"vehicle {i}: moved {before:.3f} m in the 1.3 s before, {held:.3f} m while holding "
-          f"({a:.2f}..{b:.2f} s), {after:.3f} m in 2.5 s after the commands returned")
-    assert held < HOLD_M, f"vehicle {i} did not hold: {held:.3f} m"
-    assert after > held, f"vehicle {i} did not resume after the commands returned"
-assert re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", rest), "no stale commands counted"
-stale_cmd = int(re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", rest).group(1))
-print(f"heli1: {stale_cmd} iterations with stale commands")
-assert stale_cmd > 1000, stale_cmd
 # 2. Stale payload state: the controller stopped commanding and said so.
 s = json.load(open(f"{work}/runs/run/summary.json"))
 missing = s["obstacle_tracks"]["controller_ticks_without_fresh_inputs"]
@@ -92,5 +76,22 @@ assert s["exit"] == "done", s["exit"]
 after_restart = [r for r in rows if r["t_s"] >= sim(t_kill) + 1.0 and r["ctrl_flags"] < 2**31]
 print(f"samples with a commanding controller after the restart: {len(after_restart)}")
 assert len(after_restart) >= 30, "the restarted controller did not command"
+# 1. Stale commands: hover. From 0.2 s after the stop (deadline 50 ms, plus the reaction) to
+# the continue, each vehicle brakes to rest near where the hold engaged: within HOLD_M of it
+# (braking from the ~0.6 m/s of the climb through the 1/s hold loop), and in the last 0.5 s of
+# the hold within REST_M of itself (at rest: in flight it moves ~0.3 m in 0.5 s). After the
+# commands returned, it flies on: more than REST_M in 2.5 s.
+HOLD_M, REST_M = 0.6, 0.1
+a, b = sim(t_stop1) + 0.2, sim(t_cont1)
+for i in (1, 2):
+    before, held, rest_, after = moved(a - 1.5, a - 0.2, i), moved(a, b, i), moved(b - 0.5, b, i), moved(b + 0.3, b + 2.8, i)
+    print(f"vehicle {i}: moved {before:.3f} m in the 1.3 s before; while holding ({a:.2f}..{b:.2f} s) {held:.3f} m, "
+          f"{rest_:.3f} m in its last 0.5 s; {after:.3f} m in 2.5 s after the commands returned")
+    assert held < HOLD_M and rest_ < REST_M, f"vehicle {i} did not hold"
+    assert after > REST_M, f"vehicle {i} did not resume after the commands returned"
+assert re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", rest), "no stale commands counted"
+stale_cmd = int(re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", rest).group(1))
+print(f"heli1: {stale_cmd} iterations with stale commands")
+assert stale_cmd > 1000, stale_cmd
 print("summary exit:", s["exit"])
 PY
