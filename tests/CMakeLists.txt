@@ -8,6 +8,8 @@ set(tandem_test_dirs
   transport
   interop
   components
+  external
+  bench
   integration
   bench
   security

@@ -9,3 +9,10 @@ target_link_libraries(bench_floor PRIVATE tandem_scenario tandem_controller_core
 # One-way latency of a lock-step frame through the transport, per vendor.
 add_executable(bench_pingpong bench_pingpong.cpp)
 target_link_libraries(bench_pingpong PRIVATE tandem_transport CLI11::CLI11)
+# Benchmarks of real deployments (not run by ctest either): the control path's latency on loopback.
+if(TANDEM_WITH_CYCLONEDDS OR TANDEM_WITH_FASTDDS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_state_to_command bench_state_to_command.cpp)
+  target_link_libraries(bench_state_to_command PRIVATE tandem_transport tandem_controller_core tandem_test_support
+                                                       benchmark::benchmark)
+endif()

@@ -197,6 +197,7 @@ int run_here(const RunArgs& a) {
       ctx.scenario = scenario.effective;
       ctx.settings = c.settings;
       ctx.settings["run_dir"] = run_dir.string();
+      if (c.kind == "track_player" && a.track_file) ctx.settings["file"] = *a.track_file;
       ctx.roster = deploy.roster();
       ctx.mode = mode;
       ctx.seed = runtime::Digest().u64(scenario.seed).u64(c.component_id).value();
@@ -207,6 +208,27 @@ int run_here(const RunArgs& a) {
 
     const runtime::RunResult result = exec.run();
     display.finish();
+    if (mode == transport::RunMode::Async) {
+      auto name_of = [&deploy](uint32_t id) {
+        for (const auto& m : deploy.roster())
+          if (m.component_id == id) return m.name;
+        return std::to_string(id);
+      };
+      for (const auto& [id, held] : result.startup.held_s)
+        std::cerr << pfx << "start-up: " << name_of(id) << " held its initial state for " << held
+                  << " s until its inputs arrived\n";
+      if (result.startup.all_running_after_s)
+        std::cerr << pfx << "start-up: every member running after " << *result.startup.all_running_after_s << " s\n";
+      for (const auto& e : result.events) std::cerr << pfx << "async: " << e << "\n";
+      std::cerr << pfx << "async: simulated t = 0 at CLOCK_REALTIME " << result.startup.t0_realtime_ns << " ns\n";
+      for (const auto& in : result.inputs) {
+        if (in.stale_total == 0 && in.deadline_missed_total == 0 && in.samples_rejected_total == 0) continue;
+        std::cerr << pfx << "async: input " << in.component << " " << in.topic
+                  << (in.key ? " key " + std::to_string(*in.key) : std::string()) << ": " << in.stale_total
+                  << " stale iterations, " << in.deadline_missed_total << " deadline misses, "
+                  << in.samples_rejected_total << " samples rejected\n";
+      }
+    }
     for (auto& [id, f] : digest_files) f.close();
     if (monitor) {
       const nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);
