@@ -11,7 +11,6 @@ set(tandem_test_dirs
   external
   bench
   integration
-  bench
   security
 )
 foreach(dir IN LISTS tandem_test_dirs)
