@@ -9,6 +9,7 @@ set(tandem_component_dirs
   controller/core
   kinematic/core
   scenario
+  recorder
   shells
   app
 )

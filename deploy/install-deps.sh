@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libtinyxml2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libfastrtps-dev libfastcdr-dev fastddsgen
+  liblz4-dev libzstd-dev
   cyclonedds-dev cyclonedds-tools
   iproute2 procps
 )
