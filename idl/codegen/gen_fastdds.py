@@ -319,6 +319,7 @@ def emit_registry_cpp(model, fast_pubsub_header: str, idl_name: str) -> str:
         "",
         f'#include "{fast_pubsub_header}"',
         '#include "bounds.hpp"',
+        '#include "raw_capture.hpp"',
         '#include "tandem_fastdds_convert.hpp"',
         '#include "tandem_fastdds_registry.hpp"',
         "",
@@ -340,7 +341,7 @@ def emit_registry_cpp(model, fast_pubsub_header: str, idl_name: str) -> str:
         ident = "_".join(s.modules + [s.name])
         out += [
             f"eprosima::fastdds::dds::TopicDataType* make_type_{ident}() {{",
-            f"  auto* t = new {fast(s)}PubSubType();",
+            f"  auto* t = new fastdds_detail::RawCapture<{fast(s)}PubSubType>();  // raw_capture.hpp: take_raw",
             f'  t->setName("{s.scoped}");  // the wire name, not fastddsgen\'s wrapped class name',
             "  // No TypeObject/TypeInformation: with it, Cyclone rejects Fast's reader announcements",
             "  // (dds-runtime.md A.2.6); matching is by type name only.",

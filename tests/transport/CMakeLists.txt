@@ -58,3 +58,9 @@ tandem_add_gtest(transport_qos_rules_test
   SOURCES qos_rules_test.cpp
   LIBS ${tandem_transport_test_libs}
   LABELS transport TIMEOUT 60)
+
+# The raw-sample path (take_raw) and the neutral XCDR1 codec, on every vendor and across pairs.
+tandem_add_gtest(transport_raw_sample_test
+  SOURCES raw_sample_test.cpp
+  LIBS ${tandem_transport_test_libs}
+  LABELS transport TIMEOUT 180)

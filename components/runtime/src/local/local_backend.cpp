@@ -451,6 +451,22 @@ class LocalReader final : public ErasedReader {
     return taken.size();
   }
 
+  // Local samples are never serialised on the bus; the raw path encodes them with the neutral
+  // XCDR1 encoder, which yields the bytes the DDS vendors put on the wire.
+  std::size_t take_raw(const std::function<void(const RawSample&)>& sink, std::size_t max_samples) override {
+    return take(
+        [&](const void* p) {
+          e_.ops.to_cdr(p, raw_buffer_);
+          RawSample r;
+          r.data = raw_buffer_.data();
+          r.size = raw_buffer_.size();
+          r.reception_timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                         std::chrono::system_clock::now().time_since_epoch()).count();
+          sink(r);
+        },
+        max_samples);
+  }
+
   ReaderStatus status() override {
     std::lock_guard<std::mutex> lock(Bus::instance().mutex);
     return e_.status;
@@ -459,6 +475,7 @@ class LocalReader final : public ErasedReader {
 
  private:
   ReaderEnt e_;
+  std::vector<uint8_t> raw_buffer_;
 };
 
 class LocalParticipant final : public Participant {

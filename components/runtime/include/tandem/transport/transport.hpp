@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "tandem/transport/qos.hpp"
+#include "tandem/transport/xcdr1.hpp"
 
 namespace tandem::transport {
 
@@ -117,6 +118,10 @@ struct TypeOps {
   void (*destroy)(void*);
   /// The instance key: the bytes of the @key fields in IDL order (empty for unkeyed types).
   std::string (*key)(const void*);
+  /// The sample's wire payload (XCDR1, encapsulation header included; tandem/transport/xcdr1.hpp).
+  void (*to_cdr)(const void*, std::vector<uint8_t>&);
+  /// A wire payload back into the project struct; throws xcdr1::DecodeError naming the field.
+  void (*from_cdr)(const uint8_t*, std::size_t, void*);
 
   template <class T>
   static TypeOps of() {
@@ -131,7 +136,9 @@ struct TypeOps {
                        }
                      });
                      return k;
-                   }};
+                   },
+                   [](const void* p, std::vector<uint8_t>& out) { xcdr1::encode(*static_cast<const T*>(p), out); },
+                   [](const uint8_t* d, std::size_t n, void* p) { xcdr1::decode(d, n, *static_cast<T*>(p)); }};
   }
 };
 
@@ -147,12 +154,26 @@ class ErasedWriter {
   virtual void assert_liveliness() = 0;
 };
 
+/// One sample as serialized bytes: the 4-byte encapsulation header and the CDR body, exactly
+/// as the vendor received them (local transport: as xcdr1::encode produces them, the same
+/// bytes), with its timestamps. `data` is valid only during the sink call.
+struct RawSample {
+  const uint8_t* data = nullptr;
+  std::size_t size = 0;
+  int64_t source_timestamp_ns = -1;  // [ns, Unix epoch] the writer's source timestamp; -1 = unknown
+  int64_t reception_timestamp_ns = 0;  // [ns, Unix epoch] when the vendor received it (Cyclone
+                                       // and local: CLOCK_REALTIME at take)
+};
+
 class ErasedReader {
  public:
   virtual ~ErasedReader() = default;
   /// Takes up to `max_samples` valid data samples, oldest first per instance, and passes each
   /// to `sink` as a pointer to the project struct. Returns how many were taken.
   virtual std::size_t take(const std::function<void(const void*)>& sink, std::size_t max_samples) = 0;
+  /// As take(), but hands over each sample's serialized payload untouched (for recorders).
+  /// A reader is used either with take() or with take_raw(), not both.
+  virtual std::size_t take_raw(const std::function<void(const RawSample&)>& sink, std::size_t max_samples) = 0;
   virtual ReaderStatus status() = 0;
   virtual QosProfile qos_readback() = 0;
 };
@@ -186,6 +207,10 @@ class Reader {
   /// Takes samples into a callback without copying into a vector.
   std::size_t take_each(const std::function<void(const T&)>& sink, std::size_t max_samples = SIZE_MAX) {
     return impl_->take([&](const void* p) { sink(*static_cast<const T*>(p)); }, max_samples);
+  }
+  /// Takes samples as their wire payloads (see ErasedReader::take_raw).
+  std::size_t take_raw(const std::function<void(const RawSample&)>& sink, std::size_t max_samples = SIZE_MAX) {
+    return impl_->take_raw(sink, max_samples);
   }
   ReaderStatus status() { return impl_->status(); }
   QosProfile qos_readback() { return impl_->qos_readback(); }

@@ -15,6 +15,8 @@
 //   the caller's thread.
 #include <atomic>
 #include <cstring>
+#include <ctime>
+#include <vector>
 #include <map>
 #include <mutex>
 #include <string>
@@ -24,6 +26,7 @@
 #include "cyclonedds_qos.hpp"
 #include "cyclonedds_types.hpp"
 #include "dds/dds.h"
+#include "dds/ddsi/ddsi_serdata.h"
 
 namespace tandem::transport {
 
@@ -240,6 +243,46 @@ class CycloneReader final : public ErasedReader {
     return taken;
   }
 
+  // dds_takecdr hands over Cyclone's serdata: ddsi_serdata_to_ser copies the payload with its
+  // encapsulation header exactly as received (recording.md 4.6). Cyclone keeps no reception
+  // time, so the clock is read here.
+  std::size_t take_raw(const std::function<void(const RawSample&)>& sink, std::size_t max_samples) override {
+    constexpr std::size_t kBatch = 64;
+    std::size_t taken = 0;
+    while (taken < max_samples) {
+      const std::size_t want = std::min(kBatch, max_samples - taken);
+      ddsi_serdata* serdata[kBatch] = {nullptr};
+      dds_sample_info_t infos[kBatch];
+      const int32_t n = dds_takecdr(reader_, serdata, static_cast<uint32_t>(want), infos, DDS_ANY_STATE);
+      if (n < 0) fail_rc(where(spec_), "dds_takecdr", n);
+      if (n == 0) break;
+      struct Unref {
+        ddsi_serdata** d;
+        int32_t n;
+        ~Unref() {
+          for (int32_t i = 0; i < n; ++i) ddsi_serdata_unref(d[i]);
+        }
+      } guard{serdata, n};
+      timespec now{};
+      clock_gettime(CLOCK_REALTIME, &now);
+      for (int32_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        const uint32_t size = ddsi_serdata_size(serdata[i]);
+        raw_buffer_.resize(size);
+        ddsi_serdata_to_ser(serdata[i], 0, size, raw_buffer_.data());
+        RawSample r;
+        r.data = raw_buffer_.data();
+        r.size = size;
+        r.source_timestamp_ns = infos[i].source_timestamp;
+        r.reception_timestamp_ns = int64_t{now.tv_sec} * 1'000'000'000 + now.tv_nsec;
+        ++taken;
+        sink(r);
+      }
+      if (static_cast<std::size_t>(n) < want) break;
+    }
+    return taken;
+  }
+
   ReaderStatus status() override {
     ReaderStatus s;
     s.matched_writers = counters_->matched.load();
@@ -261,6 +304,7 @@ class CycloneReader final : public ErasedReader {
   std::unique_ptr<void, void (*)(void*)> scratch_;
   std::unique_ptr<ReaderCounters> counters_;
   dds_entity_t reader_ = 0;
+  std::vector<uint8_t> raw_buffer_;
 };
 
 class CycloneParticipant final : public Participant {

@@ -40,6 +40,7 @@
 #include "backends.hpp"
 #include "fastdds_internal.hpp"
 #include "fastdds_qos.hpp"
+#include "raw_capture.hpp"
 #include "tandem_fastdds_knobs.hpp"
 #include "tandem_fastdds_registry.hpp"
 
@@ -318,6 +319,39 @@ class FastReader final : public ErasedReader {
     }
     return taken;
   }
+  // The payload comes from the registered type's deserialize(), armed for this thread
+  // (raw_capture.hpp); the timestamps from SampleInfo.
+  std::size_t take_raw(const std::function<void(const RawSample&)>& sink, std::size_t max_samples) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::size_t taken = 0;
+    dds::SampleInfo info;
+    struct Arm {
+      std::vector<uint8_t>* previous;
+      explicit Arm(std::vector<uint8_t>* slot) : previous(raw_capture_slot()) { raw_capture_slot() = slot; }
+      ~Arm() { raw_capture_slot() = previous; }
+    };
+    while (taken < max_samples) {
+      ReturnCode_t rc;
+      {
+        Arm arm(&raw_buffer_);
+        raw_buffer_.clear();
+        rc = reader_->take_next_sample(fast_sample_, &info);
+      }
+      if (rc == ReturnCode_t::RETCODE_NO_DATA) break;
+      if (rc != ReturnCode_t::RETCODE_OK)
+        throw TransportError("fastdds: topic '" + topic_ + "': take_next_sample failed: " + rc_name(rc));
+      if (!info.valid_data) continue;
+      RawSample r;
+      r.data = raw_buffer_.data();
+      r.size = raw_buffer_.size();
+      r.source_timestamp_ns = info.source_timestamp.to_ns();
+      r.reception_timestamp_ns = info.reception_timestamp.to_ns();
+      ++taken;
+      sink(r);
+    }
+    return taken;
+  }
+
   ReaderStatus status() override {
     ReaderStatus s;
     s.matched_writers = listener_.matched.load();
@@ -347,6 +381,7 @@ class FastReader final : public ErasedReader {
   void* project_sample_;
   std::atomic<int32_t> rejected_by_backend_{0};
   bool infinite_lease_ = false;
+  std::vector<uint8_t> raw_buffer_;
 };
 
 class FastParticipant final : public Participant {
