@@ -4,7 +4,8 @@ find_package(CLI11 REQUIRED)
 
 add_library(tandem_app STATIC src/builtin_components.cpp src/deployment.cpp src/run_host.cpp)
 target_include_directories(tandem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(tandem_app PUBLIC tandem_components tandem_transport)
+target_link_libraries(tandem_app PUBLIC tandem_components tandem_recorder_component tandem_transport)
 
-add_executable(tandem src/main.cpp src/verb_run.cpp src/verb_launch.cpp src/verb_info_commands.cpp)
+add_executable(tandem src/main.cpp src/verb_run.cpp src/verb_launch.cpp src/verb_info_commands.cpp
+  src/verb_record.cpp src/verb_info.cpp src/verb_replay.cpp)
 target_link_libraries(tandem PRIVATE tandem_app CLI11::CLI11)

@@ -1,5 +1,6 @@
 #include "tandem/app/builtin_components.hpp"
 
+#include "tandem/recorder/recorder_component.hpp"
 #include "tandem/shells/shells.hpp"
 
 namespace tandem::app {
@@ -15,6 +16,7 @@ void register_builtin_components() {
   shells::register_obstacles_component(reg);
   shells::register_wind_component(reg);
   shells::register_monitor_component(reg);
+  recorder::register_recorder_component(reg);
 }
 
 }  // namespace tandem::app

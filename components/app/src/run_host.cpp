@@ -20,6 +20,8 @@
 #include "tandem/scenario/scenario.hpp"
 #include "tandem/common/json_reader.hpp"
 #include "tandem/runtime/digest.hpp"
+#include "tandem/recorder/raw_recorder.hpp"
+#include "tandem/recorder/recorder_component.hpp"
 #include "tandem/runtime/executor.hpp"
 #include "tandem/transport/qos_loader.hpp"
 
@@ -95,13 +97,53 @@ transport::Writer<msg::RunConfig> exchange_run_config(transport::Participant& pa
   }
 }
 
+/// What the producers of this process wrote, per topic and key (for the recorder's check).
+recorder::TopicKeyCounts written_counts(const runtime::Executor& exec, const Deployment& deploy, const ProcessSpec& proc) {
+  recorder::TopicKeyCounts c;
+  const auto& table = transport::default_topic_table();
+  for (const auto& cname : proc.components) {
+    const runtime::PortSet* ports = exec.ports(deploy.component(cname).component_id);
+    if (!ports) continue;
+    for (const auto& out : ports->outputs()) {
+      const transport::TopicInfo* info = table.find(out->topic);
+      for (const auto& [key, n] : out->written) c[{out->topic, recorder::key_text(info && info->keyed(), key)}] += n;
+    }
+  }
+  return c;
+}
+
+fs::path recording_file(const RunArgs& a, const fs::path& run_dir) {
+  return a.record->empty() ? run_dir / "run.mcap" : fs::path(*a.record);
+}
+
 }  // namespace
+
+void add_recorder(Deployment& d, const std::string& file) {
+  ComponentSpec c;
+  c.component_id = static_cast<uint32_t>(d.components.size() + 1);
+  c.name = "recorder";
+  c.kind = "recorder";
+  if (!file.empty()) c.settings["file"] = file;
+  for (const auto& existing : d.components)
+    if (existing.name == c.name) throw config::ConfigError(d.file + ": already has a component named 'recorder'");
+  d.components.push_back(c);
+  if (d.processes.size() == 1) {
+    d.processes.front().components.push_back(c.name);
+  } else {
+    ProcessSpec p;
+    p.name = "recorder";
+    p.vendor = "default";
+    p.components = {c.name};
+    d.processes.push_back(p);
+  }
+}
 
 int run_here(const RunArgs& a) {
   const std::string& pfx = a.log_prefix;
   try {
     Scenario scenario = load_scenario(a.scenario_path, a.overrides, a.duration_s);
     Deployment deploy = load_deployment(a.deploy_path);
+    if (a.record) add_recorder(deploy, *a.record);
     const ProcessSpec* proc = nullptr;
     if (a.process) {
       proc = &deploy.process(*a.process);
@@ -173,6 +215,27 @@ int run_here(const RunArgs& a) {
       ctx.scenario = scenario.effective;
       ctx.settings = c.settings;
       ctx.settings["run_dir"] = run_dir.string();
+      if (c.kind == "recorder") {
+        if (a.record) ctx.settings["file"] = recording_file(a, run_dir).string();
+        ctx.settings["recording"] = {{"vendor", transport::to_string(vendor)},
+                                     {"domain_id", domain},
+                                     {"deployment", deploy.name},
+                                     {"deployment_file", deploy.file},
+                                     {"process", proc->name},
+                                     {"scenario", scenario.name},
+                                     {"scenario_file", scenario.file},
+                                     {"run_id", std::to_string(run_id)},
+                                     {"session_id", std::to_string(run_id)},
+                                     {"dds_version", transport::to_string(vendor) == std::string("fastdds") ? "Fast DDS 2.9.1 (Debian 12)"
+                                                     : transport::to_string(vendor) == std::string("cyclonedds") ? "Cyclone DDS 0.10.2 (Debian 12)"
+                                                                                                                 : "in-process"}};
+        const std::string qos_text = a.qos_path ? [&] {
+          std::ifstream f(*a.qos_path);
+          return std::string(std::istreambuf_iterator<char>(f), {});
+        }() : std::string(transport::embedded_qos_xml());
+        ctx.settings["qos_file"] = a.qos_path.value_or("qos/profiles.xml (embedded)");
+        ctx.settings["qos_hash"] = std::to_string(runtime::fnv1a64(qos_text));
+      }
       ctx.roster = deploy.roster();
       ctx.mode = mode;
       ctx.seed = runtime::Digest().u64(scenario.seed).u64(c.component_id).value();
@@ -184,6 +247,25 @@ int run_here(const RunArgs& a) {
     const runtime::RunResult result = exec.run();
     display.finish();
     for (auto& [id, f] : digest_files) f.close();
+    int record_failure = 0;
+    if (a.record && result.exit_code == 0) {
+      // The producers' counts (one file per process), and the recorder's check against them:
+      // here when the whole run is in this process, else by tandem launch after every process.
+      const recorder::TopicKeyCounts written = written_counts(exec, deploy, *proc);
+      fs::create_directories(run_dir / "counts");
+      recorder::write_counts((run_dir / "counts" / ("written-" + proc->name + ".json")).string(), written);
+      for (const auto& cname : proc->components) {
+        auto* rec = dynamic_cast<recorder::RecorderComponent*>(exec.component(deploy.component(cname).component_id));
+        if (!rec) continue;
+        const bool all_here = deploy.processes.size() == 1;
+        const std::vector<std::string> diffs = rec->finish(all_here ? &written : nullptr);
+        recorder::write_counts((run_dir / "counts" / "recorded.json").string(), rec->recording().counts());
+        std::cerr << pfx << "recorded " << rec->recording().messages() << " messages, "
+                  << fs::file_size(rec->path()) << " bytes: " << rec->path() << "\n";
+        for (const auto& d : diffs) std::cerr << pfx << "RECORDING INCOMPLETE: " << d << "\n";
+        if (!diffs.empty()) record_failure = 2;
+      }
+    }
     if (monitor) {
       const nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);
       if (result.exit_code == 0) std::cout << pfx << "summary (" << (run_dir / "summary.json").string() << "):\n"
@@ -198,7 +280,7 @@ int run_here(const RunArgs& a) {
     }
     std::cerr << pfx << "done: " << scenario.steps << " steps, real-time factor " << result.realtime_factor
               << ", final digest " << std::hex << result.final_digest << std::dec << "\n";
-    return 0;
+    return record_failure;
   } catch (const std::exception& e) {
     std::cerr << pfx << "error: " << e.what() << "\n";
     return 1;
@@ -235,6 +317,7 @@ int launch(const RunArgs& a, const std::string& self_exe) {
     // Check everything before starting anything: a bad file must not leave half a run behind.
     Scenario scenario = load_scenario(a.scenario_path, a.overrides, a.duration_s);
     Deployment deploy = load_deployment(a.deploy_path);
+    if (a.record) add_recorder(deploy, *a.record);
     for (const auto& p : deploy.processes) {
       const std::string v = (p.vendor == "default" && a.dds) ? *a.dds : p.vendor;
       resolve_vendor(v, deploy.file + ": process " + p.name);
@@ -266,6 +349,7 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       for (const auto& o : a.overrides) argv.insert(argv.end(), {"--set", o});
       if (p.name != progress_process) argv.push_back("--no-progress");
       if (!a.digests) argv.push_back("--no-digests");
+      if (a.record) argv.insert(argv.end(), {"--record", *a.record});
       const pid_t parent = getpid();
       const pid_t pid = fork();
       if (pid < 0) throw std::runtime_error("launch: fork failed");
@@ -320,6 +404,23 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       for (const auto& c : children)
         std::cerr << "launch:   " << c.process << " " << describe_exit(c.status) << "\n";
       return 2;
+    }
+    if (a.record) {
+      // Every process wrote what its producers wrote; the recorder what it recorded.
+      const fs::path counts = fs::path(a.runs_dir) / name / "counts";
+      recorder::TopicKeyCounts written;
+      for (const auto& p : deploy.processes)
+        for (const auto& [tk, n] : recorder::read_counts((counts / ("written-" + p.name + ".json")).string())) written[tk] += n;
+      const recorder::TopicKeyCounts recorded = recorder::read_counts((counts / "recorded.json").string());
+      std::vector<std::string> topics;
+      for (const auto& t : transport::default_topic_table().topics()) topics.push_back(t.name);
+      const auto diffs = recorder::compare_counts(written, recorded, topics);
+      for (const auto& d : diffs) std::cerr << "launch: RECORDING INCOMPLETE: " << d << "\n";
+      if (!diffs.empty()) return 2;
+      uint64_t total = 0;
+      for (const auto& [tk, n] : recorded) total += n;
+      std::cerr << "launch: recording complete: every producer's count per topic and key recorded (" << total
+                << " messages)\n";
     }
     return 0;
   } catch (const std::exception& e) {

@@ -26,7 +26,14 @@ struct RunArgs {
   bool progress = true;                 // show progress (the launcher keeps it to one process)
   bool digests = true;                  // write runs/<name>/digests/<component>.u64
   std::string log_prefix;               // "[process] " on every message of a launched process
+  /// Adds a recorder component (kind "recorder") to the deployment: in its own process when the
+  /// deployment has several, else beside the others. Empty path = runs/<name>/run.mcap.
+  std::optional<std::string> record;
 };
+
+/// The recorder `--record` adds, with the same id on every process of a run.
+struct Deployment;
+void add_recorder(Deployment& d, const std::string& file);
 
 /// Hosts the chosen process's components; returns the exit code (0 done, 2 aborted, 1 error).
 int run_here(const RunArgs& args);

@@ -24,6 +24,10 @@ void add_run_options(CLI::App& cmd, RunArgs& a, std::string& mode) {
   cmd.add_option("--set", a.overrides, "override a scenario value: dotted.path=json-value (repeatable)");
   cmd.add_flag("!--no-progress", a.progress, "do not show progress");
   cmd.add_flag("!--no-digests", a.digests, "do not write per-step state digests");
+  cmd.add_option("--record", a.record, "record the run's DDS traffic to an MCAP file (add a recorder component; "
+                                       "\"\" = runs/<name>/run.mcap)")
+      ->expected(0, 1)
+      ->default_str("");
 }
 
 Verb add_run_verb(CLI::App& app) {

@@ -5,7 +5,8 @@ pkg_check_modules(TANDEM_ZSTD REQUIRED IMPORTED_TARGET libzstd)
 tandem_add_core(tandem_recorder_core
   src/compression.cpp
   src/mcap_writer.cpp
-  src/mcap_reader.cpp)
+  src/mcap_reader.cpp
+  src/recording.cpp)
 target_link_libraries(tandem_recorder_core PRIVATE PkgConfig::TANDEM_LZ4 PkgConfig::TANDEM_ZSTD)
 
 # The omgidl schema texts of the topic types, generated from the IDL at build time.

@@ -518,6 +518,12 @@ Component* Executor::component(uint32_t component_id) {
   return nullptr;
 }
 
+const PortSet* Executor::ports(uint32_t component_id) const {
+  for (const auto& l : impl_->locals)
+    if (l->member.component_id == component_id) return l->ports.get();
+  return nullptr;
+}
+
 RunResult Executor::run() {
   const auto t0 = Clock::now();
   Impl& im = *impl_;

@@ -16,6 +16,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -105,11 +106,16 @@ struct ReceivedFrame {
   std::shared_ptr<const void> sample;
 };
 
+/// Receives every sample of a topic as its wire payload, before it is filed (a recorder's tap).
+using RawTap = std::function<void(const transport::RawSample&)>;
+
 class TopicInputBase {
  public:
   virtual ~TopicInputBase() = default;
   virtual void poll(const std::function<void(ReceivedFrame&&)>& sink) = 0;
   virtual transport::ReaderStatus status() = 0;
+  /// From now on, poll() takes the wire payloads, hands each to `tap`, and decodes it for filing.
+  virtual void set_tap(RawTap tap) = 0;
 };
 
 template <FramedMessage T>
@@ -117,15 +123,45 @@ class TopicInput final : public TopicInputBase {
  public:
   explicit TopicInput(transport::Reader<T> reader) : reader_(std::move(reader)) {}
   void poll(const std::function<void(ReceivedFrame&&)>& sink) override {
+    if (tap_) {
+      reader_.take_raw([&](const transport::RawSample& raw) {
+        tap_(raw);
+        auto m = std::make_shared<T>();
+        try {
+          transport::xcdr1::decode(raw.data, raw.size, *m);
+        } catch (const transport::xcdr1::DecodeError&) {
+          return;  // the tap has recorded it; a payload that is not a T is never filed
+        }
+        sink(ReceivedFrame{message_key(*m), m->header.step, m->header.producer_id, m->header.run_id, m->header.stamp_ns,
+                           std::move(m)});
+      });
+      return;
+    }
     reader_.take_each([&](const T& m) {
       sink(ReceivedFrame{message_key(m), m.header.step, m.header.producer_id, m.header.run_id, m.header.stamp_ns,
                          std::make_shared<const T>(m)});
     });
   }
   transport::ReaderStatus status() override { return reader_.status(); }
+  void set_tap(RawTap tap) override { tap_ = std::move(tap); }
 
  private:
   transport::Reader<T> reader_;
+  RawTap tap_;
+};
+
+/// A topic that is only tapped (recorded), never filed into an input slot.
+class RawTopicInput final : public TopicInputBase {
+ public:
+  RawTopicInput(std::unique_ptr<transport::ErasedReader> reader, RawTap tap)
+      : reader_(std::move(reader)), tap_(std::move(tap)) {}
+  void poll(const std::function<void(ReceivedFrame&&)>&) override { reader_->take_raw(tap_, SIZE_MAX); }
+  transport::ReaderStatus status() override { return reader_->status(); }
+  void set_tap(RawTap tap) override { tap_ = std::move(tap); }
+
+ private:
+  std::unique_ptr<transport::ErasedReader> reader_;
+  RawTap tap_;
 };
 
 struct InputSlot {
@@ -147,6 +183,9 @@ class OutputBase {
   virtual ~OutputBase() = default;
   std::string topic;
   Schedule frames;
+  /// Samples written so far per instance key (message_key), so a recorder's file can be
+  /// checked against what the producers wrote.
+  std::map<uint32_t, uint64_t> written;
 };
 
 template <FramedMessage T>
@@ -196,8 +235,35 @@ class PortSet {
     return OutputHandle<T>{outputs_.size() - 1};
   }
 
+  /// Hands every sample of `topic` to `tap` as its wire payload (transport::RawSample). A
+  /// topic the component also reads keeps one reader, which then takes raw payloads and decodes
+  /// them for filing; declare the inputs first. `history_depth` > 0 deepens this reader's
+  /// KEEP_LAST history (a recorder of a topic whose profile keeps only the latest sample).
+  void tap(const std::string& topic, const transport::TypeOps& ops, RawTap tap, int32_t history_depth = 0) {
+    auto it = topic_inputs_.find(topic);
+    if (it != topic_inputs_.end()) {
+      if (history_depth > 0) throw std::logic_error("tap " + topic + ": a deeper history needs its own reader (no input)");
+      it->second->set_tap(std::move(tap));
+      return;
+    }
+    transport::QosProfile profile = qos_(topic);
+    if (history_depth > 0 && profile.history == transport::HistoryKind::KeepLast) {
+      profile.history_depth = std::max(profile.history_depth, history_depth);
+      if (profile.max_samples_per_instance != transport::kUnlimited)
+        profile.max_samples_per_instance = std::max(profile.max_samples_per_instance, history_depth);
+      if (profile.max_samples != transport::kUnlimited) profile.max_samples = transport::kUnlimited;
+    }
+    auto reader = participant_.create_reader_erased(transport::TopicSpec{topic, ops.type_name}, ops, profile);
+    topic_inputs_.emplace(topic, std::make_unique<RawTopicInput>(std::move(reader), std::move(tap)));
+    topic_order_.push_back(topic);
+  }
+
   RunMode mode() const { return mode_; }
+  /// Signalled when any reader of the participant has data (for a component that drains its
+  /// taps after the run, the recorder's finish()).
+  transport::Notifier& participant_notifier() { return participant_.notifier(); }
   std::vector<InputSlot>& slots() { return slots_; }
+  const std::vector<std::unique_ptr<OutputBase>>& outputs() const { return outputs_; }
   std::vector<std::unique_ptr<OutputBase>>& outputs() { return outputs_; }
   /// Topic readers in the order the component declared them (a fixed poll order).
   TopicInputBase& topic_input(const std::string& topic) { return *topic_inputs_.at(topic); }
@@ -251,6 +317,7 @@ class StepIO {
     sample.header.run_id = run_id_;
     sample.header.stamp_ns = stamp_for(step);
     static_cast<Output<T>&>(base).writer.write(sample);
+    ++base.written[message_key(sample)];
   }
 
   // executor side

@@ -75,6 +75,8 @@ class Executor {
   void add(const RosterMember& member, std::unique_ptr<Component> component);
   /// The hosted component with this id (for the app layer to read results after the run).
   Component* component(uint32_t component_id);
+  /// Its ports (after the run: what each output wrote, per key).
+  const PortSet* ports(uint32_t component_id) const;
 
   RunResult run();
 

@@ -1,0 +1,252 @@
+// `tandem replay FILE`: republishes a recording on either vendor.
+//
+// Pace: the recorded pace (--rate 1, the default), a factor (--rate X), or as fast as possible
+// in log-time order (--asap; in lock-step recordings log time is step x 1 ms, so this is step
+// order). --paced-by NAMES replays into live lock-step components: their own outputs and
+// Progress are not replayed, and a frame of step s waits until every named member has
+// completed s - 1 - --window (as the lock-step window holds any producer), so none of the
+// consumers' KEEP_LAST histories can overflow. Filters: --topics, --exclude-topics, and a time
+// range --start-s/--end-s (seconds of log time from the first message).
+//
+// The recorded payloads are decoded with the neutral XCDR1 decoder (tandem/transport/xcdr1.hpp)
+// and written through the typed path; since every type is @final XCDR1, the vendor puts the
+// recorded body back on the wire byte for byte (tests/transport/raw_sample_test.cpp, and the
+// replay tests compare what an external subscriber of the other vendor records).
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <thread>
+
+#include "tandem/recorder/mcap.hpp"
+#include "tandem/runtime/component.hpp"
+#include "tandem/transport/qos_loader.hpp"
+#include "tandem/transport/topic_types.hpp"
+#include "verb.hpp"
+
+namespace tandem::app {
+
+namespace {
+
+struct ReplayArgs {
+  std::string file;
+  std::optional<std::string> dds;
+  uint32_t domain = 0;
+  double rate = 1.0;
+  bool asap = false;
+  std::vector<std::string> topics, exclude;
+  std::optional<double> start_s, end_s;
+  std::vector<std::string> paced_by;
+  int64_t window = 16;
+  std::optional<std::string> mode;
+  double linger_s = 1.0;
+  double timeout_s = 60.0;
+};
+
+struct Channel {
+  std::string topic;
+  bool skip = false;
+  std::function<void(const uint8_t*, std::size_t)> write;
+  std::function<int64_t(const uint8_t*, std::size_t)> step_of;             // -1: no FrameHeader
+  std::function<int64_t(const uint8_t*, std::size_t)> progress_component;  // Progress only
+  std::unique_ptr<transport::ErasedWriter> writer;
+};
+
+struct Msg {
+  uint64_t log_time;
+  uint16_t channel;
+  std::vector<uint8_t> data;
+};
+
+int replay(const ReplayArgs& a) {
+  const recorder::McapReader r = recorder::McapReader::open(a.file);
+  std::string mode_text = a.mode.value_or("");
+  std::map<std::string, uint32_t> roster;  // name -> component id (from the recorded RunConfig)
+  for (const auto& m : r.metadata())
+    if (m.name == "recording" && mode_text.empty() && m.values.count("mode")) mode_text = m.values.at("mode");
+  const auto mode = transport::parse_run_mode(mode_text.empty() ? "lockstep" : mode_text);
+  if (!mode) throw std::runtime_error(a.file + ": recording metadata mode '" + mode_text + "' is neither lockstep nor async");
+  const transport::Vendor vendor = a.dds ? *transport::parse_vendor(*a.dds) : transport::vendor_from_env(transport::Vendor::CycloneDds);
+  const transport::TopicTable& table = transport::default_topic_table();
+  const transport::QosProfiles& profiles = transport::default_qos_profiles();
+
+  transport::ParticipantOptions po;
+  po.vendor = vendor;
+  po.domain_id = a.domain;
+  po.name = "tandem-replay";
+  auto participant = transport::make_participant(po);
+
+  std::map<uint16_t, Channel> channels;
+  for (const auto& [id, c] : r.channels()) {
+    Channel ch;
+    ch.topic = c.topic;
+    const bool chosen = a.topics.empty() || std::find(a.topics.begin(), a.topics.end(), c.topic) != a.topics.end();
+    const bool excluded = std::find(a.exclude.begin(), a.exclude.end(), c.topic) != a.exclude.end();
+    ch.skip = !chosen || excluded;
+    const auto s = r.schemas().find(c.schema_id);
+    if (!ch.skip) {
+      if (s == r.schemas().end()) throw std::runtime_error(a.file + ": channel '" + c.topic + "' has no schema; cannot replay it");
+      if (c.message_encoding != "cdr") throw std::runtime_error(a.file + ": channel '" + c.topic + "' is not cdr");
+      const transport::TopicInfo* info = table.find(c.topic);
+      const bool ok = transport::with_topic_type(s->second.name, [&](auto tag) {
+        using T = typename decltype(tag)::type;
+        const transport::QosProfile q =
+            info ? table.qos(c.topic, *mode, profiles) : table.qos(table.by_type(T::kTypeName).at(0)->name, *mode, profiles);
+        ch.writer = participant->create_writer_erased(transport::TopicSpec{c.topic, T::kTypeName}, transport::TypeOps::of<T>(), q);
+        transport::ErasedWriter* w = ch.writer.get();
+        ch.write = [w](const uint8_t* d, std::size_t n) {
+          T m;
+          transport::xcdr1::decode(d, n, m);
+          w->write(&m);
+        };
+        ch.step_of = [](const uint8_t* d, std::size_t n) -> int64_t {
+          if constexpr (runtime::FramedMessage<T>) {
+            T m;
+            transport::xcdr1::decode(d, n, m);
+            return static_cast<int64_t>(m.header.step);
+          }
+          return -1;
+        };
+        if constexpr (std::is_same_v<T, msg::Progress>)
+          ch.progress_component = [](const uint8_t* d, std::size_t n) -> int64_t {
+            msg::Progress m;
+            transport::xcdr1::decode(d, n, m);
+            return m.component_id;
+          };
+      });
+      if (!ok) throw std::runtime_error(a.file + ": channel '" + c.topic + "' has type '" + s->second.name + "', which is no tandem topic type");
+    }
+    channels.emplace(id, std::move(ch));
+  }
+
+  std::vector<Msg> msgs;
+  uint64_t first = UINT64_MAX;
+  r.for_each_message([&](const recorder::MessageView& m) { first = std::min(first, m.log_time); });
+  r.for_each_message([&](const recorder::MessageView& m) {
+    const auto& ch = channels.at(m.channel_id);
+    // The roster, for --paced-by, from the recorded RunConfig.
+    if (ch.topic == "tandem/run_config") {
+      msg::RunConfig rc;
+      try {
+        transport::xcdr1::decode(m.data, m.size, rc);
+        for (const auto& e : rc.roster) roster[e.name] = e.component_id;
+      } catch (const transport::xcdr1::DecodeError&) {
+      }
+    }
+    if (ch.skip) return;
+    const double t = static_cast<double>(m.log_time - first) * 1e-9;
+    if ((a.start_s && t < *a.start_s) || (a.end_s && t > *a.end_s)) return;
+    msgs.push_back({m.log_time, m.channel_id, std::vector<uint8_t>(m.data, m.data + m.size)});
+  });
+  std::stable_sort(msgs.begin(), msgs.end(), [](const Msg& x, const Msg& y) { return x.log_time < y.log_time; });
+
+  std::set<uint32_t> live;
+  for (const auto& name : a.paced_by) {
+    const auto it = roster.find(name);
+    if (it == roster.end()) throw std::runtime_error("--paced-by " + name + ": no such member in the recording's RunConfig roster");
+    live.insert(it->second);
+  }
+  transport::Reader<msg::Progress> progress;
+  std::map<uint32_t, msg::Progress> live_progress;
+  if (!live.empty())
+    progress = participant->create_reader<msg::Progress>("tandem/progress", table.qos("tandem/progress", *mode, profiles));
+  auto poll_progress = [&] {
+    progress.take_each([&](const msg::Progress& p) {
+      if (!live.count(p.component_id)) return;
+      if (p.state == msg::ProgressState::PROGRESS_ABORT)
+        throw std::runtime_error("live member " + std::to_string(p.component_id) + " aborted: " + p.reason);
+      live_progress[p.component_id] = p;
+    });
+  };
+  auto slowest_live = [&]() -> int64_t {
+    int64_t s = INT64_MAX;
+    for (uint32_t id : live) {
+      const auto it = live_progress.find(id);
+      if (it == live_progress.end()) return -2;
+      if (it->second.state != msg::ProgressState::PROGRESS_DONE) s = std::min(s, it->second.last_completed_step);
+    }
+    return s;
+  };
+
+  std::cerr << "replay: " << msgs.size() << " messages on " << transport::to_string(vendor) << " domain " << a.domain
+            << (a.asap ? ", as fast as possible" : ", rate " + std::to_string(a.rate))
+            << (live.empty() ? "" : ", paced by " + std::to_string(live.size()) + " live member(s)") << "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t sent = 0;
+  for (const Msg& m : msgs) {
+    Channel& ch = channels.at(m.channel);
+    if (ch.progress_component && live.count(static_cast<uint32_t>(ch.progress_component(m.data.data(), m.data.size())))) continue;
+    if (!live.empty()) {
+      const int64_t step = ch.step_of(m.data.data(), m.data.size());
+      auto waited_since = std::chrono::steady_clock::now();
+      while (step >= 0) {
+        poll_progress();
+        const int64_t slowest = slowest_live();
+        if (step - 1 - a.window <= slowest || (slowest == -2 && step - 1 - a.window < 0)) break;
+        if (std::chrono::steady_clock::now() - waited_since > std::chrono::duration<double>(a.timeout_s))
+          throw std::runtime_error("replay: no progress of the live members for " + std::to_string(a.timeout_s) + " s at step " + std::to_string(step));
+        const uint64_t gen = participant->notifier().generation();
+        participant->notifier().wait_for(gen, std::chrono::milliseconds(5));
+      }
+    } else if (!a.asap) {
+      // Absolute deadlines from the first message: no drift from accumulated sleeps.
+      std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(static_cast<double>(m.log_time - msgs.front().log_time) * 1e-9 / a.rate)));
+    }
+    ch.write(m.data.data(), m.data.size());
+    ++sent;
+  }
+  // Give reliable readers time to get the last samples; with live members, until they are done.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(live.empty() ? a.linger_s : a.timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (!live.empty()) {
+      poll_progress();
+      if (std::all_of(live.begin(), live.end(), [&](uint32_t id) {
+            return live_progress.count(id) && live_progress[id].state == msg::ProgressState::PROGRESS_DONE;
+          }))
+        break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::cerr << "replay: " << sent << " messages sent in "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+  return 0;
+}
+
+}  // namespace
+
+Verb add_replay_verb(CLI::App& app) {
+  auto a = std::make_shared<ReplayArgs>();
+  auto* cmd = app.add_subcommand("replay", "republish an MCAP recording on a DDS domain");
+  cmd->add_option("FILE", a->file, "the .mcap file")->required();
+  cmd->add_option("--dds", a->dds, "fastdds or cyclonedds (default: $TANDEM_DDS, else cyclonedds)")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds", "local"}));
+  cmd->add_option("--domain", a->domain, "DDS domain id")->check(CLI::Range(0, 232));
+  cmd->add_option("--rate", a->rate, "pace factor: 1 = the recorded pace, 2 = twice as fast")->check(CLI::PositiveNumber);
+  cmd->add_flag("--asap", a->asap, "as fast as possible, in log-time (lock-step: step) order");
+  cmd->add_option("--topics", a->topics, "replay only these topics")->delimiter(',');
+  cmd->add_option("--exclude-topics", a->exclude, "do not replay these topics")->delimiter(',');
+  cmd->add_option("--start-s", a->start_s, "skip messages before this many seconds of log time from the first");
+  cmd->add_option("--end-s", a->end_s, "stop after this many seconds of log time from the first");
+  cmd->add_option("--paced-by", a->paced_by, "live lock-step members (names in the recording's roster) to replay into")->delimiter(',');
+  cmd->add_option("--window", a->window, "with --paced-by: steps the replay may run ahead of the live members")->check(CLI::Range(0, 40));
+  cmd->add_option("--mode", a->mode, "lockstep or async QoS profiles (default: the recording's mode)")
+      ->check(CLI::IsMember({"lockstep", "async"}));
+  cmd->add_option("--linger-s", a->linger_s, "seconds to keep the writers after the last message");
+  cmd->add_option("--timeout-s", a->timeout_s, "with --paced-by: give up when the live members make no progress this long");
+  return {cmd, [a] {
+            try {
+              return replay(*a);
+            } catch (const recorder::McapError& e) {
+              std::cerr << "replay: " << e.what() << "\n";
+              return 1;
+            } catch (const std::exception& e) {
+              std::cerr << "replay: error: " << e.what() << "\n";
+              return 1;
+            }
+          }};
+}
+
+}  // namespace tandem::app

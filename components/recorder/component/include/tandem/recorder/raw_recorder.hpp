@@ -1,0 +1,75 @@
+// Turns raw DDS samples (transport::RawSample) into a Recording: one channel per topic of the
+// topic table (or a chosen subset), the MCAP timestamps of the run mode, and the instance key
+// of each sample for the per-key counts. Shared by the recorder component and `tandem record`.
+//
+// Timestamps (README "Recording"): in lock-step runs log_time is the simulated time of the
+// frame (header.step x 1 ms; ObstacleTrack: its stamp_ns), so a recording of a run is the same
+// on every placement and vendor up to the publish times; in async runs log_time is the
+// reception time (CLOCK_REALTIME). publish_time is the writer's DDS source timestamp, or
+// log_time when the transport has none (local).
+#pragma once
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tandem/recorder/recording.hpp"
+#include "tandem/transport/topics.hpp"
+#include "tandem/transport/transport.hpp"
+
+namespace tandem::recorder {
+
+struct RecorderConfig {
+  std::string path;                  // final file name; written as <path>.active until closed
+  WriterOptions writer;
+  transport::RunMode mode = transport::RunMode::Lockstep;
+  std::vector<std::string> topics;   // empty = every topic of the table
+  StringMap metadata;                // extra keys of the `recording` Metadata record
+  std::vector<MetadataRecord> extra_metadata;  // further Metadata records (run configuration, QoS file)
+  transport::Vendor vendor = transport::Vendor::Local;
+  uint32_t domain_id = 0;
+};
+
+/// What the recorder needs to know of one sample besides its bytes.
+struct SampleMeta {
+  std::string key;      // instance key text ("" unkeyed)
+  int64_t step = -1;    // header.step, or -1 for types without a FrameHeader
+  int64_t stamp_ns = 0; // header.stamp_ns (ObstacleTrack: stamp_ns)
+};
+
+class RawRecorder {
+ public:
+  struct Topic {
+    const transport::TopicInfo* info;
+    transport::TypeOps ops;
+    std::size_t channel;
+    std::function<SampleMeta(const uint8_t*, std::size_t)> meta;  // throws xcdr1::DecodeError
+  };
+
+  RawRecorder(const RecorderConfig& config, const transport::TopicTable& table, const transport::QosProfiles& profiles);
+  const std::vector<Topic>& topics() const { return topics_; }
+  /// Records one sample of topics()[i]; `now_mono_ns` only decides when a chunk is flushed.
+  void on_sample(std::size_t i, const transport::RawSample& raw, int64_t now_mono_ns);
+  void tick(int64_t now_mono_ns) { recording_.tick(now_mono_ns); }
+  void close(const StringMap& extra = {}) { recording_.close(extra); }
+  const Recording& recording() const { return recording_; }
+  std::vector<std::string> topic_names() const;
+
+ private:
+  RecorderConfig config_;
+  Recording recording_;
+  std::vector<Topic> topics_;
+};
+
+/// The instance-key text of the first @key field of `type_name` from its value (as producers count).
+std::string key_text(bool keyed, uint32_t key);
+
+/// Counts files: one JSON object {"topic": {"key": n}} per producer component or recording.
+void write_counts(const std::string& path, const TopicKeyCounts& counts);
+TopicKeyCounts read_counts(const std::string& path);
+
+/// CLOCK_MONOTONIC and CLOCK_REALTIME in ns (the shell reads the clocks, the core never does).
+int64_t mono_now_ns();
+int64_t real_now_ns();
+
+}  // namespace tandem::recorder

@@ -1,0 +1,56 @@
+// The recorder component (kind "recorder"): records the run's DDS traffic into an MCAP file.
+//
+// Consumes: every topic of idl/topics.json (or the deployment's "topics" subset) as wire
+// payloads, through taps on its readers (runtime::PortSet::tap); tandem/progress with a deep
+// reader (the Progress profile keeps only the latest sample per member, and the file must hold
+// every batch of step digests). Produces: no topic; the file `settings.file` (default
+// <run_dir>/run.mcap), written as .active and renamed at finish().
+//
+// Lock-step: a roster member like the others. It reads, at every step k, the 1 kHz frames of
+// step k (vehicle states; hook states, load forces and the payload when a cable is in the run)
+// and completes k only then, so the flow-control window holds every writer at most
+// window_steps ahead of what it has recorded: nothing is overwritten before it is taken. Its
+// digest covers the steps of those frames (deterministic). After the run, finish() takes what
+// is still in flight (the last step's frames, the DONE Progress) until the recorded counts equal
+// the producers' (single process) or nothing new arrived for 0.5 s, then closes the file.
+#pragma once
+#include <memory>
+#include <optional>
+
+#include "tandem/recorder/raw_recorder.hpp"
+#include "tandem/runtime/component.hpp"
+
+namespace tandem::recorder {
+
+class RecorderComponent final : public runtime::Component {
+ public:
+  explicit RecorderComponent(const runtime::ComponentContext& ctx);
+  void declare_ports(runtime::PortSet& ports) override;
+  void initialize(runtime::StepIO& io) override;
+  void step(runtime::StepIO& io) override;
+  uint64_t digest() const override { return digest_; }
+
+  /// Takes the samples still in flight, then closes the file (see the header comment).
+  /// `expected`: the producers' counts when they are all known here; returns the differences
+  /// (empty = complete). Throws McapError on a write error.
+  std::vector<std::string> finish(const TopicKeyCounts* expected);
+  const Recording& recording() const { return recorder_->recording(); }
+  const std::string& path() const { return config_.path; }
+  std::vector<std::string> topic_names() const { return recorder_->topic_names(); }
+
+ private:
+  RecorderConfig config_;
+  std::unique_ptr<RawRecorder> recorder_;
+  runtime::PortSet* ports_ = nullptr;
+  std::vector<runtime::InputHandle<msg::VehicleState>> vehicles_;
+  std::vector<runtime::InputHandle<msg::HookState>> hooks_;
+  std::vector<runtime::InputHandle<msg::LoadForce>> forces_;
+  std::optional<runtime::InputHandle<msg::PayloadState>> payload_;
+  bool has_vehicles_ = false, has_cable_ = false;
+  uint64_t digest_ = 0;
+  bool finished_ = false;
+};
+
+void register_recorder_component(runtime::ComponentRegistry& reg);
+
+}  // namespace tandem::recorder

@@ -1,0 +1,69 @@
+#include "tandem/recorder/recording.hpp"
+
+#include <algorithm>
+
+#include "tandem/recorder/schemas.hpp"
+
+namespace tandem::recorder {
+
+Recording::Recording(const std::string& path, const WriterOptions& options, const StringMap& recording_metadata)
+    : writer_(std::make_unique<McapWriter>(path, options)) {
+  writer_->write_metadata("recording", recording_metadata);
+}
+
+std::size_t Recording::add_topic(const std::string& topic, const std::string& type_name,
+                                 const StringMap& channel_metadata) {
+  const std::string_view text = schema_text(type_name);
+  if (text.empty()) throw McapError(writer_->path() + ": topic '" + topic + "': type '" + type_name + "' has no schema text");
+  const uint16_t schema = writer_->add_schema(type_name, "omgidl", std::string(text));
+  StringMap md = channel_metadata;
+  md["dds.type_name"] = type_name;
+  topics_.push_back({topic, writer_->add_channel(schema, topic, "cdr", md)});
+  return topics_.size() - 1;
+}
+
+void Recording::record(std::size_t topic, const std::string& key, const uint8_t* data, std::size_t size,
+                       uint64_t log_time_ns, uint64_t publish_time_ns, int64_t now_mono_ns) {
+  Topic& t = topics_.at(topic);
+  writer_->write_message(t.channel, ++t.sequence, log_time_ns, publish_time_ns, data, size, now_mono_ns);
+  ++counts_[{t.name, key}];
+}
+
+void Recording::close(const StringMap& extra) {
+  if (closed_) return;
+  closed_ = true;
+  StringMap stats = extra;
+  stats["invalid_samples"] = std::to_string(invalid_);
+  stats["dropped_total"] = "0";  // nothing is queued: every sample taken is written
+  stats["closed_cleanly"] = "true";
+  stats["message_count"] = std::to_string(writer_->statistics().message_count);
+  for (const auto& [tk, n] : counts_) stats["count." + tk.first + (tk.second.empty() ? "" : "#" + tk.second)] = std::to_string(n);
+  writer_->write_metadata("recording_stats", stats);
+  writer_->close();
+}
+
+std::vector<std::string> compare_counts(const TopicKeyCounts& written, const TopicKeyCounts& recorded,
+                                        const std::vector<std::string>& recorded_topics) {
+  std::vector<std::string> diffs;
+  auto in_scope = [&](const std::string& t) {
+    return std::find(recorded_topics.begin(), recorded_topics.end(), t) != recorded_topics.end();
+  };
+  auto name = [](const std::pair<std::string, std::string>& tk) {
+    return tk.first + (tk.second.empty() ? "" : " key " + tk.second);
+  };
+  for (const auto& [tk, n] : written) {
+    if (!in_scope(tk.first)) continue;
+    const auto it = recorded.find(tk);
+    const uint64_t got = it == recorded.end() ? 0 : it->second;
+    if (got != n) diffs.push_back(name(tk) + ": producers wrote " + std::to_string(n) + ", recorded " + std::to_string(got));
+  }
+  auto produced = [&](const std::string& t) {
+    return std::any_of(written.begin(), written.end(), [&](const auto& kv) { return kv.first.first == t; });
+  };
+  for (const auto& [tk, n] : recorded)
+    if (in_scope(tk.first) && produced(tk.first) && !written.count(tk))
+      diffs.push_back(name(tk) + ": recorded " + std::to_string(n) + ", but no producer of this run wrote it");
+  return diffs;
+}
+
+}  // namespace tandem::recorder
