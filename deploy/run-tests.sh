@@ -5,6 +5,9 @@ set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$repo/deploy/build.sh"
 build="${TANDEM_BUILD_DIR:-$repo/build}"
+# The MCAP validation tests read recordings with the official npm libraries (tests/mcap,
+# pinned by its package-lock.json).
+if command -v npm >/dev/null; then (cd "$repo/tests/mcap" && npm ci --no-audit --no-fund --loglevel=error); fi
 cd "$build"
 start=$(date +%s)
 ctest --output-on-failure -j "${TANDEM_TEST_JOBS:-2}" -LE soak "$@"

@@ -263,3 +263,40 @@ TEST(McapCore, MutatedAtManyOffsetsGivesErrorsNotCrashes) {
   EXPECT_GT(errors, 40);
   std::cout << "mutations: " << errors << " refused, " << reads << " read (bytes the checks cannot see: payload bytes of uncompressed fields, sequence numbers, times)\n";
 }
+
+// A full disk (recording.md 5.7): the write error names the cause, the file is cut back to its
+// last complete chunk and closed validly. Needs a small file system: full_disk.sh mounts a
+// tmpfs in a private mount namespace and passes it in TANDEM_SMALL_FS.
+TEST(McapFullDisk, WriteErrorLeavesAValidFileUpToTheLastChunk) {
+  const char* dir = std::getenv("TANDEM_SMALL_FS");
+  if (!dir) GTEST_SKIP() << "TANDEM_SMALL_FS not set: no small file system could be mounted (run via full_disk.sh as root)";
+  const fs::path path = fs::path(dir) / "full.mcap";
+  WriterOptions opt;
+  opt.compression = Compression::None;
+  opt.chunk_target_bytes = 32 * 1024;
+  std::mt19937 rng(3);
+  std::vector<uint8_t> payload(1000);
+  uint64_t written = 0;
+  std::string error;
+  {
+    McapWriter w(path.string(), opt);
+    const uint16_t c = w.add_channel(0, "x", "cdr", {});
+    try {
+      for (uint64_t i = 0; i < 100'000; ++i) {  // far more than the file system holds
+        for (auto& b : payload) b = static_cast<uint8_t>(rng());
+        w.write_message(c, 0, i + 1, i + 1, payload.data(), payload.size(), 0);
+        ++written;
+      }
+      w.close();
+    } catch (const McapError& e) {
+      error = e.what();
+    }
+  }
+  ASSERT_FALSE(error.empty()) << "the file system never filled up";
+  EXPECT_NE(error.find("No space left"), std::string::npos) << error;
+  EXPECT_NE(error.find("closed as"), std::string::npos) << error;
+  const McapReader r = McapReader::open(path.string());
+  EXPECT_GT(r.statistics().message_count, 0u);
+  EXPECT_LE(r.statistics().message_count, written);
+  std::cout << error << "\nkept " << r.statistics().message_count << " of " << written << " messages\n";
+}

@@ -419,8 +419,11 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       if (!diffs.empty()) return 2;
       uint64_t total = 0;
       for (const auto& [tk, n] : recorded) total += n;
-      std::cerr << "launch: recording complete: every producer's count per topic and key recorded (" << total
-                << " messages)\n";
+      const fs::path file = a.record->empty() ? fs::path(a.runs_dir) / name / "run.mcap" : fs::path(*a.record);
+      std::error_code ec;
+      const auto bytes = fs::file_size(file, ec);
+      std::cerr << "launch: recording complete: every producer's count per topic and key recorded\n"
+                << "launch: recorded " << file.string() << ": " << (ec ? 0 : bytes) << " bytes, " << total << " messages\n";
     }
     return 0;
   } catch (const std::exception& e) {

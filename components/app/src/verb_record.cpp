@@ -61,6 +61,7 @@ int record(const RecordArgs& a) {
     // Progress keeps only the latest sample per member; the file should hold every batch.
     if (t.info->name == "tandem/progress" && q.history == transport::HistoryKind::KeepLast) {
       q.history_depth = std::max(q.history_depth, 4096);
+      q.durability_service_depth = q.history_depth;  // Fast DDS requires them equal
       q.max_samples = q.max_samples_per_instance = transport::kUnlimited;
     }
     readers.push_back(participant->create_reader_erased(t.info->spec(), t.ops, q));

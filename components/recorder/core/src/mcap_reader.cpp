@@ -2,6 +2,7 @@
 // opcodes and trailing fields are skipped) and checks everything else it can: magic at both
 // ends, record bounds, chunk CRCs and sizes, the summary CRC, definitions before use, and that
 // the summary's statistics match the messages found. Every error names the file and offset.
+#include <filesystem>
 #include <fstream>
 
 #include "mcap_format.hpp"
@@ -367,8 +368,11 @@ RecoverResult recover(const std::string& input, const std::string& output) {
   WriterOptions opt;
   opt.library = r.library().empty() ? "tandem-recorder (recovered)" : r.library();
   opt.flush_interval_ns = INT64_MAX;  // chunks by size only
-  // The output is written as <output>.active and renamed, like a recording.
-  McapWriter w(res.output_path, opt);
+  // Written under a temporary name (the default output's own .active name is the input) and
+  // renamed once complete, so no half-written output is ever left under the final name.
+  const std::string temp = res.output_path + ".recovering";
+  std::filesystem::remove(temp + ".active");
+  McapWriter w(temp, opt);
   std::map<uint16_t, uint16_t> schema_ids, channel_ids;
   for (const auto& [id, s] : r.schemas()) schema_ids[id] = w.add_schema(s.name, s.encoding, s.data);
   for (const auto& [id, c] : r.channels()) {
@@ -385,6 +389,9 @@ RecoverResult recover(const std::string& input, const std::string& output) {
   w.write_metadata("recovery", {{"source", input},
                                 {"bytes_discarded", std::to_string(r.file_size() - r.good_prefix_bytes())}});
   w.close();
+  std::error_code ec;
+  std::filesystem::rename(temp, res.output_path, ec);
+  if (ec) throw McapError(temp + ": rename to " + res.output_path + " failed: " + ec.message());
   res.chunks = w.statistics().chunk_count;
   res.bytes_discarded = r.complete() ? 0 : r.file_size() - r.good_prefix_bytes();
   return res;

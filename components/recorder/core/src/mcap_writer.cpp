@@ -19,6 +19,7 @@ struct McapWriter::Impl {
   bool closed = false;
   bool finishing_after_failure = false;
   uint64_t good_pos = 0;  // end of the last complete chunk group (or of the header)
+  Statistics good_stats;  // the statistics of the file up to good_pos
   // open chunk
   std::string records;
   std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> index;  // channel -> (log_time, offset)
@@ -118,6 +119,7 @@ void McapWriter::fail_and_close(const std::string& why) {
   if (::ftruncate(impl_->fd, static_cast<off_t>(impl_->good_pos)) == 0 &&
       ::lseek(impl_->fd, static_cast<off_t>(impl_->good_pos), SEEK_SET) >= 0) {
     pos_ = impl_->good_pos;
+    stats_ = impl_->good_stats;  // the lost chunk's messages are not in the file
     impl_->failed = false;
     impl_->records.clear();
     impl_->index.clear();
@@ -167,13 +169,14 @@ void McapWriter::write_metadata(const std::string& name, const StringMap& values
   const uint64_t offset = pos_;
   write_out(b);
   impl_->good_pos = pos_;
+  ++stats_.metadata_count;
+  impl_->good_stats = stats_;
   Out mi{impl_->metadata_indexes};
   const auto at2 = mi.begin_record(fmt::kMetadataIndex);
   mi.u64(offset);
   mi.u64(b.size());
   mi.str(name);
   mi.end_record(at2);
-  ++stats_.metadata_count;
 }
 
 void McapWriter::write_message(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns, uint64_t publish_time_ns,
@@ -278,6 +281,7 @@ void McapWriter::flush() {
   ci.u64(m.records.size());
   ci.end_record(at3);
   ++stats_.chunk_count;
+  m.good_stats = stats_;
   m.records.clear();
   m.index.clear();
   m.chunk_start = UINT64_MAX;

@@ -249,6 +249,7 @@ class PortSet {
     transport::QosProfile profile = qos_(topic);
     if (history_depth > 0 && profile.history == transport::HistoryKind::KeepLast) {
       profile.history_depth = std::max(profile.history_depth, history_depth);
+      profile.durability_service_depth = profile.history_depth;  // Fast DDS requires them equal
       if (profile.max_samples_per_instance != transport::kUnlimited)
         profile.max_samples_per_instance = std::max(profile.max_samples_per_instance, history_depth);
       if (profile.max_samples != transport::kUnlimited) profile.max_samples = transport::kUnlimited;
