@@ -55,7 +55,6 @@ bool same(const ChannelInfo& a, const ChannelInfo& b) {
 // definitions, chunks, metadata and counts into the reader. Stops at DataEnd; at a truncated or
 // corrupt record it throws, or, if `allow_truncated`, stops and remembers the good prefix.
 struct Walker {
-  McapReader* r;
   const std::vector<uint8_t>& bytes;
   const std::string& path;
   std::map<uint16_t, SchemaInfo>& schemas;
@@ -238,7 +237,7 @@ void McapReader::scan_data(bool allow_truncated) {
     throw McapError(path_ + ": no Footer and trailing magic at the end (" + std::to_string(b.size()) +
                     " bytes): the file is truncated or still being written; try `tandem record recover " + path_ + "`");
 
-  Walker w{this, b, path_, schemas_, channels_, true, &chunks_, &metadata_, &stats_, &good_prefix_};
+  Walker w{b, path_, schemas_, channels_, true, &chunks_, &metadata_, &stats_, &good_prefix_};
   data_end_ = w.walk(data_start, allow_truncated, {});
   complete_ = false;
   if (!footer_ok) return;
@@ -348,7 +347,7 @@ void McapReader::for_each_message(const std::function<void(const MessageView&)>&
   std::map<uint16_t, SchemaInfo> schemas;
   std::map<uint16_t, ChannelInfo> channels;
   uint64_t dummy = 0;
-  Walker w{const_cast<McapReader*>(this), bytes_, path_, schemas, channels, false, nullptr, nullptr, nullptr, &dummy};
+  Walker w{bytes_, path_, schemas, channels, false, nullptr, nullptr, nullptr, &dummy};
   uint64_t hlen;
   std::memcpy(&hlen, &bytes_[9], 8);
   // Truncated files were accepted at open(); walk them up to the same stop point.

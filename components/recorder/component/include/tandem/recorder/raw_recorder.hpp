@@ -61,7 +61,7 @@ class RawRecorder {
   std::vector<Topic> topics_;
 };
 
-/// The instance-key text of the first @key field of `type_name` from its value (as producers count).
+/// The instance-key text of a sample's first @key field (runtime::message_key), as producers count it.
 std::string key_text(bool keyed, uint32_t key);
 
 /// Counts files: one JSON object {"topic": {"key": n}} per producer component or recording.
