@@ -248,7 +248,21 @@ int run_here(const RunArgs& a) {
     display.finish();
     for (auto& [id, f] : digest_files) f.close();
     int record_failure = 0;
-    if (a.record && result.exit_code == 0) {
+    const bool has_recorder = std::any_of(deploy.components.begin(), deploy.components.end(),
+                                          [](const ComponentSpec& c) { return c.kind == "recorder"; });
+    if (has_recorder && result.exit_code != 0) {
+      // An aborted run still leaves a valid file of what was recorded (no draining: the abort
+      // must end within the lease).
+      for (const auto& cname : proc->components)
+        if (auto* rec = dynamic_cast<recorder::RecorderComponent*>(exec.component(deploy.component(cname).component_id))) {
+          try {
+            rec->close_now("aborted: " + result.message);
+          } catch (const std::exception& e) {
+            std::cerr << pfx << "recorder: " << e.what() << "\n";
+          }
+        }
+    }
+    if (has_recorder && result.exit_code == 0) {
       // The producers' counts (one file per process), and the recorder's check against them:
       // here when the whole run is in this process, else by tandem launch after every process.
       const recorder::TopicKeyCounts written = written_counts(exec, deploy, *proc);
@@ -405,7 +419,7 @@ int launch(const RunArgs& a, const std::string& self_exe) {
         std::cerr << "launch:   " << c.process << " " << describe_exit(c.status) << "\n";
       return 2;
     }
-    if (a.record) {
+    if (std::any_of(deploy.components.begin(), deploy.components.end(), [](const ComponentSpec& c) { return c.kind == "recorder"; })) {
       // Every process wrote what its producers wrote; the recorder what it recorded.
       const fs::path counts = fs::path(a.runs_dir) / name / "counts";
       recorder::TopicKeyCounts written;
@@ -419,7 +433,7 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       if (!diffs.empty()) return 2;
       uint64_t total = 0;
       for (const auto& [tk, n] : recorded) total += n;
-      const fs::path file = a.record->empty() ? fs::path(a.runs_dir) / name / "run.mcap" : fs::path(*a.record);
+      const fs::path file = !a.record || a.record->empty() ? fs::path(a.runs_dir) / name / "run.mcap" : fs::path(*a.record);
       std::error_code ec;
       const auto bytes = fs::file_size(file, ec);
       std::cerr << "launch: recording complete: every producer's count per topic and key recorded\n"

@@ -112,6 +112,12 @@ std::vector<std::string> RecorderComponent::finish(const TopicKeyCounts* expecte
   return diffs;
 }
 
+void RecorderComponent::close_now(const std::string& why) {
+  if (finished_) return;
+  finished_ = true;
+  recorder_->close({{"end_time_ns", std::to_string(real_now_ns())}, {"run", why.substr(0, 500)}});
+}
+
 void register_recorder_component(runtime::ComponentRegistry& reg) {
   reg.add("recorder", [](const runtime::ComponentContext& ctx) { return std::make_unique<RecorderComponent>(ctx); });
 }

@@ -118,10 +118,9 @@ struct TypeOps {
   void (*destroy)(void*);
   /// The instance key: the bytes of the @key fields in IDL order (empty for unkeyed types).
   std::string (*key)(const void*);
-  /// The sample's wire payload (XCDR1, encapsulation header included; tandem/transport/xcdr1.hpp).
+  /// The sample's wire payload (XCDR1, encapsulation header included; tandem/transport/xcdr1.hpp),
+  /// for backends that never serialise (local) when a reader asks for raw samples.
   void (*to_cdr)(const void*, std::vector<uint8_t>&);
-  /// A wire payload back into the project struct; throws xcdr1::DecodeError naming the field.
-  void (*from_cdr)(const uint8_t*, std::size_t, void*);
 
   template <class T>
   static TypeOps of() {
@@ -137,8 +136,7 @@ struct TypeOps {
                      });
                      return k;
                    },
-                   [](const void* p, std::vector<uint8_t>& out) { xcdr1::encode(*static_cast<const T*>(p), out); },
-                   [](const uint8_t* d, std::size_t n, void* p) { xcdr1::decode(d, n, *static_cast<T*>(p)); }};
+                   [](const void* p, std::vector<uint8_t>& out) { xcdr1::encode(*static_cast<const T*>(p), out); }};
   }
 };
 

@@ -34,6 +34,8 @@ class RecorderComponent final : public runtime::Component {
   /// `expected`: the producers' counts when they are all known here; returns the differences
   /// (empty = complete). Throws McapError on a write error.
   std::vector<std::string> finish(const TopicKeyCounts* expected);
+  /// Closes the file at once, without draining (an aborted run); `why` goes into recording_stats.
+  void close_now(const std::string& why);
   const Recording& recording() const { return recorder_->recording(); }
   const std::string& path() const { return config_.path; }
   std::vector<std::string> topic_names() const { return recorder_->topic_names(); }

@@ -14,9 +14,9 @@
 // iteration k (step k + 1): a sequential dependency, as in Gauss-Seidel coupling; the consumer
 // then waits for the producer's iteration k.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <functional>
-#include <algorithm>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
