@@ -10,7 +10,8 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   liblz4-dev libzstd-dev
   cyclonedds-dev cyclonedds-tools
-  iproute2 procps
+  libxxhash-dev
+  iproute2 procps nftables
 )
 
 missing=()

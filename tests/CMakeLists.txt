@@ -9,6 +9,7 @@ set(tandem_test_dirs
   interop
   components
   integration
+  bench
   recorder
 )
 foreach(dir IN LISTS tandem_test_dirs)

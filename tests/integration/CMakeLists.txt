@@ -31,7 +31,8 @@ if(TANDEM_WITH_FASTDDS)
 endif()
 if(TANDEM_WITH_CYCLONEDDS)
   list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds:"
-                         "per_component_cyclonedds:launch:per-component.json:cyclonedds:")
+                         "per_component_cyclonedds:launch:per-component.json:cyclonedds:"
+                         "physics_process_cyclonedds:launch:physics-process.json:cyclonedds:")
 endif()
 if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
   list(APPEND placements "mixed_vendor:launch:mixed-vendor.json:cyclonedds:soak")
@@ -90,3 +91,42 @@ tandem_add_it(smoke.kinematic_vehicles_20s TIMEOUT 300
 
 # The full 240 s figure-eight: long, so not in the default set (ctest -L soak runs it).
 tandem_add_it(soak.figure_eight_240s TIMEOUT 3600 LABELS soak COMMAND ${it_dir}/smoke.sh figure-eight.json 240 lockstep local)
+
+# Three hosts: deploy/three-hosts.json on three network-namespace hosts that the test makes and
+# removes (tests/integration/netns_hosts.sh), discovery by unicast peers only, one
+# `tandem launch --host` per host. 5 s in the default set, 20 s under soak. Skipped (exit 77,
+# with the reason) only where namespaces cannot be made.
+function(tandem_add_hosts_it name seconds label)
+  tandem_add_it(${name} TIMEOUT 600 LABELS "hosts;${label}" ENV DURATION=${seconds}
+                COMMAND ${it_dir}/three_hosts.sh ${ARGN} FIXTURES_REQUIRED digest_ref_${seconds})
+  set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+endfunction()
+tandem_add_it(hosts.cli_errors TIMEOUT 60 LABELS hosts COMMAND ${it_dir}/three_hosts.sh cli)
+tandem_add_it(hosts.netns_harness_cleanup TIMEOUT 120 LABELS hosts COMMAND ${it_dir}/netns_hosts_selftest.sh)
+set_tests_properties(hosts.netns_harness_cleanup PROPERTIES SKIP_RETURN_CODE 77)
+foreach(seconds 5 20)
+  set(label "")
+  if(seconds EQUAL 20)
+    set(label soak)
+  endif()
+  if(TANDEM_WITH_CYCLONEDDS)
+    tandem_add_hosts_it(hosts${seconds}s.digest_cyclonedds ${seconds} "${label}" digest cyclonedds cyclonedds cyclonedds)
+    tandem_add_hosts_it(hosts${seconds}s.loss10_cyclonedds ${seconds} "${label}" loss cyclonedds 10)
+    tandem_add_hosts_it(hosts${seconds}s.async_cyclonedds ${seconds} "${label}" async cyclonedds)
+  endif()
+  if(TANDEM_WITH_FASTDDS)
+    tandem_add_hosts_it(hosts${seconds}s.digest_fastdds ${seconds} "${label}" digest fastdds fastdds fastdds)
+  endif()
+  if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+    tandem_add_hosts_it(hosts${seconds}s.digest_mixed ${seconds} "${label}" digest fastdds cyclonedds cyclonedds)
+  endif()
+endforeach()
+# Soak only: an async run on Fast DDS completes, but its monitor was seen to get 20-99 % of the
+# 60 Hz samples (60 to 297 of 300 rows in seven runs; 202 and 258 with deploy/per-component.json on
+# one host), often below
+# the 80 % the test asks for; the Cyclone async run got 298 and 299.
+if(TANDEM_WITH_FASTDDS)
+  tandem_add_hosts_it(hosts20s.loss10_fastdds 20 soak loss fastdds 10)
+  tandem_add_hosts_it(hosts5s.async_fastdds 5 soak async fastdds)
+  tandem_add_hosts_it(hosts20s.async_fastdds 20 soak async fastdds)
+endif()

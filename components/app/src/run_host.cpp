@@ -23,6 +23,7 @@
 #include "tandem/recorder/raw_recorder.hpp"
 #include "tandem/recorder/recorder_component.hpp"
 #include "tandem/runtime/executor.hpp"
+#include "tandem/transport/net_address.hpp"
 #include "tandem/transport/qos_loader.hpp"
 
 namespace tandem::app {
@@ -44,6 +45,20 @@ int64_t realtime_ns() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+/// The run id every process of one run shares, unless one is given: tandem/* samples of other
+/// runs on the domain are ignored by it. Derived from the configuration alone, so that
+/// processes started separately (by hand, or by the launchers of several hosts) agree.
+uint64_t config_run_id(const Scenario& s, uint32_t domain) { return s.config_hash ^ static_cast<uint64_t>(domain); }
+
+/// A process placed on a host must run on that host: its participants are pinned to the host's
+/// interface address, which must therefore be one of this machine's.
+void check_host_is_here(const Deployment& d, const std::string& host) {
+  const HostSpec& h = d.host(host);
+  if (!transport::is_local_ipv4(h.interface_address))
+    throw config::ConfigError(d.file + ": host '" + h.name + "' has interface " + h.interface_address +
+                              ", which is not an address of this machine (is this host '" + h.name + "'?)");
 }
 
 /// The process that publishes RunConfig: the one hosting component id 1.
@@ -74,10 +89,14 @@ transport::Writer<msg::RunConfig> exchange_run_config(transport::Participant& pa
     writer.write(rc);
   }
   const auto t0 = Clock::now();
+  std::optional<msg::RunConfig> other_run;  // the last RunConfig of another run: named on timeout
   for (;;) {
     const uint64_t gen = participant.notifier().generation();
     for (const auto& rc : reader.take()) {
-      if (rc.header.run_id != run_id) continue;
+      if (rc.header.run_id != run_id) {
+        other_run = rc;
+        continue;
+      }
       if (rc.config_hash != s.config_hash) {
         throw runtime::RunError("configuration mismatch: RunConfig of run " + std::to_string(run_id) + " has hash " +
                                 std::to_string(rc.config_hash) + ", this process loaded " + s.file + " with hash " +
@@ -90,8 +109,16 @@ transport::Writer<msg::RunConfig> exchange_run_config(transport::Participant& pa
       return writer;
     }
     if (Clock::now() - t0 > timeout) {
+      std::string hint = "is the owner process running?";
+      // Across hosts, a launcher given another scenario, overrides, duration or --run-id than
+      // the owner's derives another run id: say so rather than only that nothing came.
+      if (other_run)
+        hint = "the domain carries run " + std::to_string(other_run->header.run_id) + " (scenario " + other_run->scenario +
+               ", config hash " + std::to_string(other_run->config_hash) + ", this process has " +
+               std::to_string(s.config_hash) + "): every host must be started with the same scenario, --set, "
+               "--duration-s and --run-id";
       throw runtime::RunError("start: no RunConfig for run " + std::to_string(run_id) + " within " +
-                              std::to_string(timeout.count() / 1000) + " s (is the owner process running?)");
+                              std::to_string(timeout.count() / 1000) + " s (" + hint + ")");
     }
     participant.notifier().wait_for(gen, std::chrono::milliseconds(50));
   }
@@ -171,7 +198,8 @@ int run_here(const RunArgs& a) {
     if (owner) {
       std::ofstream(run_dir / "effective-config.json") << scenario.effective.dump(2) << "\n";
     }
-    const uint64_t run_id = a.run_id.value_or(scenario.config_hash ^ static_cast<uint64_t>(domain));
+    const uint64_t run_id = a.run_id.value_or(config_run_id(scenario, domain));
+    if (!proc->host.empty()) check_host_is_here(deploy, proc->host);
 
     transport::ParticipantOptions popts;
     popts.vendor = vendor;
@@ -332,26 +360,39 @@ int launch(const RunArgs& a, const std::string& self_exe) {
     Scenario scenario = load_scenario(a.scenario_path, a.overrides, a.duration_s);
     Deployment deploy = load_deployment(a.deploy_path);
     if (a.record) add_recorder(deploy, *a.record);
-    for (const auto& p : deploy.processes) {
-      const std::string v = (p.vendor == "default" && a.dds) ? *a.dds : p.vendor;
-      resolve_vendor(v, deploy.file + ": process " + p.name);
+    if (a.host) {
+      check_host_is_here(deploy, *a.host);
+    } else if (!deploy.hosts.empty()) {
+      std::string names;
+      for (const auto& h : deploy.hosts) names += (names.empty() ? "" : ", ") + h.name;
+      throw config::ConfigError(deploy.file + ": places its processes on hosts " + names +
+                                ": on each host, start that host's processes with --host NAME");
     }
+    const std::vector<const ProcessSpec*> procs = deploy.processes_on(a.host.value_or(""));
+    if (procs.empty()) throw config::ConfigError(deploy.file + ": host '" + *a.host + "' has no processes");
+    for (const ProcessSpec* p : procs) {
+      const std::string v = (p->vendor == "default" && a.dds) ? *a.dds : p->vendor;
+      resolve_vendor(v, deploy.file + ": process " + p->name);
+    }
+    const uint32_t domain = a.domain.value_or(deploy.domain_id);
     const transport::QosProfiles qos_profiles = transport::load_qos_or_default(a.qos_path);
     transport::default_topic_table().check_profiles(qos_profiles);
     const std::string name = run_name(a, scenario, deploy);
-    const uint64_t run_id = a.run_id.value_or(static_cast<uint64_t>(realtime_ns()) ^ scenario.config_hash);
+    const uint64_t run_id = a.run_id.value_or(a.host ? config_run_id(scenario, domain)
+                                                     : static_cast<uint64_t>(realtime_ns()) ^ scenario.config_hash);
     // The monitor's process shows progress; the others stay quiet.
     std::string progress_process;
-    for (const auto& p : deploy.processes)
-      for (const auto& c : p.components)
-        if (deploy.component(c).kind == "monitor") progress_process = p.name;
+    for (const ProcessSpec* p : procs)
+      for (const auto& c : p->components)
+        if (deploy.component(c).kind == "monitor") progress_process = p->name;
 
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
 
-    for (const auto& p : deploy.processes) {
+    for (const ProcessSpec* pp : procs) {
+      const ProcessSpec& p = *pp;
       std::vector<std::string> argv = {self_exe, "run", "--scenario", a.scenario_path, "--deploy", a.deploy_path,
                                        "--process", p.name, "--name", name, "--runs-dir", a.runs_dir,
                                        "--run-id", std::to_string(run_id), "--mode", transport::to_string(a.mode),
@@ -419,12 +460,18 @@ int launch(const RunArgs& a, const std::string& self_exe) {
         std::cerr << "launch:   " << c.process << " " << describe_exit(c.status) << "\n";
       return 2;
     }
-    if (std::any_of(deploy.components.begin(), deploy.components.end(), [](const ComponentSpec& c) { return c.kind == "recorder"; })) {
+    // With a recorder among this host's processes (and every producer here: a recorder of a
+    // multi-host run is checked against this host's producers only where all are here).
+    const bool recorder_here = std::any_of(procs.begin(), procs.end(), [&](const ProcessSpec* p) {
+      return std::any_of(p->components.begin(), p->components.end(),
+                         [&](const std::string& c) { return deploy.component(c).kind == "recorder"; });
+    });
+    if (recorder_here && procs.size() == deploy.processes.size()) {
       // Every process wrote what its producers wrote; the recorder what it recorded.
       const fs::path counts = fs::path(a.runs_dir) / name / "counts";
       recorder::TopicKeyCounts written;
-      for (const auto& p : deploy.processes)
-        for (const auto& [tk, n] : recorder::read_counts((counts / ("written-" + p.name + ".json")).string())) written[tk] += n;
+      for (const ProcessSpec* p : procs)
+        for (const auto& [tk, n] : recorder::read_counts((counts / ("written-" + p->name + ".json")).string())) written[tk] += n;
       const recorder::TopicKeyCounts recorded = recorder::read_counts((counts / "recorded.json").string());
       std::vector<std::string> topics;
       for (const auto& t : transport::default_topic_table().topics()) topics.push_back(t.name);

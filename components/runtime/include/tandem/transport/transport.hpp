@@ -13,6 +13,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -46,6 +47,9 @@ Vendor vendor_from_env(Vendor fallback);
 /// Where the participant's traffic may go. The default pins everything to loopback: both
 /// vendors multicast on every interface out of the box (dds-runtime.md, Network hygiene).
 /// Only a deployment that names real hosts sets another interface and its peers.
+/// A deployment's host (deploy/README.md) sets interface_address to the host's address, peers
+/// to its own and its peers' addresses, and multicast_on_interface to false: discovery then
+/// goes only by unicast to the peers, and no multicast leaves the host.
 struct NetworkConfig {
   std::string interface_address = "127.0.0.1";
   std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery peers
@@ -116,26 +120,51 @@ struct TypeOps {
   std::string type_name;
   void* (*clone)(const void*);
   void (*destroy)(void*);
-  /// The instance key: the bytes of the @key fields in IDL order (empty for unkeyed types).
-  std::string (*key)(const void*);
+  /// The instance key: the bytes of the @key fields in IDL order, packed little end first into
+  /// an integer (0 for unkeyed types). of<T>() refuses a type whose key fields exceed 8 bytes.
+  uint64_t (*key)(const void*);
+  /// Copy-assigns the sample at src onto the one at dst (a backend reusing a sample's storage).
+  void (*assign)(void* dst, const void* src);
   /// The sample's wire payload (XCDR1, encapsulation header included; tandem/transport/xcdr1.hpp),
   /// for backends that never serialise (local) when a reader asks for raw samples.
   void (*to_cdr)(const void*, std::vector<uint8_t>&);
 
   template <class T>
   static TypeOps of() {
+    static const std::size_t key_bytes = [] {
+      std::size_t n = 0;
+      const T probe{};
+      T::visit(probe, [&](const auto& info, const auto& field) {
+        using F = std::decay_t<decltype(field)>;
+        if constexpr (std::is_arithmetic_v<F>) {
+          if (info.key) n += sizeof(F);
+        }
+      });
+      return n;
+    }();
+    if (key_bytes > sizeof(uint64_t)) {
+      throw TransportError(std::string("type ") + T::kTypeName + ": its @key fields take " +
+                           std::to_string(key_bytes) + " bytes; the transport packs keys into 8");
+    }
     return TypeOps{T::kTypeName, [](const void* p) -> void* { return new T(*static_cast<const T*>(p)); },
                    [](void* p) { delete static_cast<T*>(p); },
                    [](const void* p) {
-                     std::string k;
+                     uint64_t k = 0;
+                     std::size_t at = 0;
                      T::visit(*static_cast<const T*>(p), [&](const auto& info, const auto& field) {
                        using F = std::decay_t<decltype(field)>;
                        if constexpr (std::is_arithmetic_v<F>) {
-                         if (info.key) k.append(reinterpret_cast<const char*>(&field), sizeof(F));
+                         if (info.key) {
+                           uint64_t bits = 0;
+                           std::memcpy(&bits, &field, sizeof(F));
+                           k |= bits << (8 * at);
+                           at += sizeof(F);
+                         }
                        }
                      });
                      return k;
                    },
+                   [](void* dst, const void* src) { *static_cast<T*>(dst) = *static_cast<const T*>(src); },
                    [](const void* p, std::vector<uint8_t>& out) { xcdr1::encode(*static_cast<const T*>(p), out); }};
   }
 };
