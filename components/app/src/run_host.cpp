@@ -262,7 +262,7 @@ int run_here(const RunArgs& a) {
           return std::string(std::istreambuf_iterator<char>(f), {});
         }() : std::string(transport::embedded_qos_xml());
         ctx.settings["qos_file"] = a.qos_path.value_or("qos/profiles.xml (embedded)");
-        ctx.settings["qos_hash"] = std::to_string(runtime::fnv1a64(qos_text));
+        ctx.settings["qos_hash"] = std::to_string(runtime::hash64(qos_text));
       }
       ctx.roster = deploy.roster();
       ctx.mode = mode;

@@ -33,7 +33,7 @@ RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
   config_.metadata["component"] = ctx.name;
   config_.extra_metadata.push_back({"run_config", {{"effective_config", ctx.scenario.dump()}}});
   if (s.contains("qos_file")) config_.extra_metadata.push_back({"qos", {{"file", s.at("qos_file").get<std::string>()},
-                                                                       {"fnv1a64", s.value("qos_hash", std::string())}}});
+                                                                       {"hash64", s.value("qos_hash", std::string())}}});
   for (const auto& m : ctx.roster) {
     has_vehicles_ = has_vehicles_ || m.kind == "helicopter" || m.kind == "kinematic";
     has_cable_ = has_cable_ || m.kind == "cable";

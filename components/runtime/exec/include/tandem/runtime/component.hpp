@@ -310,8 +310,8 @@ class PortSet {
       if (profile.max_samples != transport::kUnlimited) profile.max_samples = transport::kUnlimited;
     }
     auto reader = participant_.create_reader_erased(transport::TopicSpec{topic, ops.type_name}, ops, profile);
-    topic_inputs_.emplace(topic, std::make_unique<RawTopicInput>(std::move(reader), std::move(tap)));
-    topic_order_.push_back(topic);
+    auto in = topic_inputs_.emplace(topic, std::make_unique<RawTopicInput>(std::move(reader), std::move(tap))).first;
+    topic_order_.emplace_back(topic, in->second.get());
   }
 
   RunMode mode() const { return mode_; }
