@@ -11,6 +11,7 @@ set(tandem_component_dirs
   scenario
   recorder
   shells
+  security
   app
 )
 foreach(dir IN LISTS tandem_component_dirs)

@@ -11,6 +11,7 @@ packages=(
   liblz4-dev libzstd-dev
   cyclonedds-dev cyclonedds-tools
   libxxhash-dev
+  libddsc0debian openssl libssl-dev   # DDS Security: Cyclone's libdds_security_* plugins; the test PKI
   iproute2 procps nftables
 )
 

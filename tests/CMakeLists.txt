@@ -11,6 +11,7 @@ set(tandem_test_dirs
   integration
   bench
   recorder
+  security
 )
 foreach(dir IN LISTS tandem_test_dirs)
   tandem_dir_selected(${dir} selected)

@@ -17,6 +17,7 @@
 #include "deployment.hpp"
 #include "monitor.hpp"
 #include "progress_display.hpp"
+#include "security_plan.hpp"
 #include "tandem/scenario/scenario.hpp"
 #include "tandem/common/json_reader.hpp"
 #include "tandem/runtime/digest.hpp"
@@ -59,12 +60,6 @@ void check_host_is_here(const Deployment& d, const std::string& host) {
   if (!transport::is_local_ipv4(h.interface_address))
     throw config::ConfigError(d.file + ": host '" + h.name + "' has interface " + h.interface_address +
                               ", which is not an address of this machine (is this host '" + h.name + "'?)");
-}
-
-/// The process that publishes RunConfig: the one hosting component id 1.
-bool owns_run_config(const Deployment& d, const ProcessSpec& p) {
-  const std::string& first = d.components.front().name;
-  return std::find(p.components.begin(), p.components.end(), first) != p.components.end();
 }
 
 /// Every process checks that it runs the same configuration as the owner: a process started
@@ -194,7 +189,7 @@ int run_here(const RunArgs& a) {
     const std::string name = run_name(a, scenario, deploy);
     const fs::path run_dir = fs::path(a.runs_dir) / name;
     fs::create_directories(run_dir);
-    const bool owner = owns_run_config(deploy, *proc);
+    const bool owner = &deploy.run_owner() == proc;
     if (owner) {
       std::ofstream(run_dir / "effective-config.json") << scenario.effective.dump(2) << "\n";
     }
@@ -206,6 +201,7 @@ int run_here(const RunArgs& a) {
     popts.domain_id = domain;
     popts.name = "tandem-" + proc->name;
     if (proc->network) popts.network = *proc->network;
+    if (a.secure_dir) popts.security = process_security(*a.secure_dir, deploy, *proc, vendor);
     auto participant = transport::make_participant(popts);
 
     runtime::RunOptions ro;
@@ -372,7 +368,8 @@ int launch(const RunArgs& a, const std::string& self_exe) {
     if (procs.empty()) throw config::ConfigError(deploy.file + ": host '" + *a.host + "' has no processes");
     for (const ProcessSpec* p : procs) {
       const std::string v = (p->vendor == "default" && a.dds) ? *a.dds : p->vendor;
-      resolve_vendor(v, deploy.file + ": process " + p->name);
+      const transport::Vendor vendor = resolve_vendor(v, deploy.file + ": process " + p->name);
+      if (a.secure_dir) process_security(*a.secure_dir, deploy, *p, vendor);
     }
     const uint32_t domain = a.domain.value_or(deploy.domain_id);
     const transport::QosProfiles qos_profiles = transport::load_qos_or_default(a.qos_path);
@@ -400,6 +397,7 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       if (a.dds) argv.insert(argv.end(), {"--dds", *a.dds});
       if (a.domain) argv.insert(argv.end(), {"--domain", std::to_string(*a.domain)});
       if (a.qos_path) argv.insert(argv.end(), {"--qos", *a.qos_path});
+      if (a.secure_dir) argv.insert(argv.end(), {"--secure", *a.secure_dir});
       if (a.duration_s) argv.insert(argv.end(), {"--duration-s", std::to_string(*a.duration_s)});
       for (const auto& o : a.overrides) argv.insert(argv.end(), {"--set", o});
       if (p.name != progress_process) argv.push_back("--no-progress");

@@ -27,6 +27,7 @@ struct RunArgs {
   bool progress = true;                 // show progress (the launcher keeps it to one process)
   bool digests = true;                  // write runs/<name>/digests/<component>.u64
   std::string log_prefix;               // "[process] " on every message of a launched process
+  std::optional<std::string> secure_dir;  // DDS Security: the directory of tandem security init
   /// Adds a recorder component (kind "recorder") to the deployment: in its own process when the
   /// deployment has several, else beside the others. Empty path = runs/<name>/run.mcap.
   std::optional<std::string> record;
