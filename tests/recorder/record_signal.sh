@@ -8,10 +8,10 @@ acquire_domain
 "$TANDEM" record --dds "$dds" --domain "$DOMAIN" --mode async -o "$WORK/bus.mcap" >"$WORK/rec.txt" 2>&1 &
 rec=$!
 PIDS+=("$rec")
-sleep 1
+sleep 2  # discovery: the async profiles are volatile, so what is sent before the match is lost
 t0=$(date +%s%N)
-"$TANDEM" run --deploy "$SRC/deploy/single-process.json" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --mode async --rtf 2 \
-  --duration-s 3 --runs-dir "$WORK/runs" --name run --no-progress >"$WORK/run.txt" 2>&1 || { cat "$WORK/run.txt"; fail "run failed"; }
+"$TANDEM" run --deploy "$SRC/deploy/single-process.json" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --mode async --rtf 1 \
+  --duration-s 5 --runs-dir "$WORK/runs" --name run --no-progress >"$WORK/run.txt" 2>&1 || { cat "$WORK/run.txt"; fail "run failed"; }
 t1=$(date +%s%N)
 kill -"$sig" "$rec"
 wait "$rec" || { cat "$WORK/rec.txt"; fail "record exited non-zero after SIG$sig"; }
