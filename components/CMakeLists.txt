@@ -10,6 +10,7 @@ set(tandem_component_dirs
   kinematic/core
   obstacles/core
   scenario
+  recorder
   shells
   security
   app

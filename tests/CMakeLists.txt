@@ -11,6 +11,7 @@ set(tandem_test_dirs
   external
   bench
   integration
+  recorder
   security
 )
 foreach(dir IN LISTS tandem_test_dirs)

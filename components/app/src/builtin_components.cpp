@@ -1,5 +1,6 @@
 #include "tandem/app/builtin_components.hpp"
 
+#include "tandem/recorder/recorder_component.hpp"
 #include "tandem/shells/shells.hpp"
 
 namespace tandem::app {
@@ -16,6 +17,7 @@ void register_builtin_components() {
   shells::register_track_player_component(reg);
   shells::register_wind_component(reg);
   shells::register_monitor_component(reg);
+  recorder::register_recorder_component(reg);
 }
 
 }  // namespace tandem::app

@@ -29,7 +29,14 @@ struct RunArgs {
   std::string log_prefix;               // "[process] " on every message of a launched process
   std::optional<std::string> secure_dir;  // DDS Security: the directory of tandem security init
   std::optional<std::string> track_file;  // tandem inject --lockstep: the file every track_player here plays
+  /// Adds a recorder component (kind "recorder") to the deployment: in its own process when the
+  /// deployment has several, else beside the others. Empty path = runs/<name>/run.mcap.
+  std::optional<std::string> record;
 };
+
+/// The recorder `--record` adds, with the same id on every process of a run.
+struct Deployment;
+void add_recorder(Deployment& d, const std::string& file);
 
 /// Hosts the chosen process's components; returns the exit code (0 done, 2 aborted, 1 error).
 int run_here(const RunArgs& args);

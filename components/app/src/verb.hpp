@@ -21,6 +21,9 @@ Verb add_run_verb(CLI::App& app);
 Verb add_launch_verb(CLI::App& app);
 Verb add_inject_verb(CLI::App& app);
 Verb add_security_verb(CLI::App& app);
+Verb add_info_verb(CLI::App& app);
+Verb add_record_verb(CLI::App& app);
+Verb add_replay_verb(CLI::App& app);
 /// components, topics and selfcheck: what this build offers.
 std::vector<Verb> add_info_commands(CLI::App& app);
 

@@ -26,6 +26,7 @@
 
 #include "tandem/security/identity_files.hpp"
 #include "tandem/transport/qos.hpp"
+#include "tandem/transport/xcdr1.hpp"
 
 namespace tandem::transport {
 
@@ -136,6 +137,9 @@ struct TypeOps {
   uint64_t (*key)(const void*);
   /// Copy-assigns the sample at src onto the one at dst (a backend reusing a sample's storage).
   void (*assign)(void* dst, const void* src);
+  /// The sample's wire payload (XCDR1, encapsulation header included; tandem/transport/xcdr1.hpp),
+  /// for backends that never serialise (local) when a reader asks for raw samples.
+  void (*to_cdr)(const void*, std::vector<uint8_t>&);
 
   template <class T>
   static TypeOps of() {
@@ -172,7 +176,8 @@ struct TypeOps {
                      });
                      return k;
                    },
-                   [](void* dst, const void* src) { *static_cast<T*>(dst) = *static_cast<const T*>(src); }};
+                   [](void* dst, const void* src) { *static_cast<T*>(dst) = *static_cast<const T*>(src); },
+                   [](const void* p, std::vector<uint8_t>& out) { xcdr1::encode(*static_cast<const T*>(p), out); }};
   }
 };
 
@@ -188,12 +193,26 @@ class ErasedWriter {
   virtual void assert_liveliness() = 0;
 };
 
+/// One sample as serialized bytes: the 4-byte encapsulation header and the CDR body, exactly
+/// as the vendor received them (local transport: as xcdr1::encode produces them, the same
+/// bytes), with its timestamps. `data` is valid only during the sink call.
+struct RawSample {
+  const uint8_t* data = nullptr;
+  std::size_t size = 0;
+  int64_t source_timestamp_ns = -1;  // [ns, Unix epoch] the writer's source timestamp; -1 = unknown
+  int64_t reception_timestamp_ns = 0;  // [ns, Unix epoch] when the vendor received it (Cyclone
+                                       // and local: CLOCK_REALTIME at take)
+};
+
 class ErasedReader {
  public:
   virtual ~ErasedReader() = default;
   /// Takes up to `max_samples` valid data samples, oldest first per instance, and passes each
   /// to `sink` as a pointer to the project struct. Returns how many were taken.
   virtual std::size_t take(const std::function<void(const void*)>& sink, std::size_t max_samples) = 0;
+  /// As take(), but hands over each sample's serialized payload untouched (for recorders).
+  /// A reader is used either with take() or with take_raw(), not both.
+  virtual std::size_t take_raw(const std::function<void(const RawSample&)>& sink, std::size_t max_samples) = 0;
   virtual ReaderStatus status() = 0;
   virtual QosProfile qos_readback() = 0;
 };
@@ -227,6 +246,10 @@ class Reader {
   /// Takes samples into a callback without copying into a vector.
   std::size_t take_each(const std::function<void(const T&)>& sink, std::size_t max_samples = SIZE_MAX) {
     return impl_->take([&](const void* p) { sink(*static_cast<const T*>(p)); }, max_samples);
+  }
+  /// Takes samples as their wire payloads (see ErasedReader::take_raw).
+  std::size_t take_raw(const std::function<void(const RawSample&)>& sink, std::size_t max_samples = SIZE_MAX) {
+    return impl_->take_raw(sink, max_samples);
   }
   ReaderStatus status() { return impl_->status(); }
   QosProfile qos_readback() { return impl_->qos_readback(); }

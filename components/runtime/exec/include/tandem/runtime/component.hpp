@@ -115,11 +115,16 @@ struct ReceivedFrame {
   std::shared_ptr<const void> sample;
 };
 
+/// Receives every sample of a topic as its wire payload, before it is filed (a recorder's tap).
+using RawTap = std::function<void(const transport::RawSample&)>;
+
 class TopicInputBase {
  public:
   virtual ~TopicInputBase() = default;
   virtual void poll(const std::function<void(ReceivedFrame&&)>& sink) = 0;
   virtual transport::ReaderStatus status() = 0;
+  /// From now on, poll() takes the wire payloads, hands each to `tap`, and decodes it for filing.
+  virtual void set_tap(RawTap tap) = 0;
 };
 
 template <class T>
@@ -127,6 +132,20 @@ class TopicInput final : public TopicInputBase {
  public:
   explicit TopicInput(transport::Reader<T> reader) : reader_(std::move(reader)) {}
   void poll(const std::function<void(ReceivedFrame&&)>& sink) override {
+    if (tap_) {
+      reader_.take_raw([&](const transport::RawSample& raw) {
+        tap_(raw);
+        auto m = std::make_shared<T>();
+        try {
+          transport::xcdr1::decode(raw.data, raw.size, *m);
+        } catch (const transport::xcdr1::DecodeError&) {
+          return;  // the tap has recorded it; a payload that is not a T is never filed
+        }
+        sink(ReceivedFrame{message_key(*m), m->header.step, m->header.producer_id, m->header.run_id, m->header.stamp_ns,
+                           std::move(m)});
+      });
+      return;
+    }
     reader_.take_each([&](const T& m) {
       std::shared_ptr<T>& held = free_frame();
       *held = m;  // copy-assign: a frame's sequences keep their capacity
@@ -139,6 +158,7 @@ class TopicInput final : public TopicInputBase {
     });
   }
   transport::ReaderStatus status() override { return reader_.status(); }
+  void set_tap(RawTap tap) override { tap_ = std::move(tap); }
 
  private:
   // Frames are recycled, so the step loop allocates none once the pool covers the frames in
@@ -156,8 +176,23 @@ class TopicInput final : public TopicInputBase {
     return pool_.back();
   }
   transport::Reader<T> reader_;
+  RawTap tap_;
   std::vector<std::shared_ptr<T>> pool_;
   std::size_t next_ = 0;
+};
+
+/// A topic that is only tapped (recorded), never filed into an input slot.
+class RawTopicInput final : public TopicInputBase {
+ public:
+  RawTopicInput(std::unique_ptr<transport::ErasedReader> reader, RawTap tap)
+      : reader_(std::move(reader)), tap_(std::move(tap)) {}
+  void poll(const std::function<void(ReceivedFrame&&)>&) override { reader_->take_raw(tap_, SIZE_MAX); }
+  transport::ReaderStatus status() override { return reader_->status(); }
+  void set_tap(RawTap tap) override { tap_ = std::move(tap); }
+
+ private:
+  std::unique_ptr<transport::ErasedReader> reader_;
+  RawTap tap_;
 };
 
 /// A slot's buffered frames by step, ascending (lock-step). A sorted vector: frames arrive in
@@ -223,6 +258,9 @@ class OutputBase {
   virtual void republish_initial(int64_t stamp_ns) = 0;
   std::string topic;
   Schedule frames;
+  /// Samples written so far per instance key (message_key), so a recorder's file can be
+  /// checked against what the producers wrote.
+  std::map<uint32_t, uint64_t> written;
 };
 
 template <FramedMessage T>
@@ -283,8 +321,36 @@ class PortSet {
     return OutputHandle<T>{outputs_.size() - 1};
   }
 
+  /// Hands every sample of `topic` to `tap` as its wire payload (transport::RawSample). A
+  /// topic the component also reads keeps one reader, which then takes raw payloads and decodes
+  /// them for filing; declare the inputs first. `history_depth` > 0 deepens this reader's
+  /// KEEP_LAST history (a recorder of a topic whose profile keeps only the latest sample).
+  void tap(const std::string& topic, const transport::TypeOps& ops, RawTap tap, int32_t history_depth = 0) {
+    auto it = topic_inputs_.find(topic);
+    if (it != topic_inputs_.end()) {
+      if (history_depth > 0) throw std::logic_error("tap " + topic + ": a deeper history needs its own reader (no input)");
+      it->second->set_tap(std::move(tap));
+      return;
+    }
+    transport::QosProfile profile = qos_(topic);
+    if (history_depth > 0 && profile.history == transport::HistoryKind::KeepLast) {
+      profile.history_depth = std::max(profile.history_depth, history_depth);
+      profile.durability_service_depth = profile.history_depth;  // Fast DDS requires them equal
+      if (profile.max_samples_per_instance != transport::kUnlimited)
+        profile.max_samples_per_instance = std::max(profile.max_samples_per_instance, history_depth);
+      if (profile.max_samples != transport::kUnlimited) profile.max_samples = transport::kUnlimited;
+    }
+    auto reader = participant_.create_reader_erased(transport::TopicSpec{topic, ops.type_name}, ops, profile);
+    auto in = topic_inputs_.emplace(topic, std::make_unique<RawTopicInput>(std::move(reader), std::move(tap))).first;
+    topic_order_.emplace_back(topic, in->second.get());
+  }
+
   RunMode mode() const { return mode_; }
+  /// Signalled when any reader of the participant has data (for a component that drains its
+  /// taps after the run, the recorder's finish()).
+  transport::Notifier& participant_notifier() { return participant_.notifier(); }
   std::vector<InputSlot>& slots() { return slots_; }
+  const std::vector<std::unique_ptr<OutputBase>>& outputs() const { return outputs_; }
   std::vector<std::unique_ptr<OutputBase>>& outputs() { return outputs_; }
   /// Topic readers in the order the component declared them (a fixed poll order).
   TopicInputBase& topic_input(const std::string& topic) { return *topic_inputs_.at(topic); }
@@ -347,6 +413,7 @@ class StepIO {
     auto& out = static_cast<Output<T>&>(base);
     if (initializing_ && mode_ == RunMode::Async) out.initial.push_back(sample);
     out.writer.write(sample);
+    ++base.written[message_key(sample)];
   }
 
   // executor side
