@@ -135,26 +135,20 @@ class TopicInput final : public TopicInputBase {
     if (tap_) {
       reader_.take_raw([&](const transport::RawSample& raw) {
         tap_(raw);
-        auto m = std::make_shared<T>();
+        std::shared_ptr<T>& held = free_frame();
         try {
-          transport::xcdr1::decode(raw.data, raw.size, *m);
+          transport::xcdr1::decode(raw.data, raw.size, *held);
         } catch (const transport::xcdr1::DecodeError&) {
           return;  // the tap has recorded it; a payload that is not a T is never filed
         }
-        sink(ReceivedFrame{message_key(*m), m->header.step, m->header.producer_id, m->header.run_id, m->header.stamp_ns,
-                           std::move(m)});
+        hand(sink, held);
       });
       return;
     }
     reader_.take_each([&](const T& m) {
       std::shared_ptr<T>& held = free_frame();
       *held = m;  // copy-assign: a frame's sequences keep their capacity
-      if constexpr (FramedMessage<T>) {
-        sink(ReceivedFrame{message_key(m), m.header.step, m.header.producer_id, m.header.run_id, m.header.stamp_ns,
-                           held});
-      } else {  // a type without a frame header (events from outside): only an async external input
-        sink(ReceivedFrame{message_key(m), 0, 0, 0, 0, held});
-      }
+      hand(sink, held);
     });
   }
   transport::ReaderStatus status() override { return reader_.status(); }
@@ -164,6 +158,14 @@ class TopicInput final : public TopicInputBase {
   // Frames are recycled, so the step loop allocates none once the pool covers the frames in
   // flight (those the executor still buffers or hands out): a pooled frame is free again when
   // the pool holds its only reference.
+  static void hand(const std::function<void(ReceivedFrame&&)>& sink, const std::shared_ptr<T>& held) {
+    const T& m = *held;
+    if constexpr (FramedMessage<T>) {
+      sink(ReceivedFrame{message_key(m), m.header.step, m.header.producer_id, m.header.run_id, m.header.stamp_ns, held});
+    } else {  // a type without a frame header (events from outside): only an async external input
+      sink(ReceivedFrame{message_key(m), 0, 0, 0, 0, held});
+    }
+  }
   std::shared_ptr<T>& free_frame() {
     for (std::size_t i = 0; i < pool_.size(); ++i) {
       std::shared_ptr<T>& p = pool_[(next_ + i) % pool_.size()];
