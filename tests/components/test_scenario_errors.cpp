@@ -123,3 +123,47 @@ TEST(Scenario, InvalidJsonAndMissingFileAreNamed) {
   std::filesystem::remove(path);
   EXPECT_THROW(tandem::scenario::load_scenario(path), tandem::config::ConfigError);
 }
+
+// The wind-tolerance campaign's keys: a constant wind over the whole run, and the payload mass.
+TEST(Scenario, ConstantWindAndPayloadMass) {
+  auto j = figure_eight();
+  j["wind"]["constant_v_world_m_s"] = {10.0, 0.0, 0.0};
+  j["payload"]["mass_kg"] = 3.0;
+  const std::string path = kSrc + "/scenarios/.test-ok-" + std::to_string(::getpid()) + ".json";
+  std::ofstream(path) << j.dump(2);
+  const auto s = tandem::scenario::load_scenario(path);
+  std::filesystem::remove(path);
+  // The scenario's own window (5.5 m/s from 37.5 s to 120 s) adds to the constant wind.
+  EXPECT_DOUBLE_EQ(s.wind.at(Eigen::Vector3d::Zero(), 0).x(), 10.0);
+  EXPECT_DOUBLE_EQ(s.wind.at(Eigen::Vector3d::Zero(), 50'000'000'000).x(), 15.5);
+  EXPECT_DOUBLE_EQ(s.wind.at(Eigen::Vector3d::Zero(), 240'000'000'000).x(), 10.0);  // the last step too
+  EXPECT_DOUBLE_EQ(s.effective["cable"]["payload_mass_kg"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(*s.payload_mass_kg, 3.0);
+  const auto again = tandem::scenario::parse_scenario(s.effective, "effective");
+  EXPECT_EQ(again.config_hash, s.config_hash);
+  EXPECT_EQ(again.wind.windows.size(), s.wind.windows.size());
+  // Without the keys: no wind at t = 0, Table 1's 1.5 kg.
+  const auto fe = tandem::scenario::load_scenario(kFigureEight);
+  EXPECT_DOUBLE_EQ(fe.wind.at(Eigen::Vector3d::Zero(), 0).norm(), 0.0);
+  EXPECT_DOUBLE_EQ(*fe.payload_mass_kg, 1.5);
+}
+
+TEST(Scenario, BadConstantWindIsNamed) {
+  auto j = figure_eight();
+  j["wind"]["constant_v_world_m_s"] = {10.0, 0.0};
+  auto m = load_error(j);
+  EXPECT_NE(m.find("$.wind.constant_v_world_m_s: expected an array of 3 numbers"), std::string::npos) << m;
+  j["wind"]["constant_v_world_m_s"] = {1000.0, 0.0, 0.0};
+  m = load_error(j);
+  EXPECT_NE(m.find("$.wind.constant_v_world_m_s: expected a finite wind of at most 100 m/s"), std::string::npos) << m;
+}
+
+TEST(Scenario, BadPayloadMassIsNamed) {
+  auto j = figure_eight();
+  j["payload"]["mass_kg"] = -1.0;
+  auto m = load_error(j);
+  EXPECT_NE(m.find("$.payload.mass_kg:"), std::string::npos) << m;
+  j["payload"]["mass_kg"] = "heavy";
+  m = load_error(j);
+  EXPECT_NE(m.find("$.payload.mass_kg: expected a number"), std::string::npos) << m;
+}

@@ -36,4 +36,7 @@ int run_here(const RunArgs& args);
 /// then the rest are terminated. Returns 0 only if every process exited 0.
 int launch(const RunArgs& args, const std::string& self_exe);
 
+/// "exited with code 3", "was killed by signal Killed": a child's waitpid status in words.
+std::string describe_exit(int status);
+
 }  // namespace tandem::app

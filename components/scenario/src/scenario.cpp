@@ -156,6 +156,7 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source) {
     auto p = r.child("payload");
     s.payload_initial_world_m = vec3(p, "initial_position_m");
     s.cable_initial = p.one_of("cable_initial", {"ground", "hanging"}, "ground");
+    if (p.has("mass_kg")) s.payload_mass_kg = p.number_in("mass_kg", 0.01, 1000.0);
     p.done();
     eff["payload"] = {{"initial_position_m", to_json(s.payload_initial_world_m)}, {"cable_initial", s.cable_initial}};
   }
@@ -182,7 +183,12 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source) {
         c.fail_key(k, "differs from $.environment (" + nlohmann::json(v).dump() + "); set it there only");
       block[k] = v;
     }
+    // $.payload.mass_kg replaces the cable block's payload mass: the block is usually a file
+    // shared by several scenarios (Table 1), and a campaign varies the mass per run.
+    if (s.payload_mass_kg) block["payload_mass_kg"] = *s.payload_mass_kg;
     const auto prm = core_section(source + ": $.cable", [&] { return cable::load_cable_params(block, source + ": $.cable"); });
+    s.payload_mass_kg = prm.payload_mass_kg;
+    eff["payload"]["mass_kg"] = prm.payload_mass_kg;
     eff["cable"] = cable::to_json(prm);
     eff["cable"].erase("gravity_m_s2");
     eff["cable"].erase("air_density_kg_m3");
@@ -252,6 +258,21 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source) {
       x.done();
       s.wind.windows.push_back(win);
       eff["wind"]["windows"].push_back({{"t_start_s", t0}, {"t_end_s", t1}, {"v_world_m_s", to_json(win.v_world_m_s)}});
+    }
+    // A constant wind blows for the whole run, on top of the windows (the wind-tolerance
+    // campaign's runs); written out in the effective configuration, [0, 0, 0] by default.
+    Eigen::Vector3d constant = Eigen::Vector3d::Zero();
+    if (w.has("constant_v_world_m_s")) constant = vec3(w, "constant_v_world_m_s");
+    if (!constant.allFinite() || constant.norm() > 100.0)
+      w.fail_key("constant_v_world_m_s", "expected a finite wind of at most 100 m/s");
+    s.wind_constant_world_m_s = constant;
+    eff["wind"]["constant_v_world_m_s"] = to_json(constant);
+    if (constant.norm() > 0.0) {
+      physics::WindWindow win;
+      win.t_start_ns = 0;
+      win.t_end_ns = static_cast<int64_t>(s.steps) * 1'000'000 + 1;  // past the last step
+      win.v_world_m_s = constant;
+      s.wind.windows.push_back(win);
     }
     auto sh = w.child("shelters");
     for (std::size_t i = 0; i < sh.array_size(); ++i) {

@@ -77,9 +77,13 @@ struct Scenario {
   std::vector<VehicleInit> vehicles;          // vehicle_id 1 then 2
   Eigen::Vector3d payload_initial_world_m = Eigen::Vector3d::Zero();
   std::string cable_initial = "ground";       // "ground" (slack, resting) | "hanging" (static equilibrium)
+  /// [kg] $.payload.mass_kg when given (it replaces the cable block's payload_mass_kg); after
+  /// loading, always the mass the cable model uses.
+  std::optional<double> payload_mass_kg;
   ReferenceSpec reference;
   std::vector<RhoStep> rho_schedule;          // t strictly increasing, first at t = 0
-  physics::WindField wind;
+  physics::WindField wind;                    // windows, then the constant wind as one more window
+  Eigen::Vector3d wind_constant_world_m_s = Eigen::Vector3d::Zero();  // [m/s] $.wind.constant_v_world_m_s
   std::vector<ObstacleSource> obstacles;
   uint32_t window_steps = 16;                 // lock-step flow-control window W
   uint32_t progress_every_steps = 8;          // lock-step Progress batching P (RunOptions)
