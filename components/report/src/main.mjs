@@ -1,0 +1,100 @@
+#!/usr/bin/env node
+// tandem report RUN.mcap -o DIR [--at t1,t2,...] [--campaign campaign.json]
+//                               [--reproduction FILE] [--no-png] [--command TEXT]
+// Reads a recording and writes DIR/index.html (+ plotly.min.js beside it), DIR/fig7..10.png,
+// DIR/metrics.json and DIR/REPRODUCTION.md (also to FILE with --reproduction).
+import { copyFile, mkdir, readFile, writeFile } from "node:fs/promises";
+import { createRequire } from "node:module";
+import { dirname, join, relative, resolve } from "node:path";
+import { openRecording, readRunConfig, RecordingError } from "./recording.mjs";
+import { readSeries, computeMetrics } from "./analysis.mjs";
+import { figureData, renderPage, PAPER_INSTANTS_S } from "./page.mjs";
+import { reproductionRows, reproductionMarkdown } from "./reproduction.mjs";
+
+const USAGE = "usage: tandem report RUN.mcap -o DIR [--at t1,t2,...] [--campaign campaign.json] [--reproduction FILE] [--no-png]";
+
+function parseArgs(argv) {
+  const a = { png: true };
+  for (let i = 0; i < argv.length; ++i) {
+    const k = argv[i];
+    const val = () => {
+      if (i + 1 >= argv.length) throw new Error(`${k} needs a value\n${USAGE}`);
+      return argv[++i];
+    };
+    if (k === "-o" || k === "--out") a.out = val();
+    else if (k === "--at") {
+      const text = val();
+      a.at = text.split(",").map((x) => Number(x));
+      if (a.at.some((x) => !Number.isFinite(x) || x < 0)) throw new Error(`--at ${text}: expected comma-separated times in seconds, >= 0`);
+    } else if (k === "--campaign") a.campaign = val();
+    else if (k === "--reproduction") a.reproduction = val();
+    else if (k === "--command") a.command = val();
+    else if (k === "--no-png") a.png = false;
+    else if (k.startsWith("-")) throw new Error(`unknown option ${k}\n${USAGE}`);
+    else if (!a.recording) a.recording = k;
+    else throw new Error(`unexpected argument ${k}\n${USAGE}`);
+  }
+  if (!a.recording || !a.out) throw new Error(USAGE);
+  return a;
+}
+
+async function main() {
+  const a = parseArgs(process.argv.slice(2));
+  const t0 = Date.now();
+  const rec = await openRecording(a.recording);
+  let series;
+  try {
+    const { runConfig, config } = await readRunConfig(rec);
+    series = await readSeries(rec, config);
+    series.runConfig = runConfig;
+  } finally {
+    await rec.close();
+  }
+  const cfg = series.config;
+  const instants = (a.at ?? PAPER_INSTANTS_S).filter((t) => t <= cfg.duration_s + 1e-9);
+  const metrics = computeMetrics(series);
+  metrics.recording = { file: a.recording, bytes: rec.size, config_hash: series.runConfig.config_hash.toString(16) };
+  let campaign = null, campaignSvg = null;
+  if (a.campaign) {
+    try {
+      campaign = JSON.parse(await readFile(a.campaign, "utf8"));
+      campaignSvg = await readFile(join(dirname(a.campaign), "campaign.svg"), "utf8").catch(() => null);
+    } catch (e) {
+      throw new Error(`--campaign ${a.campaign}: ${e.message}`);
+    }
+    metrics.campaign = campaign.series;
+  }
+  const rows = reproductionRows(metrics, campaign);
+  const md = reproductionMarkdown(rows, {
+    command: a.command ?? `tandem report ${a.recording} -o ${a.out}${a.campaign ? ` --campaign ${a.campaign}` : ""}`,
+    recording: a.recording,
+    scenario: cfg.name,
+    duration_s: cfg.duration_s,
+    config_hash: metrics.recording.config_hash,
+  });
+  await mkdir(a.out, { recursive: true });
+  const require = createRequire(import.meta.url);
+  await copyFile(require.resolve("plotly.js-dist-min/plotly.min.js"), join(a.out, "plotly.min.js"));
+  const html = join(a.out, "index.html");
+  await writeFile(html, renderPage({ data: figureData(series, instants), metrics, reproduction: { rows }, recordingPath: a.recording, campaignSvg }));
+  await writeFile(join(a.out, "metrics.json"), JSON.stringify(metrics, null, 2) + "\n");
+  await writeFile(join(a.out, "REPRODUCTION.md"), md);
+  if (a.reproduction) await writeFile(a.reproduction, md);
+  if (a.png) {
+    const { openReport, capture } = await import("./browser.mjs");
+    const report = await openReport(html);
+    try {
+      if (report.consoleErrors.length) throw new Error(`the page has errors in Chromium: ${report.consoleErrors.join("; ")}`);
+      await capture(report, a.out);
+    } finally {
+      await report.close();
+    }
+  }
+  console.error(`report: ${rows.filter((r) => r.pass).length}/${rows.length} reproduction rows pass; ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+  console.log(`report written: open ${resolve(html)}`);
+}
+
+main().catch((e) => {
+  console.error(`report: error: ${e instanceof RecordingError ? e.message : e.message ?? e}`);
+  process.exit(e instanceof RecordingError ? 3 : 1);
+});

@@ -1,0 +1,133 @@
+// REPRODUCTION.md: the paper's Section 6 against one run, row by row. Every "ours" value is
+// computed from the recording (metrics.json); the paper's values and the tolerances are the
+// only constants here, and each tolerance is stated in its row.
+
+const f = (x, d = 2) => (x === null || x === undefined || Number.isNaN(x) ? "n/a" : Number(x).toFixed(d));
+const within = (x, target, tol) => x !== null && x !== undefined && Math.abs(x - target) <= tol;
+
+export function reproductionRows(m, campaign) {
+  const rows = [];
+  const row = (claim, paper, ours, tolerance, pass, note) => rows.push({ claim, paper, ours, tolerance, pass, note });
+
+  // Wind: the scenario's inputs, then the effect.
+  const w = m.wind_windows?.[0];
+  row("wind: constant 5.5 m/s along +x from 37.5 s to 120 s (input)", "37.5 s to 120 s, 5.5 m/s",
+    w ? `${f(w.t_start_s, 1)} s to ${f(w.t_end_s, 1)} s, [${w.v_world_m_s.map((x) => f(x, 1)).join(", ")}] m/s` : "no wind window",
+    "exact", !!w && w.t_start_s === 37.5 && w.t_end_s === 120 && w.v_world_m_s[0] === 5.5,
+    w ? "" : "the run had no wind window");
+
+  // Static obstacle.
+  const sd = m.static_obstacle?.detections?.[0];
+  const sg = m.static_obstacle?.geometry;
+  row("static obstacle [0, 0, 5] detected (first task-1 activation attributed to it)", "t = 49.6 s",
+    sd ? `t = ${f(sd.t_s, 2)} s (the reference geometry gives ${sg?.entries?.map((t) => f(t, 1)).join(", ") || "none"} s)` : "not detected",
+    "+/- 1.5 s", sd ? within(sd.t_s, 49.6, 1.5) : false,
+    sd ? (within(sd.t_s, 49.6, 1.5) ? "" : `the formation centre entered the ${f(sg?.radius_m)} m activation radius ${f(sd.t_s - 49.6, 1)} s off the paper`) : "task 1 never activated near the static obstacle");
+  row("static obstacle passed above", "from above (Fig. 7, t = 60 s)",
+    sd && sd.centre_above_m !== null ? `formation centre ${f(sd.centre_above_m)} m above it at the closest approach (${f(sd.closest_m)} m, t = ${f(sd.t_closest_s, 1)} s)` : "n/a",
+    "centre above the obstacle (> 0 m)", sd ? sd.centre_above_m > 0 : false,
+    sd && !(sd.centre_above_m > 0) ? "the formation passed beside or below it" : "");
+
+  // Moving obstacle: the paper's times against ours and against what the geometry gives.
+  const md = m.moving_obstacle?.detections ?? [];
+  const mg = m.moving_obstacle?.geometry;
+  const geo = mg?.entries?.map((t) => f(t, 1)).join(", ") || "never";
+  const ours = md.map((d) => f(d.t_s, 1)).join(", ") || "none";
+  row("moving obstacle detected (1st)", "t = 128.9 s", `t = ${md[0] ? f(md[0].t_s, 1) : "none"} s`, "+/- 2 s",
+    md[0] ? within(md[0].t_s, 128.9, 2) : false,
+    `unreachable from the printed geometry: the desired formation centre (reference + 2/3 of the median cable depth ${f(mg?.h_m)} m) enters the ${f(mg?.radius_m)} m activation radius of the 0.9 m circle at z = 11 m first at t = ${geo} s (controller-notes)`);
+  row("moving obstacle detected (2nd)", "t = 153.3 s", md[1] ? `t = ${f(md[1].t_s, 1)} s` : "none", "+/- 2 s",
+    md[1] ? within(md[1].t_s, 153.3, 2) : false,
+    `our detections of it: ${ours} s; the geometry gives ${geo} s`);
+  row("moving obstacle: detections where the printed geometry puts them", `geometry: ${geo} s`, `${ours} s`,
+    "each geometric entry matched by a detection within 5 s",
+    (mg?.entries?.length ?? 0) > 0 && mg.entries.every((g) => md.some((d) => Math.abs(d.t_s - g) <= 5)),
+    "the check the paper's geometry allows, in place of its unreachable times");
+
+  // Distance band.
+  const b = m.distance_band;
+  row(`d kept in [${b.band_m[0]}, ${b.band_m[1]}] m after the first spreading`, "kept in the band",
+    `${f(100 * b.fraction_inside, 1)} % of the time inside after t = ${f(b.first_spread_s, 1)} s; at most ${f(b.max_outside_m)} m outside (d in [${b.d_range_m?.map((x) => f(x)).join(", ")}] m)`,
+    ">= 95 % inside, <= 0.25 m outside", b.fraction_inside >= 0.95 && b.max_outside_m <= 0.25,
+    b.fraction_inside >= 0.95 && b.max_outside_m <= 0.25 ? "" : "task 1 (obstacle avoidance) is not compatible with the distance task (J_V contains J_d through h(d), controller-notes); see the task-1-inactive row");
+  row("d in the band while no obstacle is avoided", "kept in the band",
+    `${f(100 * b.fraction_inside_task1_inactive, 1)} % inside; at most ${f(b.max_outside_task1_inactive_m)} m outside`,
+    ">= 95 % inside, <= 0.25 m outside", b.fraction_inside_task1_inactive >= 0.95 && b.max_outside_task1_inactive_m <= 0.25,
+    "");
+
+  // Load share.
+  for (const ph of m.load_share ?? []) {
+    row(`load share f1/(f1+f2) follows rho = ${f(ph.rho, 3)} in calm air (${f(ph.t_start_s, 0)}-${f(ph.t_end_s, 0)} s, 10 s after the phase began, outside wind)`,
+      `${f(ph.rho, 3)}`, `mean ${f(ph.calm_mean_share, 3)} (RMS error ${f(ph.calm_rms_share_error, 3)}, ${ph.calm_samples} samples)`,
+      "mean within +/- 0.03 of rho", within(ph.calm_mean_share, ph.rho, 0.03),
+      within(ph.calm_mean_share, ph.rho, 0.03) ? "" : "the share does not settle on rho in calm air");
+  }
+  const ph0 = (m.load_share ?? [])[0];
+  if (ph0 && ph0.wind_rms_share_error !== null) {
+    row("the wind disturbs the force balance (Fig. 9)", "disturbed during the wind",
+      `share RMS error ${f(ph0.wind_rms_share_error, 3)} in wind against ${f(ph0.calm_rms_share_error, 3)} in calm air`,
+      "larger in wind", ph0.wind_rms_share_error > ph0.calm_rms_share_error, "");
+  }
+  if (m.heights) {
+    const h = m.heights;
+    row(`leading vehicle higher after the rho change at ${f(h.rho_change_s, 0)} s`, "higher (yz view of Fig. 7; no number given)",
+      `z1 - z2 = ${f(h.z1_minus_z2_after_change_m)} m on average from ${f(h.rho_change_s + 10, 0)} s, ${f(h.z1_minus_z2_at_end_m)} m at the end`,
+      "> 0.1 m on average", h.z1_minus_z2_after_change_m > 0.1,
+      h.z1_minus_z2_after_change_m > 0.1 ? "the kinematic check of controller-notes gives about 1.2 m" : "the leading vehicle does not climb to take two thirds");
+    row("before the change the vehicle behind flies a little higher", "vehicle behind a little higher",
+      `z1 - z2 = ${f(h.z1_minus_z2_before_change_m)} m (50 s before the change)`, "< 0 m", h.z1_minus_z2_before_change_m < 0, "");
+  }
+
+  // Wind on tracking, and the recovery.
+  const we = m.wind_effect;
+  if (we) {
+    row("the wind degrades the payload tracking", "larger errors in wind (Fig. 8)",
+      `tracking RMS ${f(we.rms_in_wind_m, 3)} m in wind, ${f(we.rms_calm_before_m, 3)} m in calm air before`,
+      "larger in wind", we.rms_in_wind_m > we.rms_calm_before_m, "");
+    row("tracking error at t = 100 s (formation turned across the wind)", "error observed",
+      `${f(we.error_at_100_s_m, 3)} m (RMS in wind ${f(we.rms_in_wind_m, 3)} m)`, "above the calm RMS",
+      we.error_at_100_s_m > we.rms_calm_before_m, "");
+    row("recovery after the wind is removed at 120 s", "an oscillation, then recovery (Fig. 8)",
+      we.recovery_s === null ? "not recovered" : `back within ${f(we.recovery_limit_m, 3)} m (1.5 x calm RMS) for 5 s after ${f(we.recovery_s, 1)} s; peak ${f(we.peak_after_removal_m, 3)} m`,
+      "<= 15 s", we.recovery_s !== null && we.recovery_s <= 15, we.recovery_s === null ? "the error stays above 1.5 x the calm RMS" : "");
+  }
+
+  // Velocities (Fig. 10).
+  for (const v of m.velocity_tracking ?? []) {
+    const worst = Math.max(...v.rms_error_m_s);
+    row(`vehicle ${v.vehicle}: commanded against actual velocity (Fig. 10), after 20 s`, "good tracking",
+      `RMS error x, y, z = ${v.rms_error_m_s.map((x) => f(x, 3)).join(", ")} m/s (commands' RMS ${v.rms_command_m_s.map((x) => f(x, 2)).join(", ")} m/s); psi_dot ${f(v.rms_error_psi_dot_rad_s, 3)} rad/s`,
+      "<= 0.2 m/s on every axis", worst <= 0.2, worst <= 0.2 ? "" : "the adaptation stage lags its 60 Hz commands by more than the tolerance");
+  }
+
+  // The campaign's knee.
+  if (campaign) {
+    for (const s of campaign.series) {
+      row(`wind tolerance: knee of the tracking RMS, ${s.label}`, s.payload_mass_kg > 1.5 ? "a heavier payload handles up to 60 km/h" : "errors large above about 40 km/h",
+        s.knee_km_h === null ? `no knee up to ${Math.max(...campaign.runs.map((r) => r.wind_km_h))} km/h` : `${f(s.knee_km_h, 1)} km/h (calm RMS ${f(s.calm_rms_m, 3)} m)`,
+        s.payload_mass_kg > 1.5 ? "knee >= 50 km/h" : "knee within +/- 10 km/h of 40",
+        s.payload_mass_kg > 1.5 ? s.knee_km_h === null || s.knee_km_h >= 50 : s.knee_km_h !== null && Math.abs(s.knee_km_h - 40) <= 10,
+        `${s.knee_note}; knee = where the RMS reaches ${campaign.knee_factor} x calm (campaign ${campaign.campaign})`);
+    }
+  }
+  return rows;
+}
+
+export function reproductionMarkdown(rows, source) {
+  const cell = (s) => String(s ?? "").replace(/\|/g, "\\|");
+  const pass = rows.filter((r) => r.pass === true).length;
+  const lines = [
+    "# Reproduction of the paper's Section 6",
+    "",
+    `Generated by \`${source.command}\` from the recording of a real run (\`${source.recording}\`: scenario ${source.scenario}, ${source.duration_s} s, config hash ${source.config_hash}).`,
+    "Every value in the column \"this run\" is computed from that recording; regenerate this file rather than edit it.",
+    "",
+    `${pass} of ${rows.length} rows pass.`,
+    "",
+    "| claim | paper | this run | tolerance | result | explanation |",
+    "|---|---|---|---|---|---|",
+    ...rows.map((r) => `| ${cell(r.claim)} | ${cell(r.paper)} | ${cell(r.ours)} | ${cell(r.tolerance)} | ${r.pass === true ? "pass" : "**fail**"} | ${cell(r.note)} |`),
+    "",
+  ];
+  return lines.join("\n");
+}

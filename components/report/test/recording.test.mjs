@@ -1,0 +1,90 @@
+// The reader on files that are not good recordings: each gives a RecordingError naming the
+// file and what is wrong; and a good synthetic recording yields the series and metrics.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { mkdtemp, readFile, rm, writeFile } from "node:fs/promises";
+import { tmpdir } from "node:os";
+import { join } from "node:path";
+import { openRecording, readRunConfig, RecordingError } from "../src/recording.mjs";
+import { readSeries, computeMetrics } from "../src/analysis.mjs";
+import { writeFixture } from "./fixture.mjs";
+
+const dir = await mkdtemp(join(tmpdir(), "tandem-report-test-"));
+const good = join(dir, "good.mcap");
+await writeFixture(good, { seconds: 3 });
+test.after(() => rm(dir, { recursive: true, force: true }));
+
+async function readAll(path) {
+  const rec = await openRecording(path);
+  try {
+    const { config } = await readRunConfig(rec);
+    return await readSeries(rec, config);
+  } finally {
+    await rec.close();
+  }
+}
+
+async function expectError(path, pattern) {
+  await assert.rejects(readAll(path), (e) => {
+    assert.ok(e instanceof RecordingError, `not a RecordingError: ${e.stack}`);
+    assert.ok(e.message.startsWith(path + ":"), `does not name the file: ${e.message}`);
+    assert.match(e.message, pattern);
+    return true;
+  });
+}
+
+test("a good recording gives the series and metrics", async () => {
+  const s = await readAll(good);
+  assert.equal(s.vehicles[0].length, 301); // 100 Hz over 3 s
+  assert.equal(s.payload.length, 301);
+  assert.ok(s.telemetry.length > 150);
+  const m = computeMetrics(s, { settle_s: 0.5 });
+  assert.equal(m.detections.length, 1);
+  assert.ok(Math.abs(m.detections[0].t_s - 1.0) < 0.05, `detection at ${m.detections[0].t_s}`);
+  assert.equal(m.detections[0].track, "1/1");
+  assert.ok(Math.abs(m.tracking_rms_m.whole_run - 0.1) < 0.02, `tracking RMS ${m.tracking_rms_m.whole_run}`);
+  assert.equal(m.distance_band.fraction_inside, 1);
+  assert.ok(m.velocity_tracking[0].rms_error_m_s.every((x) => x < 1e-9));
+});
+
+test("a missing file", async () => {
+  await expectError(join(dir, "nothing.mcap"), /cannot open: ENOENT/);
+});
+
+test("a file that is not MCAP", async () => {
+  const p = join(dir, "text.mcap");
+  await writeFile(p, "t_s,ref_x_m\n0,1\n".repeat(10));
+  await expectError(p, /not an MCAP file \(it starts with 74 5f 73/);
+});
+
+test("a truncated recording", async () => {
+  const bytes = await readFile(good);
+  for (const keep of [9, 1000, Math.floor(bytes.length / 2), bytes.length - 1]) {
+    const p = join(dir, `cut-${keep}.mcap`);
+    await writeFile(p, bytes.subarray(0, keep));
+    await expectError(p, /truncated or unfinished MCAP file/);
+  }
+});
+
+test("a corrupt recording (bytes flipped inside a chunk and in the summary)", async () => {
+  const bytes = await readFile(good);
+  for (const at of [200, Math.floor(bytes.length / 3), bytes.length - 200]) {
+    const bad = Buffer.from(bytes);
+    for (let i = 0; i < 16; ++i) bad[at + i] ^= 0x5a;
+    const p = join(dir, `bad-${at}.mcap`);
+    await writeFile(p, bad);
+    await expectError(p, /corrupt MCAP file|does not decode|not a tandem recording|has no schema/);
+  }
+});
+
+test("a foreign MCAP file (no tandem channels)", async () => {
+  const p = join(dir, "foreign.mcap");
+  await writeFixture(p, { seconds: 0.1, topics: ["other/topic"] });
+  await expectError(p, /an MCAP file, but not a tandem recording: it has no channel tandem\/run_config \(its 1 channels: other\/topic\)/);
+});
+
+test("a tandem recording without the topics the report needs", async () => {
+  const p = join(dir, "partial.mcap");
+  await writeFixture(p, { seconds: 0.1, topics: ["tandem/run_config", "tandem/vehicle_state"] });
+  await expectError(p, /without tandem\/payload_state, tandem\/reference, tandem\/formation_telemetry, tandem\/velocity_command/);
+});
