@@ -6,5 +6,8 @@ add_library(tandem_app STATIC src/builtin_components.cpp src/deployment.cpp src/
 target_include_directories(tandem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_app PUBLIC tandem_components tandem_transport)
 
-add_executable(tandem src/main.cpp src/verb_run.cpp src/verb_launch.cpp src/verb_campaign.cpp src/verb_info_commands.cpp)
+add_executable(tandem src/main.cpp src/verb_run.cpp src/verb_launch.cpp src/verb_campaign.cpp src/verb_report.cpp
+                      src/verb_info_commands.cpp)
 target_link_libraries(tandem PRIVATE tandem_app CLI11::CLI11)
+# The report program (Node, components/report) that `tandem report` runs from the source tree.
+target_compile_definitions(tandem PRIVATE TANDEM_REPORT_DIR="${PROJECT_SOURCE_DIR}/components/report")

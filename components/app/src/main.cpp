@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   CLI::App app{"tandem: cooperative cable-suspended payload transport with two rotorcraft, as DDS components"};
   app.require_subcommand(1);
 
-  std::vector<Verb> verbs = {add_run_verb(app), add_launch_verb(app), add_campaign_verb(app)};
+  std::vector<Verb> verbs = {add_run_verb(app), add_launch_verb(app), add_campaign_verb(app),
+                             add_report_verb(app)};
   for (auto& v : add_info_commands(app)) verbs.push_back(std::move(v));
 
   CLI11_PARSE(app, argc, argv);

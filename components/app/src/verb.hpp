@@ -20,6 +20,7 @@ std::string self_exe_path();
 Verb add_run_verb(CLI::App& app);
 Verb add_launch_verb(CLI::App& app);
 Verb add_campaign_verb(CLI::App& app);
+Verb add_report_verb(CLI::App& app);
 /// components, topics and selfcheck: what this build offers.
 std::vector<Verb> add_info_commands(CLI::App& app);
 
