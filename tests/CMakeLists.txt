@@ -9,6 +9,7 @@ set(tandem_test_dirs
   interop
   components
   integration
+  report
 )
 foreach(dir IN LISTS tandem_test_dirs)
   tandem_dir_selected(${dir} selected)

@@ -56,8 +56,8 @@ export async function openReport(htmlPath) {
     const figures = await page.evaluate((ids) => ids.map((id) => {
       const root = document.getElementById(id);
       if (!root) return { id, missing: true, traces: 0, points: 0, paths: 0 };
-      // Plot content: drawn line paths with a non-trivial outline, and marker points.
-      const paths = [...root.querySelectorAll(".scatterlayer .trace path.js-line")].filter((p) => (p.getAttribute("d") ?? "").length > 20);
+      // Plot content: drawn line paths (a move and at least one line segment), and marker points.
+      const paths = [...root.querySelectorAll(".scatterlayer .trace path.js-line")].filter((p) => /M[-\d.e]+,[-\d.e]+L/.test(p.getAttribute("d") ?? ""));
       const points = root.querySelectorAll(".scatterlayer .trace .points path").length;
       return { id, missing: false, traces: root.querySelectorAll(".scatterlayer .trace").length, paths: paths.length, points };
     }), FIGURES);
