@@ -85,3 +85,6 @@ tandem_add_it(smoke.kinematic_vehicles_20s TIMEOUT 300
 
 # The full 240 s figure-eight: long, so not in the default set (ctest -L soak runs it).
 tandem_add_it(soak.figure_eight_240s TIMEOUT 3600 LABELS soak COMMAND ${it_dir}/smoke.sh figure-eight.json 240 lockstep local)
+
+# tandem campaign: a small plan in parallel on the local transport, and failed runs reported.
+tandem_add_it(campaign COMMAND ${it_dir}/campaign.sh TIMEOUT 300 LABELS "campaign")

@@ -177,12 +177,15 @@ std::string campaign_markdown(const Campaign& c, const std::vector<CampaignResul
 std::string campaign_svg(const Campaign& c, const std::vector<CampaignResult>& results, const std::vector<Knee>& knees) {
   const double W = 720, H = 440, L = 70, R = 20, T = 40, B = 60;
   const double x_max = c.wind_speeds_km_h.back() > 0 ? c.wind_speeds_km_h.back() : 1.0;
-  double y_max = 0;
+  // A logarithmic RMS axis: the errors span centimetres in calm air to the formation being
+  // blown away (hundreds of metres), and the knee must be visible at both ends.
+  double lo = 1e300, hi = 0;
   for (const auto& r : results)
-    if (r.ok) y_max = std::max(y_max, r.rms_m);
-  y_max = y_max > 0 ? y_max * 1.1 : 1.0;
+    if (r.ok && r.rms_m > 0) lo = std::min(lo, r.rms_m), hi = std::max(hi, r.rms_m);
+  if (hi <= 0) lo = 0.1, hi = 1.0;
+  const int d_lo = static_cast<int>(std::floor(std::log10(lo))), d_hi = std::max(d_lo + 1, static_cast<int>(std::ceil(std::log10(hi))));
   const auto X = [&](double w) { return L + (W - L - R) * (w - c.wind_speeds_km_h.front()) / (x_max - c.wind_speeds_km_h.front()); };
-  const auto Y = [&](double v) { return H - B - (H - T - B) * v / y_max; };
+  const auto Y = [&](double v) { return H - B - (H - T - B) * (std::log10(std::max(v, 1e-12)) - d_lo) / (d_hi - d_lo); };
   const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
@@ -193,13 +196,13 @@ std::string campaign_svg(const Campaign& c, const std::vector<CampaignResult>& r
   o << "<line x1=\"" << L << "\" y1=\"" << T << "\" x2=\"" << L << "\" y2=\"" << H - B << "\" stroke=\"black\"/>\n";
   for (const double w : c.wind_speeds_km_h)
     o << "<text x=\"" << X(w) << "\" y=\"" << H - B + 16 << "\" text-anchor=\"middle\">" << fmt("%g", w) << "</text>\n";
-  for (int i = 0; i <= 5; ++i) {
-    const double v = y_max * i / 5;
-    o << "<text x=\"" << L - 6 << "\" y=\"" << Y(v) + 4 << "\" text-anchor=\"end\">" << fmt("%.2f", v) << "</text>\n";
+  for (int e = d_lo; e <= d_hi; ++e) {
+    const double v = std::pow(10.0, e);
+    o << "<text x=\"" << L - 6 << "\" y=\"" << Y(v) + 4 << "\" text-anchor=\"end\">" << fmt("%g", v) << "</text>\n";
     o << "<line x1=\"" << L << "\" y1=\"" << Y(v) << "\" x2=\"" << W - R << "\" y2=\"" << Y(v) << "\" stroke=\"#ddd\"/>\n";
   }
   o << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 20 << "\" text-anchor=\"middle\">wind speed [km/h]</text>\n";
-  o << "<text transform=\"translate(18," << (T + H - B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">RMS [m]</text>\n";
+  o << "<text transform=\"translate(18," << (T + H - B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">RMS [m] (log scale)</text>\n";
   if (kPaperKneeKmH <= x_max)
     o << "<line x1=\"" << X(kPaperKneeKmH) << "\" y1=\"" << T << "\" x2=\"" << X(kPaperKneeKmH) << "\" y2=\"" << H - B
       << "\" stroke=\"gray\" stroke-dasharray=\"6,4\"/><text x=\"" << X(kPaperKneeKmH) + 4 << "\" y=\"" << T + 12
