@@ -1,9 +1,25 @@
 #!/usr/bin/env bash
 # The README's run command: install, build, and launch figure-eight.json in lock-step with one
-# process per component on the default vendor; prints the run's summary.
+# process per component on the default vendor; prints the run's summary, then writes the
+# report of its recording (tandem report) and prints the page to open.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$repo/deploy/build.sh"
 build="${TANDEM_BUILD_DIR:-$repo/build}"
 cd "$repo"
-exec "$build/components/app/tandem" launch deploy/per-component.json --scenario scenarios/figure-eight.json "$@"
+"$build/components/app/tandem" launch deploy/per-component.json --scenario scenarios/figure-eight.json "$@"
+# The run's directory: runs/<name>/, unless --runs-dir or --name say otherwise.
+runs_dir=runs name=figure-eight-per-component
+while (($#)); do
+  case "$1" in
+    --runs-dir) runs_dir="$2"; shift ;;
+    --name) name="$2"; shift ;;
+  esac
+  shift
+done
+run_dir="$runs_dir/$name"
+if [ -f "$run_dir/run.mcap" ]; then
+  "$build/components/app/tandem" report "$run_dir/run.mcap" -o "$run_dir/report"
+else
+  echo "run-main: no recording $run_dir/run.mcap, so no report" >&2
+fi
