@@ -6,15 +6,16 @@
 source "$(dirname "${BASH_SOURCE[0]}")/../integration/lib.sh"
 acquire_domain
 cd "$SRC"
-"$TANDEM" run --scenario scenarios/figure-eight.json --duration-s 30 --dds cyclonedds --domain "$DOMAIN" \
-  --runs-dir "$WORK/runs" --name short --no-progress --no-digests > "$WORK/run.log" 2>&1 \
-  || { tail -20 "$WORK/run.log"; fail "the run failed"; }
-rec="$WORK/runs/short/run.mcap"
-if [ ! -f "$rec" ]; then
+if ! "$TANDEM" run --help | grep -q -- "--record"; then
   # Until the recorder (issue 10) is in this build, runs leave no run.mcap: say so, and skip.
-  echo "SKIP: the run wrote no $rec (no recorder in this build)"
+  echo "SKIP: tandem run has no --record in this build (no recorder)"
   exit 77
 fi
+rec="$WORK/runs/short/run.mcap"
+"$TANDEM" run --scenario scenarios/figure-eight.json --duration-s 30 --dds cyclonedds --domain "$DOMAIN" \
+  --runs-dir "$WORK/runs" --name short --record "$rec" --no-progress --no-digests > "$WORK/run.log" 2>&1 \
+  || { tail -20 "$WORK/run.log"; fail "the run failed"; }
+[ -s "$rec" ] || fail "the run wrote no $rec"
 "$TANDEM" report "$rec" -o "$WORK/report" --at 0,10,20,30 || fail "tandem report failed"
 for f in index.html plotly.min.js metrics.json REPRODUCTION.md fig7.png fig8.png fig9.png fig10.png; do
   [ -s "$WORK/report/$f" ] || fail "report has no $f"
