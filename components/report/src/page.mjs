@@ -190,12 +190,13 @@ function views() {
     layout["yaxis" + ax] = { title: { text: l[1] }, scaleanchor: "x" + ax }; });
   Plotly.newPlot("fig7-plot", traces, layout, { staticPlot: false, responsive: false });
 }
-function panels(div, rows, height) {
+function panels(div, rows, height, oneLegend = false) {
   const traces = [], layout = { grid: { rows: rows.length, columns: 1, pattern: "independent" }, margin: { t: 20 },
     height, shapes: [] };
   rows.forEach((row, i) => {
     const ax = i ? String(i + 1) : "";
-    row.series.forEach((s) => traces.push({ x: s.t, y: s.y, name: s.name, mode: "lines", line: { width: 1.2, dash: s.dash },
+    row.series.forEach((s) => traces.push({ x: s.t, y: s.y, name: s.name, mode: "lines",
+      line: { width: 1.2, dash: s.dash, color: s.colour }, legendgroup: s.name, showlegend: !oneLegend || i === 0,
       xaxis: "x" + ax, yaxis: "y" + ax }));
     layout["yaxis" + ax] = { title: { text: row.title } };
     layout["xaxis" + ax] = { title: { text: i === rows.length - 1 ? "t [s]" : "" }, range: [0, D.duration_s] };
@@ -225,9 +226,10 @@ function velocities() {
   const rows = [];
   const names = ["x_dot [m/s]", "y_dot [m/s]", "z_dot [m/s]", "psi_dot [rad/s]"];
   D.velocities.forEach((v, i) => names.forEach((n, k) => rows.push({ title: "v" + (i + 1) + " " + n, series: [
-    { t: v.cmd_t, y: v.cmd[k], name: "commanded", dash: "dot" },
-    k < 3 ? { t: v.act_t, y: v.act[k], name: "actual" } : { t: v.yaw_t, y: v.yaw, name: "actual" }] })));
-  panels("fig10-plot", rows, 1600);
+    { t: v.cmd_t, y: v.cmd[k], name: "commanded", dash: "dot", colour: "#000" },
+    k < 3 ? { t: v.act_t, y: v.act[k], name: "actual", colour: i ? C.v2 : C.v1 }
+      : { t: v.yaw_t, y: v.yaw, name: "actual", colour: i ? C.v2 : C.v1 }] })));
+  panels("fig10-plot", rows, 1600, true);
 }
 for (const f of [views, tasks, forces, velocities]) f();
 document.body.dataset.rendered = "yes";
