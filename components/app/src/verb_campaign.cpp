@@ -69,7 +69,7 @@ struct Active {
 };
 
 int run_campaign(const std::string& file, const std::string& runs_dir, std::optional<uint32_t> workers_override,
-                 bool progress) {
+                 bool progress, bool tabulate_only) {
   Campaign c;
   nlohmann::json base;
   try {
@@ -87,6 +87,7 @@ int run_campaign(const std::string& file, const std::string& runs_dir, std::opti
   try {
     fs::create_directories(out);
     for (const auto& r : plan) {
+      if (tabulate_only) break;
       const nlohmann::json e = scenario::campaign_run_config(c, base, r);
       scenario::parse_scenario(e, (out / r.name / "scenario.json").string());
       fs::create_directories(out / r.name);
@@ -136,6 +137,20 @@ int run_campaign(const std::string& file, const std::string& runs_dir, std::opti
     std::fflush(stderr);
   };
 
+  if (tabulate_only) {
+    // The runs are there already (an earlier campaign): read their summaries again.
+    for (const auto& r : plan) {
+      CampaignResult& res = results[r.index];
+      res.run = r;
+      try {
+        read_summary(out / r.name, res);
+      } catch (const std::exception& e) {
+        res.failure = std::string("no usable summary: ") + e.what();
+        ++failed;
+      }
+    }
+    next = plan.size();
+  }
   while ((next < plan.size() || !active.empty())) {
     while (!g_campaign_stop && next < plan.size() && active.size() < c.workers) {
       const CampaignRun& r = plan[next];
@@ -245,6 +260,7 @@ Verb add_campaign_verb(CLI::App& app) {
     std::string runs_dir = "runs";
     std::optional<uint32_t> workers;
     bool progress = true;
+    bool tabulate_only = false;
   };
   auto s = std::make_shared<State>();
   auto* cmd = app.add_subcommand("campaign", "run many variants of a scenario (scenarios/wind-sweep.json) in parallel and "
@@ -253,7 +269,9 @@ Verb add_campaign_verb(CLI::App& app) {
   cmd->add_option("--runs-dir", s->runs_dir, "where outputs go (runs/<campaign>/)");
   cmd->add_option("--workers", s->workers, "runs at once (default: the campaign's)")->check(CLI::Range(1, 64));
   cmd->add_flag("!--no-progress", s->progress, "do not show progress");
-  return {cmd, [s] { return run_campaign(s->file, s->runs_dir, s->workers, s->progress); }};
+  cmd->add_flag("--tabulate-only", s->tabulate_only, "run nothing: tabulate and plot the runs an earlier campaign left "
+                                                     "in runs/<campaign>/");
+  return {cmd, [s] { return run_campaign(s->file, s->runs_dir, s->workers, s->progress, s->tabulate_only); }};
 }
 
 }  // namespace tandem::app
