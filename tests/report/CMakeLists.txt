@@ -1,7 +1,7 @@
 # The report (components/report, Node): the reader's error cases on synthetic recordings, and
 # the report of a short real run's recording opened in headless Chromium.
 set(report_dir ${PROJECT_SOURCE_DIR}/components/report)
-add_test(NAME report_reader COMMAND node --test ${report_dir}/test/recording.test.mjs)
+add_test(NAME report_reader COMMAND node --test ${report_dir}/test/recording.test.mjs ${report_dir}/test/reproduction.test.mjs)
 set_tests_properties(report_reader PROPERTIES LABELS "report" TIMEOUT 300)
 
 add_test(NAME report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh)

@@ -14,7 +14,7 @@ export function reproductionRows(m, campaign) {
   row("wind: constant 5.5 m/s along +x from 37.5 s to 120 s (input)", "37.5 s to 120 s, 5.5 m/s",
     w ? `${f(w.t_start_s, 1)} s to ${f(w.t_end_s, 1)} s, [${w.v_world_m_s.map((x) => f(x, 1)).join(", ")}] m/s` : "no wind window",
     "exact", !!w && w.t_start_s === 37.5 && w.t_end_s === 120 && w.v_world_m_s[0] === 5.5,
-    w ? "" : "the run had no wind window");
+    !w ? "the run had no wind window" : w.t_start_s === 37.5 && w.t_end_s === 120 && w.v_world_m_s[0] === 5.5 ? "" : "the run's wind differs from Section 6's");
 
   // Static obstacle.
   const sd = m.static_obstacle?.detections?.[0];
@@ -26,7 +26,7 @@ export function reproductionRows(m, campaign) {
   row("static obstacle passed above", "from above (Fig. 7, t = 60 s)",
     sd && sd.centre_above_m !== null ? `formation centre ${f(sd.centre_above_m)} m above it at the closest approach (${f(sd.closest_m)} m, t = ${f(sd.t_closest_s, 1)} s)` : "n/a",
     "centre above the obstacle (> 0 m)", sd ? sd.centre_above_m > 0 : false,
-    sd && !(sd.centre_above_m > 0) ? "the formation passed beside or below it" : "");
+    !sd ? "task 1 never activated near the static obstacle" : !(sd.centre_above_m > 0) ? "the formation passed beside or below it" : "");
 
   // Moving obstacle: the paper's times against ours and against what the geometry gives.
   const md = m.moving_obstacle?.detections ?? [];
@@ -53,7 +53,7 @@ export function reproductionRows(m, campaign) {
   row("d in the band while no obstacle is avoided", "kept in the band",
     `${f(100 * b.fraction_inside_task1_inactive, 1)} % inside; at most ${f(b.max_outside_task1_inactive_m)} m outside`,
     ">= 95 % inside, <= 0.25 m outside", b.fraction_inside_task1_inactive >= 0.95 && b.max_outside_task1_inactive_m <= 0.25,
-    "");
+    b.fraction_inside_task1_inactive >= 0.95 && b.max_outside_task1_inactive_m <= 0.25 ? "" : "d leaves the band with no obstacle near: the dead-band distance task does not hold it (vehicle dynamics, cable swing or wind)");
 
   // Load share.
   for (const ph of m.load_share ?? []) {
@@ -66,7 +66,8 @@ export function reproductionRows(m, campaign) {
   if (ph0 && ph0.wind_rms_share_error !== null) {
     row("the wind disturbs the force balance (Fig. 9)", "disturbed during the wind",
       `share RMS error ${f(ph0.wind_rms_share_error, 3)} in wind against ${f(ph0.calm_rms_share_error, 3)} in calm air`,
-      "larger in wind", ph0.wind_rms_share_error > ph0.calm_rms_share_error, "");
+      "larger in wind", ph0.wind_rms_share_error > ph0.calm_rms_share_error,
+      ph0.wind_rms_share_error > ph0.calm_rms_share_error ? "" : "the share is no worse in wind than in calm air");
   }
   if (m.heights) {
     const h = m.heights;
@@ -75,7 +76,8 @@ export function reproductionRows(m, campaign) {
       "> 0.1 m on average", h.z1_minus_z2_after_change_m > 0.1,
       h.z1_minus_z2_after_change_m > 0.1 ? "the kinematic check of controller-notes gives about 1.2 m" : "the leading vehicle does not climb to take two thirds");
     row("before the change the vehicle behind flies a little higher", "vehicle behind a little higher",
-      `z1 - z2 = ${f(h.z1_minus_z2_before_change_m)} m (50 s before the change)`, "< 0 m", h.z1_minus_z2_before_change_m < 0, "");
+      `z1 - z2 = ${f(h.z1_minus_z2_before_change_m)} m (50 s before the change)`, "< 0 m", h.z1_minus_z2_before_change_m < 0,
+      h.z1_minus_z2_before_change_m < 0 ? "" : "the leading vehicle flies higher already (or level) at rho = 0.5");
   }
 
   // Wind on tracking, and the recovery.
@@ -83,10 +85,11 @@ export function reproductionRows(m, campaign) {
   if (we) {
     row("the wind degrades the payload tracking", "larger errors in wind (Fig. 8)",
       `tracking RMS ${f(we.rms_in_wind_m, 3)} m in wind, ${f(we.rms_calm_before_m, 3)} m in calm air before`,
-      "larger in wind", we.rms_in_wind_m > we.rms_calm_before_m, "");
+      "larger in wind", we.rms_in_wind_m > we.rms_calm_before_m,
+      we.rms_in_wind_m > we.rms_calm_before_m ? "" : "the calm stretch before the wind is worse (take-off and the static obstacle's avoidance fall in it)");
     row("tracking error at t = 100 s (formation turned across the wind)", "error observed",
       `${f(we.error_at_100_s_m, 3)} m (RMS in wind ${f(we.rms_in_wind_m, 3)} m)`, "above the calm RMS",
-      we.error_at_100_s_m > we.rms_calm_before_m, "");
+      we.error_at_100_s_m > we.rms_calm_before_m, we.error_at_100_s_m > we.rms_calm_before_m ? "" : "no extra error at 100 s");
     row("recovery after the wind is removed at 120 s", "an oscillation, then recovery (Fig. 8)",
       we.recovery_s === null ? "not recovered" : `back within ${f(we.recovery_limit_m, 3)} m (1.5 x calm RMS) for 5 s after ${f(we.recovery_s, 1)} s; peak ${f(we.peak_after_removal_m, 3)} m`,
       "<= 15 s", we.recovery_s !== null && we.recovery_s <= 15, we.recovery_s === null ? "the error stays above 1.5 x the calm RMS" : "");
