@@ -1,6 +1,6 @@
 // `tandem campaign FILE`: runs a campaign's plan (scenarios/wind-sweep.json), `workers` runs at
 // a time, each an isolated `tandem run` child process (the local transport, or a DDS domain of
-// its own), and writes runs/<campaign>/campaign.{md,csv?,json,svg}. One progress line for the
+// its own), and writes runs/<campaign>/campaign.{md,json,svg}. One progress line for the
 // whole campaign (runs done, failed, running, ETA); a failed run is reported and the others go on.
 #include <signal.h>
 #include <sys/prctl.h>
