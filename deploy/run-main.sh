@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # The README's run command: install, build, and launch figure-eight.json in lock-step with one
-# process per component on the default vendor; prints the run's summary, then writes the
-# report of its recording (tandem report) and prints the page to open.
+# process per component on the default vendor, recorded to runs/<name>/run.mcap; prints the
+# run's summary, then writes the report of its recording (tandem report) and prints the page
+# to open.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$repo/deploy/build.sh"
 build="${TANDEM_BUILD_DIR:-$repo/build}"
 cd "$repo"
-"$build/components/app/tandem" launch deploy/per-component.json --scenario scenarios/figure-eight.json "$@"
+"$build/components/app/tandem" launch deploy/per-component.json --scenario scenarios/figure-eight.json --record "$@"
 # The run's directory: runs/<name>/, unless --runs-dir or --name say otherwise.
 runs_dir=runs name=figure-eight-per-component
 while (($#)); do
