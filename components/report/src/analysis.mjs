@@ -251,8 +251,9 @@ export function computeMetrics(s, { settle_s = 20 } = {}) {
       rms_after_removal_m: seg(w.t1 + 10, rhoChange),
       peak_after_removal_m: Math.max(...err.filter((x) => x.t >= w.t1 && x.t < w.t1 + 10).map((x) => x.e)),
     };
-    // Recovery: from the removal until the error is back within 1.5x the calm RMS for 5 s.
-    const limit = 1.5 * Math.max(calmBefore, m.wind_effect.rms_after_removal_m);
+    // Recovery: from the removal until the error is back within 1.5x the calm RMS before the
+    // wind, and stays there for 5 s.
+    const limit = 1.5 * calmBefore;
     let recovered = null, since = null;
     for (const x of err.filter((x) => x.t >= w.t1)) {
       if (x.e <= limit) {

@@ -6,7 +6,7 @@
 import { copyFile, mkdir, readFile, writeFile } from "node:fs/promises";
 import { createRequire } from "node:module";
 import { dirname, join, relative, resolve } from "node:path";
-import { openRecording, readRunConfig, RecordingError } from "./recording.mjs";
+import { openRecording, readRunConfig, readRecordingMetadata, RecordingError } from "./recording.mjs";
 import { readSeries, computeMetrics } from "./analysis.mjs";
 import { figureData, renderPage, PAPER_INSTANTS_S } from "./page.mjs";
 import { reproductionRows, reproductionMarkdown } from "./reproduction.mjs";
@@ -47,13 +47,16 @@ async function main() {
     const { runConfig, config } = await readRunConfig(rec);
     series = await readSeries(rec, config);
     series.runConfig = runConfig;
+    series.recordingMeta = await readRecordingMetadata(rec);
   } finally {
     await rec.close();
   }
   const cfg = series.config;
   const instants = (a.at ?? PAPER_INSTANTS_S).filter((t) => t <= cfg.duration_s + 1e-9);
   const metrics = computeMetrics(series);
-  metrics.recording = { file: a.recording, bytes: rec.size, config_hash: series.runConfig.config_hash.toString(16) };
+  const meta = series.recordingMeta;
+  metrics.recording = { file: a.recording, bytes: rec.size, config_hash: series.runConfig.config_hash.toString(16),
+    mode: series.runConfig.mode, deployment: meta.deployment ?? null, dds_vendor: meta.dds_vendor ?? null };
   let campaign = null, campaignSvg = null;
   if (a.campaign) {
     try {
@@ -71,6 +74,7 @@ async function main() {
     scenario: cfg.name,
     duration_s: cfg.duration_s,
     config_hash: metrics.recording.config_hash,
+    run: `${metrics.recording.mode}, deployment ${metrics.recording.deployment ?? "unknown"}, transport ${metrics.recording.dds_vendor ?? "unknown"}`,
   });
   await mkdir(a.out, { recursive: true });
   const require = createRequire(import.meta.url);

@@ -162,7 +162,8 @@ function views() {
     line(P.payload, "payload", C.payload, "solid");
     line(P.v1, "vehicle 1", C.v1, "dashdot", 1);
     line(P.v2, "vehicle 2", C.v2, "dashdot", 1);
-    P.obstacles.forEach((o, k) => line(o, "obstacles", C.obst, "solid", 3));
+    P.obstacles.forEach((o, k) => { if (k === 0 || i > 0) line(o, "obstacles", C.obst, "solid", 3);
+      else { line(o, "obstacles", C.obst, "solid", 3); traces[traces.length - 1].showlegend = false; } });
     D.snaps.forEach((s, k) => {
       const pts = (list) => proj([list.map((p) => p[0]), list.map((p) => p[1]), list.map((p) => p[2])]);
       const tri = pts([s.v1, s.v2, s.payload, s.v1]);

@@ -125,6 +125,17 @@ export async function openRecording(path) {
   }
 }
 
+/// The recorder's "recording" metadata record (deployment, vendor, mode, ...) as a plain
+/// object; {} when the file has none.
+export async function readRecordingMetadata(rec) {
+  try {
+    for await (const m of rec.reader.readMetadata({ name: "recording" })) return Object.fromEntries(m.metadata);
+  } catch (e) {
+    throw new RecordingError(`${rec.path}: corrupt metadata record: ${e.message}`);
+  }
+  return {};
+}
+
 /// The run's effective configuration (the scenario as every component read it), from the
 /// RunConfig sample.
 export async function readRunConfig(rec) {

@@ -45,6 +45,9 @@ test("rows pass inside and fail outside their tolerance", () => {
   assert.equal(byClaim(rows, "vehicle 1: commanded").pass, true);
   assert.equal(byClaim(rows, "vehicle 2: commanded").pass, false);
   assert.equal(byClaim(rows, "recovery after the wind").pass, true);
+  const slow = byClaim(reproductionRows(metrics({ wind_effect: { ...metrics().wind_effect, recovery_s: 28 } }), null), "recovery after");
+  assert.equal(slow.pass, false);
+  assert.match(slow.note, /only after 28\.0 s/);
 });
 
 test("a late static detection, a band left, no recovery: each fails", () => {
