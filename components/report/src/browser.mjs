@@ -42,7 +42,10 @@ export async function openReport(htmlPath) {
     const page = context.pages()[0] ?? (await context.newPage());
     const consoleErrors = [];
     page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
-    page.on("pageerror", (e) => consoleErrors.push(`page error: ${e.message}`));
+    // A page error ends the wait for the drawing at once: the page will not finish.
+    let pageFailed;
+    const failed = new Promise((resolveFailed) => { pageFailed = resolveFailed; });
+    page.on("pageerror", (e) => { consoleErrors.push(`page error: ${e.message}`); pageFailed(); });
     page.on("requestfailed", (r) => consoleErrors.push(`request failed: ${r.url()}`));
     // Offline: any request that leaves the file system is refused and counted as an error.
     await page.route((url) => !url.href.startsWith("file:"), (route) => {
@@ -50,9 +53,12 @@ export async function openReport(htmlPath) {
       return route.abort();
     });
     await page.goto(pathToFileURL(resolve(htmlPath)).href, { waitUntil: "load" });
-    await page.waitForFunction(() => document.body.dataset.rendered === "yes", null, { timeout: 120000 }).catch(() => {
-      consoleErrors.push("the page did not finish drawing within 120 s");
-    });
+    await Promise.race([
+      page.waitForFunction(() => document.body.dataset.rendered === "yes", null, { timeout: 120000 }).catch(() => {
+        consoleErrors.push("the page did not finish drawing within 120 s");
+      }),
+      failed,
+    ]);
     const figures = await page.evaluate((ids) => ids.map((id) => {
       const root = document.getElementById(id);
       if (!root) return { id, missing: true, traces: 0, points: 0, paths: 0 };
