@@ -252,8 +252,9 @@ export function computeMetrics(s, { settle_s = 20 } = {}) {
       peak_after_removal_m: Math.max(...err.filter((x) => x.t >= w.t1 && x.t < w.t1 + 10).map((x) => x.e)),
     };
     // Recovery: from the removal until the error is back within 1.5x the calm RMS before the
-    // wind, and stays there for 5 s.
-    const limit = 1.5 * calmBefore;
+    // wind (at least 10 cm: a few centimetres is below what the paper's Fig. 8 can show), and
+    // stays there for 5 s.
+    const limit = Math.max(1.5 * calmBefore, 0.1);
     let recovered = null, since = null;
     for (const x of err.filter((x) => x.t >= w.t1)) {
       if (x.e <= limit) {

@@ -91,7 +91,7 @@ export function reproductionRows(m, campaign) {
       `${f(we.error_at_100_s_m, 3)} m (RMS in wind ${f(we.rms_in_wind_m, 3)} m)`, "above the calm RMS",
       we.error_at_100_s_m > we.rms_calm_before_m, we.error_at_100_s_m > we.rms_calm_before_m ? "" : "no extra error at 100 s");
     row("recovery after the wind is removed at 120 s", "an oscillation, then recovery (Fig. 8)",
-      we.recovery_s === null ? "not recovered" : `back within ${f(we.recovery_limit_m, 3)} m (1.5 x calm RMS) for 5 s after ${f(we.recovery_s, 1)} s; peak ${f(we.peak_after_removal_m, 3)} m`,
+      we.recovery_s === null ? "not recovered" : `back within ${f(we.recovery_limit_m, 3)} m (1.5 x calm RMS, at least 0.1 m) for 5 s after ${f(we.recovery_s, 1)} s; peak ${f(we.peak_after_removal_m, 3)} m`,
       "<= 15 s", we.recovery_s !== null && we.recovery_s <= 15,
       we.recovery_s === null ? "the error stays above 1.5 x the calm RMS" : we.recovery_s > 15 ? `recovered, but only after ${f(we.recovery_s, 1)} s: the payload drifts back slowly (task 3 in Fig. 8)` : "");
   }
