@@ -151,6 +151,7 @@ int run_campaign(const std::string& file, const std::string& runs_dir, std::opti
     }
     next = plan.size();
   }
+  bool show_now = false;
   while ((next < plan.size() || !active.empty())) {
     while (!g_campaign_stop && next < plan.size() && active.size() < c.workers) {
       const CampaignRun& r = plan[next];
@@ -184,6 +185,10 @@ int run_campaign(const std::string& file, const std::string& runs_dir, std::opti
       active.push_back({r, pid, Clock::now()});
       ++next;
     }
+    if (show_now) {
+      show(true);
+      show_now = false;
+    }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid > 0) {
@@ -213,7 +218,7 @@ int run_campaign(const std::string& file, const std::string& runs_dir, std::opti
                        res.failure.c_str(), (dir / "run.log").c_str());
         }
         active.erase(it);
-        show(true);
+        show_now = true;  // after the next run has started, so "running" counts it
         break;
       }
     } else {
@@ -228,6 +233,7 @@ int run_campaign(const std::string& file, const std::string& runs_dir, std::opti
     }
     show(false);
   }
+  if (show_now) show(true);
   if (tty && progress) std::fprintf(stderr, "\n");
   // Runs never started (interrupted) are failures too, so the table always has every row.
   for (std::size_t i = 0; i < plan.size(); ++i) {
