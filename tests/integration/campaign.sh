@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tandem campaign on a small plan (figure-eight, 3 s, two wind levels, two masses, two workers,
+# tandem campaign on a small plan (figure-eight, 22 s: the RMS is taken after 20 s; two wind levels, two masses, two workers,
 # local transport): every run's row, the knee lines, the SVG and the JSON; one progress line per
 # finished run. Then the same plan with a run timeout shorter than any run: every run is
 # reported failed, the table is still written, and the exit code says so.
@@ -10,7 +10,7 @@ import json, sys
 src, out = sys.argv[1], sys.argv[2]
 c = json.load(open(f"{src}/scenarios/wind-sweep.json"))
 c.update(name="mini", scenario=f"{src}/scenarios/figure-eight.json", deploy=f"{src}/deploy/single-process.json",
-         duration_s=3.0, wind_speeds_km_h=[0, 30])
+         duration_s=22.0, wind_speeds_km_h=[0, 30])
 json.dump(c, open(out, "w"))
 c.update(name="mini-timeout", run_timeout_s=1.0, duration_s=60.0)
 json.dump(c, open(out.replace("mini", "mini-timeout"), "w"))

@@ -49,6 +49,8 @@ void read_summary(const fs::path& dir, CampaignResult& r) {
   const nlohmann::json s = config::read_json_file((dir / "summary.json").string());
   if (s.value("exit", std::string()) != "done") throw std::runtime_error("summary says " + s.value("exit", std::string("?")));
   const auto& rms = s.at("payload_tracking_rms_m").at("after_20_s");
+  if (rms.is_null() || rms.at("x").is_null())
+    throw std::runtime_error("summary.json has no payload tracking RMS after 20 s (a run must last longer than 20 s)");
   r.rms_x_m = rms.at("x").get<double>();
   r.rms_y_m = rms.at("y").get<double>();
   r.rms_z_m = rms.at("z").get<double>();
