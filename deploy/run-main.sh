@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's run command: install, build, and launch figure-eight.json in lock-step with one
-# process per component on the default vendor; prints the run's summary. The run is recorded
-# to runs/<name>/run.mcap (size and message count printed at the end); --no-record turns it off.
+# process per component on the default vendor, recorded to runs/<name>/run.mcap; prints the
+# run's summary, then writes the report of its recording (tandem report) and prints the page
+# to open.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$repo/deploy/build.sh"
@@ -11,5 +12,23 @@ args=() record=(--record)
 for a in "$@"; do
   if [ "$a" = "--no-record" ]; then record=(); else args+=("$a"); fi
 done
-exec "$build/components/app/tandem" launch deploy/per-component.json --scenario scenarios/figure-eight.json \
+"$build/components/app/tandem" launch deploy/per-component.json --scenario scenarios/figure-eight.json \
   "${record[@]}" "${args[@]}"
+# The run's directory: runs/<name>/, unless --runs-dir or --name say otherwise.
+runs_dir=runs name=figure-eight-per-component
+set -- "${args[@]}"
+while (($#)); do
+  case "$1" in
+    --runs-dir) runs_dir="$2"; shift ;;
+    --name) name="$2"; shift ;;
+  esac
+  shift
+done
+run_dir="$runs_dir/$name"
+if ((${#record[@]} == 0)); then
+  echo "run-main: --no-record, so no report" >&2
+elif [ -f "$run_dir/run.mcap" ]; then
+  "$build/components/app/tandem" report "$run_dir/run.mcap" -o "$run_dir/report"
+else
+  echo "run-main: no recording $run_dir/run.mcap, so no report" >&2
+fi

@@ -13,6 +13,7 @@ set(tandem_test_dirs
   integration
   recorder
   security
+  report
 )
 foreach(dir IN LISTS tandem_test_dirs)
   tandem_dir_selected(${dir} selected)

@@ -154,3 +154,5 @@ if(TANDEM_WITH_FASTDDS)
   tandem_add_hosts_it(hosts5s.async_fastdds 5 soak async fastdds)
   tandem_add_hosts_it(hosts20s.async_fastdds 20 soak async fastdds)
 endif()
+# tandem campaign: a small plan in parallel on the local transport, and failed runs reported.
+tandem_add_it(campaign COMMAND ${it_dir}/campaign.sh TIMEOUT 300 LABELS "campaign")

@@ -51,4 +51,7 @@ int run_here(const RunArgs& args);
 /// agree without talking to each other; without `host`, fresh from the wall clock.
 int launch(const RunArgs& args, const std::string& self_exe);
 
+/// "exited with code 3", "was killed by signal Killed": a child's waitpid status in words.
+std::string describe_exit(int status);
+
 }  // namespace tandem::app
