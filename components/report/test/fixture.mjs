@@ -67,7 +67,8 @@ export async function writeFixture(path, { seconds = 3, topics = null, config = 
       await put("tandem/formation_telemetry", k, { header: hdr(k), sample: BigInt(j), potential_V: t > 1 && t < 1.5 ? 0.01 : 0,
         active_obstacles: t > 1 && t < 1.5 ? 1 : 0, e_distance_m: 0, e_gamma1_rate_rad_s: 0, e_altitude_m: 0.1, e_xy_m: [0, 0],
         e_gamma2_rad: 0, e_psi_rad: [0, 0], f_filtered_n: [10, 10], d_m: 4, gamma1_rad: 0, gamma2_rad: Math.PI, alpha_rad: 0,
-        h_m: 3.5, conflict_norm: [0, 0, 0, 0, 0, 0], flags: 0 });
+        h_m: 3.5, conflict_norm: [0, 0, 0, 0, 0, 0], flags: 0, tracks_used: 0, tracks_rejected: [0n, 0n, 0n, 0n, 0n],
+        ticks_inputs_missing: 0n });
       for (const id of [1, 2])
         await put("tandem/velocity_command", k, { vehicle_id: id, header: hdr(k), v_world_m_s: v3(1, 0, 0), psi_dot_rad_s: 0.01,
           valid_from_step: BigInt(k + 1), sample: BigInt(j) });
