@@ -13,7 +13,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from idl_model import parse_file  # noqa: E402
+from idl_model import parse_file, write_if_changed  # noqa: E402
 
 
 def emit(model) -> str:
@@ -84,11 +84,7 @@ def main():
         sys.exit("usage: gen_cpp_types.py IDL OUT_HEADER")
     model = parse_file(sys.argv[1])
     text = emit(model)
-    os.makedirs(os.path.dirname(sys.argv[2]), exist_ok=True)
-    # Write only on change, so that dependants are not rebuilt needlessly.
-    if not os.path.exists(sys.argv[2]) or open(sys.argv[2], encoding="utf-8").read() != text:
-        with open(sys.argv[2], "w", encoding="utf-8") as f:
-            f.write(text)
+    write_if_changed(sys.argv[2], text)
 
 
 if __name__ == "__main__":

@@ -25,7 +25,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from idl_model import IdlError, parse_file  # noqa: E402
+from idl_model import IdlError, parse_file, write_if_changed  # noqa: E402
 
 
 def c_enum_name(e) -> str:
@@ -170,10 +170,7 @@ def main():
         text = emit(model)
     except IdlError as e:
         sys.exit(f"gen_cyclone.py: {e}")
-    os.makedirs(os.path.dirname(os.path.abspath(sys.argv[2])), exist_ok=True)
-    if not os.path.exists(sys.argv[2]) or open(sys.argv[2], encoding="utf-8").read() != text:
-        with open(sys.argv[2], "w", encoding="utf-8") as f:
-            f.write(text)
+    write_if_changed(sys.argv[2], text)
 
 
 if __name__ == "__main__":

@@ -27,19 +27,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from idl_model import IdlError, parse_file  # noqa: E402
+from idl_model import IdlError, parse_file, write_if_changed  # noqa: E402
 
 WRAP_MODULE = "tandem_fastdds"
-
-
-def write_if_changed(path: str, text: str) -> None:
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    if os.path.exists(path):
-        with open(path, encoding="utf-8") as f:
-            if f.read() == text:
-                return
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(text)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -14,7 +14,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from idl_model import parse_file, Struct  # noqa: E402
+from idl_model import parse_file, Struct, write_if_changed  # noqa: E402
 
 
 def idl_type(t) -> str:
@@ -98,10 +98,7 @@ def main():
         "}  // namespace tandem::recorder",
     ]
     text = "\n".join(out) + "\n"
-    os.makedirs(os.path.dirname(sys.argv[2]), exist_ok=True)
-    if not os.path.exists(sys.argv[2]) or open(sys.argv[2], encoding="utf-8").read() != text:
-        with open(sys.argv[2], "w", encoding="utf-8") as f:
-            f.write(text)
+    write_if_changed(sys.argv[2], text)
 
 
 if __name__ == "__main__":

@@ -10,6 +10,7 @@ reads this one model, so the IDL is the single source of the types.
 """
 from __future__ import annotations
 
+import os
 import re
 import sys
 from dataclasses import dataclass, field
@@ -37,6 +38,18 @@ PRIMITIVES = {
     "float": "float",
     "double": "double",
 }
+
+
+
+def write_if_changed(path: str, text: str) -> None:
+    """Writes `text` to `path` only when it differs, so that dependants are not rebuilt needlessly."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    if os.path.exists(path):
+        with open(path, encoding="utf-8") as f:
+            if f.read() == text:
+                return
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
 
 
 class IdlError(Exception):

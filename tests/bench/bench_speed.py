@@ -24,7 +24,6 @@ The JSON (--json, default /tmp/tandem-bench-<time>.json) has every sample and th
 DDS runs use a test domain taken with the same lock files as the tests.
 """
 import argparse
-import fcntl
 import json
 import os
 import platform
@@ -34,6 +33,9 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from test_domain import acquire_domain  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SCENARIO = REPO / "scenarios" / "figure-eight.json"
@@ -59,16 +61,6 @@ def log(msg):
     print(msg, file=sys.stderr, flush=True)
 
 
-def acquire_domain():
-    """The first free /tmp/tandem-test-domain-N.lock (tests/support/test_domain.cpp), held until exit."""
-    for d in range(10, 210):
-        f = open(f"/tmp/tandem-test-domain-{d}.lock", "w")
-        try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            return d, f
-        except OSError:
-            f.close()
-    sys.exit("bench_speed: no free test domain")
 
 
 def machine():
@@ -232,7 +224,7 @@ def main():
     for label, d in builds:
         if not (d / "components/app/tandem").exists():
             sys.exit(f"bench_speed: {label}: no {d / 'components/app/tandem'} (build it first)")
-    domain, _lock = acquire_domain()
+    domain, _lock = acquire_domain('bench_speed')
     placements = [p for p in PLACEMENTS if (not a.only or any(o in p[0] for o in a.only))
                   and not (a.skip_dds and p[3] != "local")]
     report = {"machine": machine(), "scenario": str(SCENARIO.relative_to(REPO)), "simulated_s": a.seconds,

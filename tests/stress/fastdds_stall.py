@@ -20,7 +20,6 @@ Without root, the capture is skipped and only the abort messages are reported.
 Prints one line per run and a summary (runs, stalls, other failures); --json writes it all.
 """
 import argparse
-import fcntl
 import json
 import os
 import socket
@@ -32,6 +31,9 @@ import threading
 import time
 from collections import defaultdict
 from pathlib import Path
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from test_domain import acquire_domain  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
 SILENT_S = 4.0
@@ -202,15 +204,6 @@ class Capture:
         return out
 
 
-def take_domain():
-    for d in range(10, 210):
-        f = open(f"/tmp/tandem-test-domain-{d}.lock", "w")
-        try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            return d, f
-        except OSError:
-            f.close()
-    sys.exit("fastdds_stall: no free test domain")
 
 
 def digest_sizes(run_dir):
@@ -282,7 +275,7 @@ def main():
     ap.add_argument("--no-capture", action="store_true")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
-    domain, _lock = take_domain()
+    domain, _lock = acquire_domain('fastdds_stall')
     results = []
     with tempfile.TemporaryDirectory(prefix="tandem-stall.") as work:
         for i in range(1, a.runs + 1):
