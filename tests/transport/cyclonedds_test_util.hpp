@@ -16,6 +16,7 @@
 #include "random_fill.hpp"
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/container_traits.hpp"
 
 namespace tandem::cyctest {
 
@@ -30,14 +31,8 @@ void for_each_topic_type(F&& f) {
   std::apply([&](auto... t) { (f(Tag<decltype(t)>{}), ...); }, msg::TopicTypes{});
 }
 
-template <class T>
-struct is_vector : std::false_type {};
-template <class E>
-struct is_vector<std::vector<E>> : std::true_type {};
-template <class T>
-struct is_array : std::false_type {};
-template <class E, std::size_t N>
-struct is_array<std::array<E, N>> : std::true_type {};
+using transport::is_array;
+using transport::is_vector;
 
 /// Fills `value` randomly with every bounded sequence and string exactly at its bound, and
 /// unbounded ones at `unbounded_len` (the largest samples the IDL allows).

@@ -15,6 +15,7 @@
 #include "random_fill.hpp"
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/qos.hpp"
+#include "tandem/transport/container_traits.hpp"
 
 namespace tandem::test {
 
@@ -30,14 +31,8 @@ inline bool wait_until(const std::function<bool()>& pred, std::chrono::milliseco
   }
 }
 
-template <class T>
-struct is_vector : std::false_type {};
-template <class E, class A>
-struct is_vector<std::vector<E, A>> : std::true_type {};
-template <class T>
-struct is_array : std::false_type {};
-template <class E, std::size_t N>
-struct is_array<std::array<E, N>> : std::true_type {};
+using transport::is_array;
+using transport::is_vector;
 
 /// Fills every bounded sequence and string to exactly its IDL bound (unbounded ones to
 /// `unbounded_len`), with random contents: the largest sample the IDL allows.

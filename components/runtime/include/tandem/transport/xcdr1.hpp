@@ -23,6 +23,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "tandem/transport/container_traits.hpp"
+
 namespace tandem::transport::xcdr1 {
 
 /// A payload that does not decode; the message names the type, the field and the offset.
@@ -35,14 +37,6 @@ namespace detail {
 
 template <class T>
 concept Struct = requires { T::kTypeName; };
-template <class T>
-struct is_vector : std::false_type {};
-template <class E, class A>
-struct is_vector<std::vector<E, A>> : std::true_type {};
-template <class T>
-struct is_array : std::false_type {};
-template <class E, std::size_t N>
-struct is_array<std::array<E, N>> : std::true_type {};
 
 class Encoder {
  public:
