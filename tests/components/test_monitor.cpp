@@ -175,26 +175,56 @@ TEST(FidelityMetrics, VelocityTrackingRmsPerVehicleAxisAndWindow) {
   EXPECT_NEAR(m.to_json()["velocity_tracking_rms"]["vehicle_2"]["calm"]["psi_dot_rad_s"].get<double>(), 0.05, 1e-12);
 }
 
-TEST(FidelityMetrics, ShareErrorPerRhoPhaseInCalmWindowsOnly) {
+TEST(FidelityMetrics, ShareErrorPerRhoPhaseInCalmAirFromTheSettlingOn) {
   FidelitySettings k = figure_eight_like();
+  k.k_gamma1_1_rad_s = 0.01;
   FidelityMetrics m(k);
   for (int j = 0; j < 6000; ++j) {
     const double t = j * kPeriodS;
     FidelitySample f = calm_sample(t);
     f.wind_on_any_body = t >= 30.0 && t < 50.0;
-    // Share 0.45 in calm air of phase 1, 0.2 in the wind (must not count), 0.65 in phase 2.
-    f.share_f1 = f.wind_on_any_body ? 0.2 : (t < 80.0 ? 0.45 : 0.65);
-    // Right after the rho step the share is still off (0.5): the 10 s rho settling hides it.
-    if (t >= 80.0 && t < 90.0) f.share_f1 = 0.5;
+    // Phase 1: 0.48 in calm air (inside the 0.03 tolerance from the first calm sample at 20 s),
+    // 0.2 in the wind and the 10 s after it (must not count).
+    // Phase 2 (rho 2/3 from 80 s): a ramp from 0.5 that enters the tolerance (0.6367) at 92 s,
+    // then 0.65; gamma1 falls by 0.01 rad/s (the law's bound) from the step to the settling.
+    if (t < 80.0) {
+      f.share_f1 = f.wind_on_any_body ? 0.2 : 0.48;
+    } else {
+      f.share_f1 = t < 92.0 ? 0.5 + (t - 80.0) * (0.6367 - 0.5) / 12.0 : 0.65;
+      f.gamma1_rad = -0.01 * std::min(t - 80.0, 12.0);
+    }
     m.observe(f);
   }
   const auto j = m.to_json()["load_share_calm"];
   ASSERT_EQ(j.size(), 2u);
-  EXPECT_NEAR(j[0]["mean_share_f1"].get<double>(), 0.45, 1e-9);
-  EXPECT_NEAR(j[0]["mean_error"].get<double>(), -0.05, 1e-9);
-  EXPECT_NEAR(j[0]["rms_error"].get<double>(), 0.05, 1e-9);
-  EXPECT_NEAR(j[1]["mean_error"].get<double>(), 0.65 - 2.0 / 3.0, 1e-9);
-  EXPECT_NEAR(static_cast<double>(j[1]["calm_samples"].get<uint64_t>()), 10.0 * 60, 2.0);
+  EXPECT_NEAR(j[0]["settle_s"].get<double>(), 20.0, 1e-9);
+  EXPECT_NEAR(j[0]["mean_share_f1"].get<double>(), 0.48, 1e-9);
+  EXPECT_NEAR(j[0]["mean_error"].get<double>(), -0.02, 1e-9);
+  EXPECT_NEAR(j[0]["rms_error"].get<double>(), 0.02, 1e-9);
+  // Calm air of phase 1: [20, 30) and [60, 80) (10 s after the wind).
+  EXPECT_NEAR(static_cast<double>(j[0]["calm_samples"].get<uint64_t>()), 30.0 * 60, 2.0);
+  EXPECT_NEAR(j[1]["settle_s"].get<double>(), 12.0, 2.0 * kPeriodS);
+  EXPECT_NEAR(j[1]["gamma1_change_to_settle_rad"].get<double>(), -0.12, 0.001);
+  EXPECT_NEAR(j[1]["law_min_settle_s"].get<double>(), 12.0, 0.1);
+  // Only the samples from the settling on: the ramp before it does not bias the mean.
+  EXPECT_NEAR(j[1]["mean_error"].get<double>(), 0.65 - 2.0 / 3.0, 2e-4);
+  EXPECT_NEAR(static_cast<double>(j[1]["calm_samples"].get<uint64_t>()), 8.0 * 60, 2.0);
+}
+
+TEST(FidelityMetrics, ShareThatNeverSettlesHasNoFigures) {
+  FidelitySettings k = figure_eight_like();
+  FidelityMetrics m(k);
+  for (int j = 0; j < 6000; ++j) {
+    FidelitySample f = calm_sample(j * kPeriodS);
+    f.share_f1 = 0.4;  // 0.1 off rho 0.5, and 0.27 off 2/3: never inside the tolerance
+    m.observe(f);
+  }
+  const auto j = m.to_json()["load_share_calm"];
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(j[i]["settle_s"].is_null());
+    EXPECT_TRUE(j[i]["mean_error"].is_null());
+    EXPECT_EQ(j[i]["calm_samples"].get<uint64_t>(), 0u);
+  }
 }
 
 TEST(FidelityMetrics, PayloadXyRmsInTheThirtySecondsAfterTheWindStops) {
@@ -241,4 +271,27 @@ TEST(FidelityMetrics, MinimumClearanceNamesTheBodyAndCountsSamplesInside) {
   EXPECT_EQ(b["body_of_min"].get<std::string>(), "cable_2_node_2");
   EXPECT_EQ(b["samples_with_a_body_inside"].get<uint64_t>(), 1u);
   EXPECT_NEAR(b["t_of_min_s"].get<double>(), 60 * kPeriodS, 1e-12);
+  EXPECT_NEAR(b["min_clearance_by_body_m"]["vehicles_rotor_disc"].get<double>(), 3.0, 1e-12);  // no radius set
+  EXPECT_NEAR(b["min_clearance_by_body_m"]["payload"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(b["min_clearance_by_body_m"]["cable_nodes"].get<double>(), -0.2, 1e-12);
+}
+
+TEST(FidelityMetrics, VehiclesAreCheckedWithTheirRotorDisc) {
+  FidelitySettings k = figure_eight_like();
+  k.buildings = {Box{Eigen::Vector3d(0, 10, 0), Eigen::Vector3d(10, 20, 10)}};
+  k.vehicle_radius_m = 0.775;
+  FidelityMetrics m(k);
+  for (int j = 0; j < 10; ++j) {
+    FidelitySample f = calm_sample(j * kPeriodS);
+    // Vehicle 1's CG 0.5 m from the wall x = 10: outside as a point, but its 0.775 m rotor disc
+    // reaches 0.275 m into the building. The payload and the nodes are far away.
+    f.bodies = {Eigen::Vector3d(10.5, 15, 5), Eigen::Vector3d(14, 15, 5), Eigen::Vector3d(12, 15, 1)};
+    m.observe(f);
+  }
+  const auto b = m.to_json()["buildings"];
+  EXPECT_NEAR(b["min_clearance_m"].get<double>(), 0.5 - 0.775, 1e-12);
+  EXPECT_EQ(b["body_of_min"].get<std::string>(), "vehicle_1");
+  EXPECT_EQ(b["samples_with_a_body_inside"].get<uint64_t>(), 10u);
+  EXPECT_NEAR(b["min_clearance_by_body_m"]["vehicles_rotor_disc"].get<double>(), 0.5 - 0.775, 1e-12);
+  EXPECT_TRUE(b["min_clearance_by_body_m"]["cable_nodes"].is_null());  // no shape frame
 }

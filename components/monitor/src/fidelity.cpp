@@ -54,8 +54,8 @@ void FidelityMetrics::observe(const FidelitySample& s) {
   double rho_since_s = std::numeric_limits<double>::infinity();
   for (std::size_t i = 1; i < share_.size(); ++i)
     if (t >= share_[i].t_start_s) rho_since_s = t - share_[i].t_start_s;
-  const bool calm = settled && !task1_episode && !s.wind_on_any_body && t - last_wind_s_ >= k_.calm_settle_s &&
-                    rho_since_s >= k_.rho_settle_s;
+  const bool calm_air = settled && !task1_episode && !s.wind_on_any_body && t - last_wind_s_ >= k_.calm_settle_s;
+  const bool calm = calm_air && rho_since_s >= k_.rho_settle_s;
 
   if (s.have_commands && settled) {
     const double vh2 = s.ref_v_m_s.x() * s.ref_v_m_s.x() + s.ref_v_m_s.y() * s.ref_v_m_s.y();
@@ -70,11 +70,21 @@ void FidelityMetrics::observe(const FidelitySample& s) {
     }
   }
 
-  if (calm) {
-    for (auto& p : share_) {
-      if (t < p.t_start_s || t >= p.t_end_s) continue;
+  for (auto& p : share_) {
+    if (t < p.t_start_s || t >= p.t_end_s) continue;
+    if (!p.seen) {
+      p.seen = true;
+      p.gamma1_start_rad = s.gamma1_rad;
+    }
+    const double err = s.share_f1 - p.rho;
+    if (calm_air && !p.settled && std::fabs(err) <= k_.share_tolerance) {
+      p.settled = true;
+      p.t_settled_s = t;
+      p.gamma1_settled_rad = s.gamma1_rad;
+    }
+    if (calm_air && p.settled) {
       p.sum_share += s.share_f1;
-      p.sum_err_sq += (s.share_f1 - p.rho) * (s.share_f1 - p.rho);
+      p.sum_err_sq += err * err;
       ++p.n;
     }
   }
@@ -88,9 +98,12 @@ void FidelityMetrics::observe(const FidelitySample& s) {
   if (!k_.buildings.empty()) {
     bool inside = false;
     for (std::size_t i = 0; i < s.bodies.size(); ++i) {
+      const std::size_t kind = i < 2 ? 0 : i == 2 ? 1 : 2;
+      const double radius_m = kind == 0 ? k_.vehicle_radius_m : 0.0;
       for (const Box& b : k_.buildings) {
-        const double c = signed_distance_to_box(s.bodies[i], b);
+        const double c = signed_distance_to_box(s.bodies[i], b) - radius_m;
         inside = inside || c < 0;
+        clearance_by_kind_m_[kind] = std::min(clearance_by_kind_m_[kind], c);
         if (c < clearance_m_) {
           clearance_m_ = c;
           clearance_t_s_ = t;
@@ -121,6 +134,7 @@ nlohmann::json FidelityMetrics::to_json() const {
                         {"task1_settle_s", k_.task1_settle_s},
                         {"calm_settle_s", k_.calm_settle_s},
                         {"rho_settle_s", k_.rho_settle_s},
+                        {"share_tolerance", k_.share_tolerance},
                         {"wind_step_window_s", k_.wind_step_window_s},
                         {"turn_rate_threshold_rad_s", k_.turn_rate_threshold_rad_s},
                         {"recovery_window_s", k_.recovery_window_s}};
@@ -146,9 +160,15 @@ nlohmann::json FidelityMetrics::to_json() const {
   json share = json::array();
   for (const auto& p : share_) {
     const double n = static_cast<double>(p.n);
+    const double dgamma1 = p.gamma1_settled_rad - p.gamma1_start_rad;
     share.push_back({{"t_start_s", p.t_start_s},
                      {"t_end_s", p.t_end_s},
                      {"rho", p.rho},
+                     {"settle_s", p.settled ? json(p.t_settled_s - p.t_start_s) : json(nullptr)},
+                     {"gamma1_change_to_settle_rad", p.settled ? json(dgamma1) : json(nullptr)},
+                     {"law_min_settle_s", p.settled && k_.k_gamma1_1_rad_s > 0
+                                              ? json(std::fabs(dgamma1) / k_.k_gamma1_1_rad_s)
+                                              : json(nullptr)},
                      {"calm_samples", p.n},
                      {"mean_share_f1", p.n ? json(p.sum_share / n) : json(nullptr)},
                      {"mean_error", p.n ? json(p.sum_share / n - p.rho) : json(nullptr)},
@@ -168,7 +188,12 @@ nlohmann::json FidelityMetrics::to_json() const {
                         {"min_clearance_m", clearance_m_},
                         {"t_of_min_s", clearance_t_s_},
                         {"body_of_min", clearance_body_},
-                        {"samples_with_a_body_inside", bodies_inside_samples_}};
+                        {"samples_with_a_body_inside", bodies_inside_samples_},
+                        {"vehicle_radius_m", k_.vehicle_radius_m}};
+    const char* kinds[3] = {"vehicles_rotor_disc", "payload", "cable_nodes"};
+    for (int i = 0; i < 3; ++i)
+      out["buildings"]["min_clearance_by_body_m"][kinds[i]] =
+          std::isfinite(clearance_by_kind_m_[i]) ? json(clearance_by_kind_m_[i]) : json(nullptr);
   }
   return out;
 }

@@ -13,6 +13,12 @@
 // - calm: after settling, no wind on any body (vehicles, payload) now and for the last
 //   calm_settle_s (10 s), outside task-1 episodes, and at least rho_settle_s (10 s) after the
 //   last change of rho.
+// - load share per rho phase: calm air as above but, in place of the fixed rho_settle_s, from
+//   the phase's settling: its first calm-air sample with |f1/(f1+f2) - rho| <= share_tolerance
+//   (0.03). The paper's law moves gamma1 at most k_gamma1_1 rad/s (tanh <= 1), so a rho step
+//   that needs a change of gamma1 takes at least |delta gamma1| / k_gamma1_1 (about 25 s for
+//   the step to 2/3 with the paper's 0.01 rad/s); a fixed 10 s window averaged that transient.
+//   Each phase reports its settling time beside that bound (null when it never settles).
 // - turns: after settling, |reference turn rate| >= turn_rate_threshold_rad_s, where the turn
 //   rate is (v_x a_y - v_y a_x) / (v_x^2 + v_y^2) of the payload reference.
 // - wind recovery: the recovery_window_s (30 s) after each wind window's end inside the run.
@@ -45,6 +51,8 @@ struct FidelitySettings {
   double task1_settle_s = 10.0;
   double calm_settle_s = 10.0;
   double rho_settle_s = 10.0;
+  double share_tolerance = 0.03;
+  double k_gamma1_1_rad_s = 0.0;  // the controller's rate bound of gamma1; 0: bound not reported
   double wind_step_window_s = 10.0;
   double turn_rate_threshold_rad_s = 0.1;
   double recovery_window_s = 30.0;
@@ -53,6 +61,9 @@ struct FidelitySettings {
   std::vector<std::pair<double, double>> rho_phases;  // (t_start_s, rho), t increasing
   double duration_s = 0.0;
   std::vector<Box> buildings;
+  // The vehicles are checked as spheres of the main-rotor radius around the CG (the disc is what
+  // strikes a wall first); the payload and the cable nodes as points.
+  double vehicle_radius_m = 0.0;
 };
 
 /// Root-mean-square accumulator over a fixed number of channels; null when empty.
@@ -78,6 +89,7 @@ struct FidelitySample {
   std::array<Eigen::Vector4d, 2> v_actual{Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero()};
   double share_f1 = 0.5;         // f1 / (f1 + f2)
   double rho = 0.5;
+  double gamma1_rad = 0.0;        // asin((z2 - z1) / d) of the vehicles' positions
   bool wind_on_any_body = false;  // wind at a vehicle or the payload is non-zero
   Eigen::Vector3d ref_v_m_s = Eigen::Vector3d::Zero(), ref_a_m_s2 = Eigen::Vector3d::Zero();
   // Points checked against the buildings, in this order: vehicle 1, vehicle 2, payload, then the
@@ -105,7 +117,9 @@ class FidelityMetrics {
  private:
   struct SharePhase {
     double t_start_s = 0, t_end_s = 0, rho = 0;
-    double sum_share = 0, sum_err_sq = 0;
+    bool seen = false, settled = false;
+    double gamma1_start_rad = 0, gamma1_settled_rad = 0, t_settled_s = 0;
+    double sum_share = 0, sum_err_sq = 0;  // over the calm-air samples from the settling on
     uint64_t n = 0;
   };
   struct Recovery {
@@ -127,6 +141,10 @@ class FidelityMetrics {
   std::string clearance_body_;
   static std::string body_name(std::size_t index, uint32_t nodes_per_cable);
   uint64_t bodies_inside_samples_ = 0;
+  // Minimum clearance per kind of body: vehicles (rotor disc), payload, cable nodes.
+  std::array<double, 3> clearance_by_kind_m_{std::numeric_limits<double>::infinity(),
+                                             std::numeric_limits<double>::infinity(),
+                                             std::numeric_limits<double>::infinity()};
 };
 
 }  // namespace tandem::shells

@@ -5,6 +5,7 @@
 #include <iomanip>
 
 #include "tandem/controller/controller_params.hpp"
+#include "tandem/helicopter/params.hpp"
 #include "tandem/shells/shells.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
@@ -27,6 +28,12 @@ FidelitySettings fidelity_settings(const scenario::Scenario& sc, const nlohmann:
   f.after_s = kSettleS;
   f.d_min_m = cp.d_min_m;
   f.d_max_m = cp.d_max_m;
+  f.k_gamma1_1_rad_s = cp.k_gamma1_1;
+  // The helicopter shell has validated the parameters; kinematic vehicles stand for the same
+  // helicopters, so they are checked with the same rotor radius.
+  f.vehicle_radius_m =
+      helicopter::params_from_json(effective.at("helicopter").at("params"), "effective configuration: $.helicopter.params")
+          .R_mr_m;
   f.duration_s = sc.duration_s;
   for (const auto& w : sc.wind.windows) {
     const double t0 = static_cast<double>(w.t_start_ns) * 1e-9, t1 = static_cast<double>(w.t_end_ns) * 1e-9;
@@ -48,10 +55,10 @@ Monitor::Monitor(const runtime::ComponentContext& ctx)
     : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
       run_dir_(ctx.settings.value("run_dir", std::string("."))),
       samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)),
-      detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz),
       fusion_(make_track_fusion(scenario_, ctx.mode)),
       async_run_(ctx.mode == runtime::RunMode::Async),
       roster_(ctx.roster),
+      detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz),
       fidelity_(fidelity_settings(scenario_, ctx.scenario)) {
   scenario_buildings_empty_ = std::all_of(scenario_.obstacles.begin(), scenario_.obstacles.end(),
                                           [](const scenario::ObstacleSource& s) { return s.buildings.empty(); });
@@ -225,6 +232,7 @@ void Monitor::observe_fidelity(runtime::StepIO& io, double t, double d, double s
   }
   const int64_t t_ns = io.t_ns();
   const Eigen::Vector3d p1 = to_eigen(v1.p_world_m), p2 = to_eigen(v2.p_world_m);
+  f.gamma1_rad = d > 0 ? std::asin(std::clamp((p2.z() - p1.z()) / d, -1.0, 1.0)) : 0.0;  // paper eq. (1)
   f.wind_on_any_body = !scenario_.wind.at(p1, t_ns).isZero() || !scenario_.wind.at(p2, t_ns).isZero() ||
                        !scenario_.wind.at(payload, t_ns).isZero();
   if (!scenario_buildings_empty_) {
