@@ -62,6 +62,9 @@ void CableModel::accelerations(const double* p_world_m, const double* v_world_m_
   }
 
   const DerivedConstants& d = derived_;
+  // The wind's time dependence once per evaluation; only a shelter makes it depend on the mass.
+  const Eigen::Vector3d wind_now_m_s = wind.uniform_at(t_ns);
+  const bool sheltered = !wind.shelters.empty();
   for (int i = 0; i < n_mass; ++i) {
     const bool is_payload = (i == payload);
     const double m = is_payload ? prm_.payload_mass_kg : prm_.link_mass_kg;
@@ -72,7 +75,8 @@ void CableModel::accelerations(const double* p_world_m, const double* v_world_m_
     f.z() -= m * prm_.gravity_m_s2;
 
     // Air friction and drag on the air-relative velocity (eq. 21, wind at this mass).
-    const Eigen::Vector3d v_rel = v - wind.at(p, t_ns);
+    const Eigen::Vector3d v_rel = sheltered ? Eigen::Vector3d(v - wind.shelter_factor(p) * wind_now_m_s)
+                                            : Eigen::Vector3d(v - wind_now_m_s);
     const double c_air = is_payload ? d.payload_air_friction_n_s_m : prm_.air_friction_n_s_m;
     const double drag = is_payload ? d.payload_drag_factor_kg_m : d.link_drag_factor_kg_m;
     f -= c_air * v_rel;
