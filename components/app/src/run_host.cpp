@@ -251,9 +251,7 @@ int run_here(const RunArgs& a) {
                                      {"scenario_file", scenario.file},
                                      {"run_id", std::to_string(run_id)},
                                      {"session_id", std::to_string(run_id)},
-                                     {"dds_version", transport::to_string(vendor) == std::string("fastdds") ? "Fast DDS 2.9.1 (Debian 12)"
-                                                     : transport::to_string(vendor) == std::string("cyclonedds") ? "Cyclone DDS 0.10.2 (Debian 12)"
-                                                                                                                 : "in-process"}};
+                                     {"dds_version", transport::vendor_version(vendor)}};
         const std::string qos_text = a.qos_path ? [&] {
           std::ifstream f(*a.qos_path);
           return std::string(std::istreambuf_iterator<char>(f), {});

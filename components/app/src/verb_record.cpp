@@ -46,7 +46,7 @@ int record(const RecordArgs& a) {
   cfg.vendor = vendor;
   cfg.domain_id = a.domain;
   cfg.metadata["standalone"] = "true";
-  cfg.metadata["dds_version"] = vendor == transport::Vendor::FastDds ? "Fast DDS 2.9.1 (Debian 12)" : vendor == transport::Vendor::CycloneDds ? "Cyclone DDS 0.10.2 (Debian 12)" : "in-process";
+  cfg.metadata["dds_version"] = transport::vendor_version(vendor);
   cfg.extra_metadata.push_back({"qos", {{"file", a.qos_path.value_or("qos/profiles.xml (embedded)")}}});
 
   transport::ParticipantOptions po;

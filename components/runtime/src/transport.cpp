@@ -65,6 +65,25 @@ Vendor vendor_from_env(Vendor fallback) {
 
 bool vendor_initiates_secure_handshakes(Vendor v) { return v == Vendor::CycloneDds; }
 
+std::string vendor_version(Vendor v) {
+  switch (v) {
+    case Vendor::Local: return "in-process";
+    case Vendor::FastDds:
+#ifdef TANDEM_HAVE_FASTDDS
+      return std::string("Fast DDS ") + fastdds_library_version();
+#else
+      break;
+#endif
+    case Vendor::CycloneDds:
+#ifdef TANDEM_HAVE_CYCLONEDDS
+      return std::string("Cyclone DDS ") + cyclonedds_library_version();
+#else
+      break;
+#endif
+  }
+  return std::string(to_string(v)) + " (not compiled in)";
+}
+
 std::unique_ptr<Participant> make_participant(const ParticipantOptions& options) {
   if (options.domain_id > kMaxDomainId) {
     throw TransportError(std::string(to_string(options.vendor)) + ": domain id " + std::to_string(options.domain_id) +

@@ -40,6 +40,9 @@ enum class Vendor { Local, FastDds, CycloneDds };
 /// "local", "fastdds", "cyclonedds" -> Vendor; nullopt for anything else.
 std::optional<Vendor> parse_vendor(std::string_view text);
 const char* to_string(Vendor v);
+/// The vendor library this binary was built against, from its own headers ("Fast DDS 2.9.1",
+/// "Cyclone DDS 0.10.2"; "in-process" for the local transport), for recordings' metadata.
+std::string vendor_version(Vendor v);
 /// The vendors compiled into this binary.
 std::vector<Vendor> available_vendors();
 /// TANDEM_DDS if set (error if it names no compiled-in vendor), otherwise `fallback`.

@@ -28,6 +28,7 @@
 #include "cyclonedds_types.hpp"
 #include "dds/dds.h"
 #include "dds/ddsi/ddsi_serdata.h"
+#include "dds/version.h"
 
 namespace tandem::transport {
 
@@ -388,5 +389,7 @@ std::unique_ptr<Participant> make_cyclonedds_participant(const ParticipantOption
                          " is out of range (0..230: RTPS port 7400 + 250 * id must fit in 16 bits)");
   return std::make_unique<CycloneParticipant>(options);
 }
+
+const char* cyclonedds_library_version() { return DDS_VERSION; }
 
 }  // namespace tandem::transport

@@ -18,6 +18,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastrtps/config.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -566,5 +567,7 @@ dds::DataReaderQos reader_qos(ErasedReader& reader) {
 std::unique_ptr<Participant> make_fastdds_participant(const ParticipantOptions& options) {
   return std::make_unique<fastdds_detail::FastParticipant>(options);
 }
+
+const char* fastdds_library_version() { return FASTRTPS_VERSION_STR; }
 
 }  // namespace tandem::transport
