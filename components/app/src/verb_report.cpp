@@ -50,7 +50,7 @@ int run_report(const std::vector<std::string>& args) {
 
 Verb add_report_verb(CLI::App& app) {
   struct State {
-    std::string recording, out, at, campaign, reproduction;
+    std::string recording, out, at, campaign, summary, kinematic, reproduction;
     bool png = true;
   };
   auto s = std::make_shared<State>();
@@ -62,17 +62,25 @@ Verb add_report_verb(CLI::App& app) {
   cmd->add_option("--at", s->at, "Fig. 7's instants, comma-separated seconds (default: the paper's 0,40,60,100,122.5,160,240)");
   cmd->add_option("--campaign", s->campaign, "a campaign's campaign.json (tandem campaign) whose knee goes into the "
                                              "reproduction table and whose plot goes into the page");
+  cmd->add_option("--summary", s->summary, "the run's summary.json: every figure it shares with the report must agree "
+                                           "(else exit 4); its final digest goes into REPRODUCTION.md's header");
+  cmd->add_option("--kinematic", s->kinematic, "summary.json of the same scenario flown by the kinematic vehicles "
+                                               "(the wind recovery's yardstick in the reproduction table)");
   cmd->add_option("--reproduction", s->reproduction, "also write REPRODUCTION.md here (docs/REPRODUCTION.md)");
   cmd->add_flag("!--no-png", s->png, "no PNGs (they need Chromium)");
   return {cmd, [s] {
             std::vector<std::string> a = {s->recording, "-o", s->out};
             if (!s->at.empty()) a.insert(a.end(), {"--at", s->at});
-            if (!s->campaign.empty()) a.insert(a.end(), {"--campaign", s->campaign});
-            if (!s->reproduction.empty()) a.insert(a.end(), {"--reproduction", s->reproduction});
-            if (!s->png) a.push_back("--no-png");
             std::string cmdline = "tandem report " + s->recording + " -o " + s->out;
-            if (!s->campaign.empty()) cmdline += " --campaign " + s->campaign;
-            if (!s->reproduction.empty()) cmdline += " --reproduction " + s->reproduction;
+            for (const auto& [flag, value] : {std::pair<const char*, const std::string&>{"--campaign", s->campaign},
+                                              {"--summary", s->summary},
+                                              {"--kinematic", s->kinematic},
+                                              {"--reproduction", s->reproduction}}) {
+              if (value.empty()) continue;
+              a.insert(a.end(), {flag, value});
+              cmdline += std::string(" ") + flag + " " + value;
+            }
+            if (!s->png) a.push_back("--no-png");
             a.insert(a.end(), {"--command", cmdline});
             return run_report(a);
           }};

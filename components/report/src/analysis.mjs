@@ -1,6 +1,7 @@
 // From a decoded recording to the series of the paper's Figs. 7-10 and the run's metrics.
 // Time is simulation time, the frame's physics step (1 ms), never the recorder's log time.
 import { RecordingError } from "./recording.mjs";
+import { fidelityFigures, isMonitorStep, monitorSamples } from "./fidelity.mjs";
 
 export const TOPICS = {
   vehicle: "tandem/vehicle_state",
@@ -10,8 +11,9 @@ export const TOPICS = {
   command: "tandem/velocity_command",
   tracks: "tandem/obstacle_tracks",
   cable: "tandem/cable_shape",
+  force: "tandem/load_force",
 };
-const REQUIRED = [TOPICS.vehicle, TOPICS.payload, TOPICS.reference, TOPICS.telemetry, TOPICS.command];
+const REQUIRED = [TOPICS.vehicle, TOPICS.payload, TOPICS.reference, TOPICS.telemetry, TOPICS.command, TOPICS.force];
 /// Vehicle and payload states come at 1 kHz; the figures need 100 Hz.
 const STATE_EVERY_STEPS = 10;
 /// Obstacle tracks come at 60 Hz; their paths are drawn at 10 Hz.
@@ -38,21 +40,38 @@ export async function readSeries(rec, config) {
   const command = [new Map(), new Map()]; // valid_from_step -> {v, psi_dot, step}
   const tracks = new Map(); // `${source}/${track}` -> Map step -> p
   const cables = new Map(); // step -> {count, nodes, p: [[x,y,z]...]}
+  // The 1 kHz frames at the monitor's sample steps (fidelity.mjs), whole.
+  const frames = new Map(); // step -> {vehicles: [state, state], payload, forces: [norm, norm]}
+  const frameAt = (k) => {
+    if (!isMonitorStep(k, config)) return null;
+    if (!frames.has(k)) frames.set(k, { vehicles: [null, null], payload: null, forces: [undefined, undefined] });
+    return frames.get(k);
+  };
   await rec.forEach(Object.values(TOPICS), (topic, m) => {
     switch (topic) {
       case TOPICS.vehicle: {
         const k = stepOf(m);
-        if (k % STATE_EVERY_STEPS !== 0 || (m.vehicle_id !== 1 && m.vehicle_id !== 2)) return;
+        if (m.vehicle_id !== 1 && m.vehicle_id !== 2) return;
+        const fr = frameAt(k);
+        if (fr) fr.vehicles[m.vehicle_id - 1] = { p: [...m.p_world_m], v: [...m.v_world_m_s], q: [...m.q_world_body], omega: [...m.omega_body_rad_s] };
+        if (k % STATE_EVERY_STEPS !== 0) return;
         veh[m.vehicle_id - 1].set(k, { p: [...m.p_world_m], v: [...m.v_world_m_s], psi: m.psi_rad, joint: [...m.p_joint_world_m] });
         return;
       }
       case TOPICS.payload: {
         const k = stepOf(m);
+        const fr = frameAt(k);
+        if (fr) fr.payload = { p: [...m.p_world_m] };
         if (k % STATE_EVERY_STEPS === 0) payload.set(k, { p: [...m.p_world_m], onGround: m.on_ground });
         return;
       }
+      case TOPICS.force: {
+        const fr = frameAt(stepOf(m));
+        if (fr && (m.vehicle_id === 1 || m.vehicle_id === 2)) fr.forces[m.vehicle_id - 1] = m.norm_n;
+        return;
+      }
       case TOPICS.reference:
-        reference.set(stepOf(m), { p: [...m.p_m], v: [...m.v_m_s], rho: m.rho });
+        reference.set(stepOf(m), { p: [...m.p_m], v: [...m.v_m_s], a: [...m.a_m_s2], rho: m.rho });
         return;
       case TOPICS.telemetry:
         telemetry.set(stepOf(m), {
@@ -71,7 +90,8 @@ export async function readSeries(rec, config) {
         return;
       case TOPICS.command:
         if (m.vehicle_id === 1 || m.vehicle_id === 2)
-          command[m.vehicle_id - 1].set(num(m.valid_from_step), { v: [...m.v_world_m_s], psiDot: m.psi_dot_rad_s });
+          command[m.vehicle_id - 1].set(num(m.valid_from_step), { v: [...m.v_world_m_s], psiDot: m.psi_dot_rad_s,
+            step: stepOf(m), validFrom: num(m.valid_from_step) });
         return;
       case TOPICS.tracks: {
         const k = stepOf(m);
@@ -89,7 +109,7 @@ export async function readSeries(rec, config) {
     }
   });
   const sorted = (map) => [...map.entries()].sort((a, b) => a[0] - b[0]);
-  const toRows = (map) => sorted(map).map(([k, v]) => ({ t: k * 1e-3, ...v }));
+  const toRows = (map) => sorted(map).map(([k, v]) => ({ t: k * 1e-3, k, ...v }));
   const out = {
     config,
     vehicles: veh.map(toRows),
@@ -99,6 +119,7 @@ export async function readSeries(rec, config) {
     commands: command.map(toRows),
     tracks: [...tracks.entries()].map(([id, m]) => ({ id, rows: toRows(new Map([...m].map(([k, p]) => [k, { p }]))) })),
     cables: toRows(cables),
+    monitorFrames: sorted(frames).map(([k, v]) => ({ k, ...v })),
   };
   for (const [name, rows] of [["vehicle 1 states", out.vehicles[0]], ["vehicle 2 states", out.vehicles[1]],
     ["payload states", out.payload], ["reference", out.reference], ["telemetry", out.telemetry]]) {
@@ -131,7 +152,6 @@ const windWindows = (cfg) => {
   if (c && norm(c) > 0) w.push({ t0: 0, t1: cfg.duration_s, v: c, constant: true });
   return w;
 };
-const windAt = (cfg, t) => windWindows(cfg).some((w) => t >= w.t0 && t < w.t1 && norm(w.v) > 0);
 
 /// Formation centre (xi_1 + xi_2 + xi_l) / 3, paper Section 3.3, at 100 Hz.
 function centres(s) {
@@ -221,22 +241,23 @@ function geometryEntries(s, kind) {
 
 // ---- metrics --------------------------------------------------------------------------------
 
-/// `settle_s`: the figures "after settling" leave out the take-off and the initial spreading
-/// (20 s, as the monitor's summary).
-export function computeMetrics(s, { settle_s = 20 } = {}) {
+/// Every figure that the monitor's summary.json also gives is computed here from the monitor's
+/// samples with its definitions (fidelity.mjs): `payload_tracking_rms_m`, `distance_d_m_after_20_s`
+/// and `fidelity` have the summary's shape and values. The report's own figures (detections'
+/// attribution, heights, the wind's effect, the recovery time) use the same samples and windows.
+/// `definitions` overrides the monitor's constants (tests on short synthetic recordings only).
+export function computeMetrics(s, { definitions = {} } = {}) {
   const cfg = s.config;
   const T = cfg.duration_s;
-  const settle = settle_s;
   const m = { scenario: cfg.name, duration_s: T };
-  // Tracking error of the payload against the reference (at the reference's 60 Hz ticks).
-  const err = s.reference.map((r) => {
-    const p = nearest(s.payload, r.t);
-    return { t: r.t, e: norm(sub(p.p, r.p)), ex: sub(p.p, r.p) };
-  });
-  m.tracking_rms_m = {
-    whole_run: rms(err.map((x) => x.e)),
-    after_20_s: rms(err.filter((x) => x.t >= settle).map((x) => x.e)),
-  };
+  const samples = monitorSamples(s);
+  const figures = fidelityFigures(samples, cfg, definitions); // also marks each sample settled / task1Episode / calm
+  const settle = figures.fidelity.definitions.after_s;
+  m.monitor_samples = figures.samples;
+  m.payload_tracking_rms_m = figures.payload_tracking_rms_m;
+  m.distance_d_m_after_20_s = figures.distance_d_m_after_20_s;
+  m.fidelity = figures.fidelity;
+  const err = samples.map((x) => ({ t: x.t, e: norm(x.err) }));
   // Wind phases.
   const wins = windWindows(cfg).filter((w) => !w.constant);
   m.wind_windows = wins.map((w) => ({ t_start_s: w.t0, t_end_s: w.t1, v_world_m_s: w.v }));
@@ -244,16 +265,14 @@ export function computeMetrics(s, { settle_s = 20 } = {}) {
     const w = wins[0];
     const seg = (a, b) => rms(err.filter((x) => x.t >= a && x.t < b).map((x) => x.e));
     const calmBefore = seg(settle, w.t0);
-    const rhoChange = (cfg.rho_schedule ?? []).find((r) => r.t_s > w.t1)?.t_s ?? T;
     m.wind_effect = {
       rms_calm_before_m: calmBefore,
       rms_in_wind_m: seg(w.t0, w.t1),
-      rms_after_removal_m: seg(w.t1 + 10, rhoChange),
       peak_after_removal_m: Math.max(...err.filter((x) => x.t >= w.t1 && x.t < w.t1 + 10).map((x) => x.e)),
     };
-    // Recovery: from the removal until the error is back within 1.5x the calm RMS before the
-    // wind (at least 10 cm: a few centimetres is below what the paper's Fig. 8 can show), and
-    // stays there for 5 s.
+    // Recovery time (this report's own measure, beside the summary's wind_recovery RMS): from
+    // the removal until the error is back within 1.5x the calm RMS before the wind (at least
+    // 10 cm: a few centimetres is below what the paper's Fig. 8 can show), and stays there 5 s.
     const limit = Math.max(1.5 * calmBefore, 0.1);
     let recovered = null, since = null;
     for (const x of err.filter((x) => x.t >= w.t1)) {
@@ -267,7 +286,7 @@ export function computeMetrics(s, { settle_s = 20 } = {}) {
     }
     m.wind_effect.recovery_s = recovered;
     m.wind_effect.recovery_limit_m = limit;
-    m.wind_effect.error_at_100_s_m = nearest(err, 100).e;
+    m.wind_effect.error_at_100_s_m = err.length ? nearest(err, 100).e : null;
   }
   // Detections, static and moving.
   const dets = detections(s);
@@ -296,38 +315,31 @@ export function computeMetrics(s, { settle_s = 20 } = {}) {
   };
   m.static_obstacle = { detections: passing(staticIds), geometry: geometryEntries(s, "static") };
   m.moving_obstacle = { detections: passing(movingIds), geometry: geometryEntries(s, "moving") };
-  // d and the [d_min, d_max] band after the first spreading.
-  const band = [cfg.controller?.task2_distance?.d_min_m ?? 3, cfg.controller?.task2_distance?.d_max_m ?? 5];
-  const firstIn = s.telemetry.find((r) => r.d >= band[0]);
-  const after = firstIn ? s.telemetry.filter((r) => r.t >= firstIn.t) : [];
-  const inside = after.filter((r) => r.d >= band[0] && r.d <= band[1]);
-  const outside = (r) => Math.max(band[0] - r.d, r.d - band[1], 0);
-  const inactive = after.filter((r) => !(r.active > 0));
+  // d: the summary's band fraction (fidelity.distance_band) with how far d went in the same
+  // window, and the stricter measure: [d_min, d_max] without tolerance, every sample after 20 s.
+  const band = m.fidelity.distance_band.band_m;
+  const outside = (d) => Math.max(band[0] - d, d - band[1], 0);
+  const range = (xs) => (xs.length ? [Math.min(...xs), Math.max(...xs)] : null);
+  const inWindow = samples.filter((x) => x.settled && !x.task1Episode).map((x) => x.d);
+  const settled = samples.filter((x) => x.settled).map((x) => x.d);
   m.distance_band = {
     band_m: band,
-    first_spread_s: firstIn?.t ?? null,
-    fraction_inside: after.length ? inside.length / after.length : null,
-    fraction_inside_task1_inactive: inactive.length
-      ? inactive.filter((r) => r.d >= band[0] && r.d <= band[1]).length / inactive.length : null,
-    max_outside_m: after.length ? Math.max(...after.map(outside)) : null,
-    max_outside_task1_inactive_m: inactive.length ? Math.max(...inactive.map(outside)) : null,
-    d_range_m: after.length ? [Math.min(...after.map((r) => r.d)), Math.max(...after.map((r) => r.d))] : null,
+    d_range_in_window_m: range(inWindow),
+    max_outside_band_in_window_m: inWindow.length ? Math.max(...inWindow.map(outside)) : null,
+    strict_after_20_s: {
+      samples: settled.length,
+      fraction_inside: settled.length ? settled.filter((d) => d >= band[0] && d <= band[1]).length / settled.length : null,
+      max_outside_m: settled.length ? Math.max(...settled.map(outside)) : null,
+    },
   };
-  // Load share f1/(f1+f2) of the filtered force norms against rho, in calm air.
-  const share = s.telemetry.map((r) => ({ t: r.t, share: r.f[0] + r.f[1] > 0 ? r.f[0] / (r.f[0] + r.f[1]) : NaN,
-    rho: nearest(s.reference, r.t).rho }));
-  const phases = [];
+  // The load share in wind (the calm share is the summary's fidelity.load_share_calm): the RMS
+  // of f1/(f1+f2) - rho over each phase's settled samples with wind on a body.
+  m.load_share_in_wind = m.fidelity.load_share_calm.map((ph) => {
+    const xs = samples.filter((x) => x.settled && x.windOnAnyBody && x.t >= ph.t_start_s && x.t < ph.t_end_s);
+    return { t_start_s: ph.t_start_s, rho: ph.rho, samples: xs.length,
+      rms_error: xs.length ? rms(xs.map((x) => x.share - ph.rho)) : null };
+  });
   const sched = cfg.rho_schedule ?? [];
-  for (let i = 0; i < sched.length; ++i) {
-    const a = sched[i].t_s, b = i + 1 < sched.length ? sched[i + 1].t_s : T;
-    // Calm samples, after the take-off and 10 s after the phase began (the transient).
-    const xs = share.filter((x) => x.t >= Math.max(a + 10, settle) && x.t < b && !windAt(cfg, x.t) && isFinite(x.share));
-    const ws = share.filter((x) => x.t >= a && x.t < b && windAt(cfg, x.t) && isFinite(x.share));
-    phases.push({ t_start_s: a, t_end_s: b, rho: sched[i].rho, calm_mean_share: mean(xs.map((x) => x.share)),
-      calm_samples: xs.length, calm_rms_share_error: rms(xs.map((x) => x.share - x.rho)),
-      wind_rms_share_error: ws.length ? rms(ws.map((x) => x.share - x.rho)) : null });
-  }
-  m.load_share = phases;
   // Heights of the two vehicles: the leading one (1) after the last rho change, and before.
   const lastChange = sched.length > 1 ? sched[sched.length - 1].t_s : null;
   if (lastChange !== null) {
@@ -342,24 +354,11 @@ export function computeMetrics(s, { settle_s = 20 } = {}) {
       z1_minus_z2_before_change_m: dz(Math.max(settle, lastChange - 50), lastChange),
     };
   }
-  // Commanded against actual velocities (Fig. 10): the actual velocity at the end of each
-  // command's 60 Hz hold period against the command.
-  m.velocity_tracking = s.commands.map((cmds, i) => {
-    const e = [[], [], [], []];
-    for (let j = 0; j + 1 < cmds.length; ++j) {
-      const tEnd = cmds[j + 1].t;
-      if (tEnd < settle) continue;
-      const st = nearest(s.vehicles[i], tEnd);
-      for (let a = 0; a < 3; ++a) e[a].push(st.v[a] - cmds[j].v[a]);
-    }
-    const yaw = yawRates(s.vehicles[i]);
-    for (let j = 0; j + 1 < cmds.length; ++j) {
-      if (cmds[j + 1].t < settle) continue;
-      e[3].push(nearest(yaw, cmds[j + 1].t).r - cmds[j].psiDot);
-    }
-    const cmdRms = [0, 1, 2].map((a) => rms(cmds.filter((c) => c.t >= settle).map((c) => c.v[a])));
-    return { vehicle: i + 1, rms_error_m_s: [0, 1, 2].map((a) => rms(e[a])), rms_error_psi_dot_rad_s: rms(e[3]),
-      rms_command_m_s: cmdRms };
+  // Commanded against actual velocities (Fig. 10): the summary's fidelity.velocity_tracking_rms,
+  // beside the RMS of the commands themselves over the same samples (after settling).
+  m.command_rms_after_settling = [0, 1].map((v) => {
+    const cs = samples.filter((x) => x.settled && x.cmd[0] && x.cmd[1]).map((x) => x.cmd[v]);
+    return [0, 1, 2, 3].map((a) => rms(cs.map((c) => c[a])));
   });
   return m;
 }

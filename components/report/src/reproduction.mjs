@@ -5,7 +5,7 @@
 const f = (x, d = 2) => (x === null || x === undefined || Number.isNaN(x) ? "n/a" : Number(x).toFixed(d));
 const within = (x, target, tol) => x !== null && x !== undefined && Math.abs(x - target) <= tol;
 
-export function reproductionRows(m, campaign) {
+export function reproductionRows(m, campaign, kinematic = null) {
   const rows = [];
   const row = (claim, paper, ours, tolerance, pass, note) => rows.push({ claim, paper, ours, tolerance, pass, note });
 
@@ -44,30 +44,40 @@ export function reproductionRows(m, campaign) {
     (mg?.entries?.length ?? 0) > 0 && mg.entries.every((g) => md.some((d) => Math.abs(d.t_s - g) <= 5)),
     "the check the paper's geometry allows, in place of its unreachable times");
 
-  // Distance band.
-  const b = m.distance_band;
-  row(`d kept in [${b.band_m[0]}, ${b.band_m[1]}] m after the first spreading`, "kept in the band",
-    `${f(100 * b.fraction_inside, 1)} % of the time inside after t = ${f(b.first_spread_s, 1)} s; at most ${f(b.max_outside_m)} m outside (d in [${b.d_range_m?.map((x) => f(x)).join(", ")}] m)`,
-    ">= 95 % inside, <= 0.25 m outside", b.fraction_inside >= 0.95 && b.max_outside_m <= 0.25,
-    b.fraction_inside >= 0.95 && b.max_outside_m <= 0.25 ? "" : "task 1 (obstacle avoidance) is not compatible with the distance task (J_V contains J_d through h(d), controller-notes); see the task-1-inactive row");
-  row("d in the band while no obstacle is avoided", "kept in the band",
-    `${f(100 * b.fraction_inside_task1_inactive, 1)} % inside; at most ${f(b.max_outside_task1_inactive_m)} m outside`,
-    ">= 95 % inside, <= 0.25 m outside", b.fraction_inside_task1_inactive >= 0.95 && b.max_outside_task1_inactive_m <= 0.25,
-    b.fraction_inside_task1_inactive >= 0.95 && b.max_outside_task1_inactive_m <= 0.25 ? "" : "d leaves the band with no obstacle near: the dead-band distance task does not hold it (vehicle dynamics, cable swing or wind)");
+  // Distance band: the claim with the monitor's definition (summary.json fidelity.distance_band),
+  // then a stricter measure of this report's, labelled as such.
+  const fid = m.fidelity;
+  const b = fid.distance_band, db = m.distance_band, settleS = fid.definitions.task1_settle_s;
+  const bandOk = b.fraction_inside !== null && b.fraction_inside >= 0.95;
+  row(`d kept in [${b.band_m[0]}, ${b.band_m[1]}] m +/- ${f(100 * b.tolerance_m, 0)} cm after ${f(fid.definitions.after_s, 0)} s, outside task-1 episodes and the ${f(settleS, 0)} s after each (summary.json fidelity.distance_band)`,
+    "kept in the band (the vehicles correct their separation only when it is outside)",
+    b.fraction_inside === null ? "no samples in the window" : `${f(100 * b.fraction_inside, 1)} % of ${b.samples} samples inside; d in [${db.d_range_in_window_m?.map((x) => f(x)).join(", ")}] m, at most ${f(db.max_outside_band_in_window_m, 3)} m outside [${b.band_m.join(", ")}]`,
+    ">= 95 % inside (issue 15)", bandOk,
+    bandOk ? "" : "the dead-band distance task does not hold d with no obstacle near (vehicle dynamics, cable swing or wind)");
+  const st = db.strict_after_20_s;
+  const dr = m.distance_d_m_after_20_s;
+  const strictOk = st.fraction_inside !== null && st.fraction_inside >= 0.95 && st.max_outside_m <= 0.25;
+  row(`stricter measure, not the summary's: d in [${b.band_m[0]}, ${b.band_m[1]}] m with no tolerance, every sample after ${f(fid.definitions.after_s, 0)} s (obstacle avoidance included)`,
+    "kept in the band",
+    st.fraction_inside === null ? "no samples" : `${f(100 * st.fraction_inside, 1)} % of ${st.samples} samples inside; d in [${dr ? f(dr.min) : "n/a"}, ${dr ? f(dr.max) : "n/a"}] m (summary.json distance_d_m.after_20_s), at most ${f(st.max_outside_m)} m outside`,
+    ">= 95 % inside, <= 0.25 m outside", strictOk,
+    strictOk ? "" : "while task 1 avoids an obstacle d may leave the band (J_V contains J_d through h(d), controller-notes), and the dead band lets d settle on its edge");
 
-  // Load share.
-  for (const ph of m.load_share ?? []) {
-    row(`load share f1/(f1+f2) follows rho = ${f(ph.rho, 3)} in calm air (${f(ph.t_start_s, 0)}-${f(ph.t_end_s, 0)} s, 10 s after the phase began, outside wind)`,
-      `${f(ph.rho, 3)}`, `mean ${f(ph.calm_mean_share, 3)} (RMS error ${f(ph.calm_rms_share_error, 3)}, ${ph.calm_samples} samples)`,
-      "mean within +/- 0.03 of rho", within(ph.calm_mean_share, ph.rho, 0.03),
-      within(ph.calm_mean_share, ph.rho, 0.03) ? "" : "the share does not settle on rho in calm air");
+  // Load share in calm air (summary.json fidelity.load_share_calm).
+  const calmText = `calm: after ${f(fid.definitions.after_s, 0)} s, no wind on any body now and for ${f(fid.definitions.calm_settle_s, 0)} s, outside task-1 episodes, ${f(fid.definitions.rho_settle_s, 0)} s after a rho change`;
+  for (const ph of fid.load_share_calm) {
+    const ok = ph.mean_share_f1 !== null && within(ph.mean_share_f1, ph.rho, 0.03);
+    row(`load share f1/(f1+f2) follows rho = ${f(ph.rho, 3)} in calm air, ${f(ph.t_start_s, 0)}-${f(ph.t_end_s, 0)} s (summary.json fidelity.load_share_calm; ${calmText})`,
+      `${f(ph.rho, 3)}`, ph.mean_share_f1 === null ? "no calm samples" : `mean ${f(ph.mean_share_f1, 3)} (error ${f(ph.mean_error, 3)}, RMS error ${f(ph.rms_error, 3)}, ${ph.calm_samples} samples)`,
+      "mean within +/- 0.03 of rho (issue 15)", ok,
+      ok ? "" : ph.mean_share_f1 === null ? "no calm samples in this phase" : "the share has not settled on rho in the calm window");
   }
-  const ph0 = (m.load_share ?? [])[0];
-  if (ph0 && ph0.wind_rms_share_error !== null) {
+  const ph0 = fid.load_share_calm[0], pw0 = (m.load_share_in_wind ?? [])[0];
+  if (ph0 && pw0 && pw0.rms_error !== null && ph0.rms_error !== null) {
     row("the wind disturbs the force balance (Fig. 9)", "disturbed during the wind",
-      `share RMS error ${f(ph0.wind_rms_share_error, 3)} in wind against ${f(ph0.calm_rms_share_error, 3)} in calm air`,
-      "larger in wind", ph0.wind_rms_share_error > ph0.calm_rms_share_error,
-      ph0.wind_rms_share_error > ph0.calm_rms_share_error ? "" : "the share is no worse in wind than in calm air");
+      `share RMS error ${f(pw0.rms_error, 3)} with wind on a body (${pw0.samples} samples) against ${f(ph0.rms_error, 3)} in calm air`,
+      "larger in wind", pw0.rms_error > ph0.rms_error,
+      pw0.rms_error > ph0.rms_error ? "" : "the share is no worse in wind than in calm air");
   }
   if (m.heights) {
     const h = m.heights;
@@ -90,18 +100,32 @@ export function reproductionRows(m, campaign) {
     row("tracking error at t = 100 s (formation turned across the wind)", "error observed",
       `${f(we.error_at_100_s_m, 3)} m (RMS in wind ${f(we.rms_in_wind_m, 3)} m)`, "above the calm RMS",
       we.error_at_100_s_m > we.rms_calm_before_m, we.error_at_100_s_m > we.rms_calm_before_m ? "" : "no extra error at 100 s");
-    row("recovery after the wind is removed at 120 s", "an oscillation, then recovery (Fig. 8)",
+    const rec = fid.wind_recovery[0];
+    const kin = kinematic?.fidelity?.wind_recovery?.[0]?.payload_xy_rms_m ?? null;
+    const recOk = rec?.payload_xy_rms_m != null && kin !== null && rec.payload_xy_rms_m <= 1.5 * kin;
+    if (rec) {
+      row(`recovery after the wind is removed at ${f(rec.t_wind_stop_s, 1)} s: payload x-y RMS error in the ${f(fid.definitions.recovery_window_s, 0)} s after (summary.json fidelity.wind_recovery)`,
+        "an oscillation, then recovery (Fig. 8)",
+        rec.payload_xy_rms_m === null ? "no samples after the wind's end" : `${f(rec.payload_xy_rms_m, 3)} m (${rec.samples} samples)${kin !== null ? `; kinematic vehicles ${f(kin, 3)} m (${f(rec.payload_xy_rms_m / kin, 2)} x)` : ""}`,
+        "<= 1.5 x the kinematic vehicles' (issue 15)", recOk,
+        recOk ? "" : kin === null ? "not judged: no kinematic run given (tandem report --kinematic SUMMARY.json)" : "the helicopters recover more slowly than 1.5 x the ideal vehicles");
+    }
+    row("time to recover after the wind is removed (this report's own measure)", "an oscillation, then recovery (Fig. 8)",
       we.recovery_s === null ? "not recovered" : `back within ${f(we.recovery_limit_m, 3)} m (1.5 x calm RMS, at least 0.1 m) for 5 s after ${f(we.recovery_s, 1)} s; peak ${f(we.peak_after_removal_m, 3)} m`,
       "<= 15 s", we.recovery_s !== null && we.recovery_s <= 15,
       we.recovery_s === null ? "the error stays above 1.5 x the calm RMS" : we.recovery_s > 15 ? `recovered, but only after ${f(we.recovery_s, 1)} s: the payload drifts back slowly (task 3 in Fig. 8)` : "");
   }
 
-  // Velocities (Fig. 10).
-  for (const v of m.velocity_tracking ?? []) {
-    const worst = Math.max(...v.rms_error_m_s);
-    row(`vehicle ${v.vehicle}: commanded against actual velocity (Fig. 10), after 20 s`, "good tracking",
-      `RMS error x, y, z = ${v.rms_error_m_s.map((x) => f(x, 3)).join(", ")} m/s (commands' RMS ${v.rms_command_m_s.map((x) => f(x, 2)).join(", ")} m/s); psi_dot ${f(v.rms_error_psi_dot_rad_s, 3)} rad/s`,
-      "<= 0.2 m/s on every axis", worst <= 0.2, worst <= 0.2 ? "" : "the adaptation stage lags its 60 Hz commands by more than the tolerance");
+  // Velocities (Fig. 10): summary.json fidelity.velocity_tracking_rms.
+  for (const v of [1, 2]) {
+    const per = fid.velocity_tracking_rms[`vehicle_${v}`];
+    const a = per.after_settling, ws = per.wind_steps;
+    const axes = a ? [a.x_m_s, a.y_m_s, a.z_m_s] : null;
+    const worst = axes ? Math.max(...axes) : null;
+    const cmd = m.command_rms_after_settling?.[v - 1];
+    row(`vehicle ${v}: commanded against actual velocity (Fig. 10), after ${f(fid.definitions.after_s, 0)} s (summary.json fidelity.velocity_tracking_rms: against the command held during the step before)`, "good tracking",
+      !a ? "no samples" : `RMS error x, y, z = ${axes.map((x) => f(x, 3)).join(", ")} m/s, psi_dot ${f(a.psi_dot_rad_s, 3)} rad/s (commands' RMS ${cmd ? cmd.slice(0, 3).map((x) => f(x, 2)).join(", ") : "n/a"} m/s); in the ${f(fid.definitions.wind_step_window_s, 0)} s after the wind steps ${ws ? [ws.x_m_s, ws.y_m_s, ws.z_m_s].map((x) => f(x, 3)).join(", ") : "n/a"} m/s`,
+      "<= 0.2 m/s on every axis after 20 s", worst !== null && worst <= 0.2, worst !== null && worst <= 0.2 ? "" : "the adaptation stage lags its 60 Hz commands by more than the tolerance");
   }
 
   // The campaign's knee.
@@ -123,10 +147,13 @@ export function reproductionMarkdown(rows, source) {
   const lines = [
     "# Reproduction of the paper's Section 6",
     "",
-    `Generated by \`${source.command}\` from the recording of a real run (\`${source.recording}\`: scenario ${source.scenario}, ${source.duration_s} s, ${source.run ?? "run details unknown"}, config hash ${source.config_hash}).`,
-    "`deploy/reproduce.sh` regenerates it: the main job's run (`deploy/run-main.sh`), the wind campaign (`tandem campaign scenarios/wind-sweep.json`, table and plot in `docs/wind-sweep.md`), then that command.",
-    "A lock-step run gives the same numbers in every placement and on every transport (the digest tests), so a one-process run on the local transport stands for the main job's one-process-per-component run.",
-    "Every value in the column \"this run\" is computed from that recording; regenerate this file rather than edit it.",
+    `Generated by \`${source.command}\` from the recording of a real run (\`${source.recording}\`: scenario ${source.scenario}, ${source.duration_s} s, ${source.run ?? "run details unknown"}, config hash ${source.config_hash}${source.summary ? `, final digest ${source.summary.final_digest}, exit ${source.summary.exit}, real-time factor ${f(source.summary.real_time_factor, 2)}` : ", no summary.json given"}).`,
+    "`deploy/reproduce.sh` regenerates it: the main job's run (`deploy/run-main.sh`), the wind campaign (`tandem campaign scenarios/wind-sweep.json`, table and plot in `docs/wind-sweep.md`), the same scenario with ideal (kinematic) vehicles, then that command.",
+    source.summary
+      ? `Every value in the column "this run" is computed from that recording. Where the run's \`summary.json\` (\`${source.summary.file}\`) gives the same figure, a row names the field, the definitions are the monitor's, and the report checked that all of them agree within ${source.summary.agrees_within}.`
+      : "Every value in the column \"this run\" is computed from that recording.",
+    ...(source.kinematic ? [`The kinematic vehicles' figures come from \`${source.kinematic}\`.`] : []),
+    "Regenerate this file rather than edit it.",
     "",
     `${pass} of ${rows.length} rows pass.`,
     "",

@@ -32,6 +32,7 @@ export async function writeFixture(path, { seconds = 3, topics = null, config = 
   await add("tandem/run_config", "tandem::msg::RunConfig");
   await add("tandem/vehicle_state", "tandem::msg::VehicleState");
   await add("tandem/payload_state", "tandem::msg::PayloadState");
+  await add("tandem/load_force", "tandem::msg::LoadForce");
   await add("tandem/reference", "tandem::msg::Reference");
   await add("tandem/formation_telemetry", "tandem::msg::FormationTelemetry");
   await add("tandem/velocity_command", "tandem::msg::VelocityCommand");
@@ -59,6 +60,8 @@ export async function writeFixture(path, { seconds = 3, topics = null, config = 
         p_joint_world_m: v3(x + (id === 1 ? 2 : -2), 0, 3.8), v_joint_world_m_s: v3(1, 0, 0), rotor_speed_rad_s: 160,
         servo_cmd: [0, 0, 0, 0, 0] });
     }
+    for (const id of [1, 2]) // f1 / (f1 + f2) = 0.4
+      await put("tandem/load_force", k, { vehicle_id: id, header: hdr(k), f_world_n: v3(0, 0, id === 1 ? 8 : 12), norm_n: id === 1 ? 8 : 12 });
     await put("tandem/payload_state", k, { header: hdr(k), p_world_m: v3(x, 0, 0.5), v_world_m_s: v3(1, 0, 0), on_ground: false });
     if (k % 17 === 0 || k % 50 === 0) { // about 60 Hz
       const j = Math.floor(k / 16.667);

@@ -38,13 +38,38 @@ test("a good recording gives the series and metrics", async () => {
   assert.equal(s.vehicles[0].length, 301); // 100 Hz over 3 s
   assert.equal(s.payload.length, 301);
   assert.ok(s.telemetry.length > 150);
-  const m = computeMetrics(s, { settle_s: 0.5 });
+  const m = computeMetrics(s, { definitions: { after_s: 0.5 } });
   assert.equal(m.detections.length, 1);
   assert.ok(Math.abs(m.detections[0].t_s - 1.0) < 0.05, `detection at ${m.detections[0].t_s}`);
   assert.equal(m.detections[0].track, "1/1");
-  assert.ok(Math.abs(m.tracking_rms_m.whole_run - 0.1) < 0.02, `tracking RMS ${m.tracking_rms_m.whole_run}`);
-  assert.equal(m.distance_band.fraction_inside, 1);
-  assert.ok(m.velocity_tracking[0].rms_error_m_s.every((x) => x < 1e-9));
+  // The monitor's samples: steps floor(j * 1000 / 60) + 1 up to 3000.
+  assert.equal(m.monitor_samples, 180);
+  const near = (a, b, what) => assert.ok(Math.abs(a - b) < 1e-12, `${what}: ${a}, expected ${b}`);
+  near(m.payload_tracking_rms_m.whole_run.z, 0.1, "payload z RMS");
+  // x: the reference frame held is the newest at or before the sample, up to 17 ms old at 1 m/s.
+  assert.ok(m.payload_tracking_rms_m.whole_run.x > 0 && m.payload_tracking_rms_m.whole_run.x < 0.017);
+  const fid = m.fidelity;
+  // d = 4 m; band samples from 0.5 s until the task-1 episode starts after 1 s (steps 501 .. 1001; its
+  // 10 s settling outlasts the run).
+  assert.equal(fid.distance_band.fraction_inside, 1);
+  assert.equal(fid.distance_band.samples, 31);
+  // Calm: those but the last (the wind starts at 1 s); the share is 8 / (8 + 12).
+  assert.equal(fid.load_share_calm[0].calm_samples, 30);
+  near(fid.load_share_calm[0].mean_error, -0.1, "calm share error");
+  assert.equal(fid.load_share_calm[1].mean_share_f1, null, "no calm sample after the rho change: null, not 0");
+  // The wind stops at 2 s: the 30 s after are cut by the run's end at 3 s.
+  assert.equal(fid.wind_recovery.length, 1);
+  assert.equal(fid.wind_recovery[0].samples, 60);
+  assert.ok(fid.wind_recovery[0].payload_xy_rms_m < 0.017, "recovery x-y RMS: the reference's age only");
+  // The vehicles fly the commanded velocity; the commanded heading rate 0.01 rad/s is not flown.
+  const v = fid.velocity_tracking_rms.vehicle_1.after_settling;
+  for (const a of ["x_m_s", "y_m_s", "z_m_s"]) near(v[a], 0, a);
+  near(v.psi_dot_rad_s, 0.01, "psi_dot RMS");
+  assert.ok(fid.velocity_tracking_rms.vehicle_1.wind_steps.samples > 0);
+  // The defaults: nothing after 20 s in a 3 s run, so null.
+  const d = computeMetrics(s);
+  assert.equal(d.payload_tracking_rms_m.after_20_s, null);
+  assert.equal(d.fidelity.distance_band.fraction_inside, null);
 });
 
 test("a missing file", async () => {
