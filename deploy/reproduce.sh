@@ -1,18 +1,26 @@
 #!/usr/bin/env bash
-# Regenerates docs/REPRODUCTION.md: the main job (deploy/run-main.sh: the 240 s figure-eight,
-# recorded), the wind-tolerance campaign (scenarios/wind-sweep.json), and the report of the
-# main run's recording with the campaign's knee, which writes the table; the campaign's table
-# and plot are copied to docs/wind-sweep.{md,svg}.
-# Takes about 15 minutes on 2 idle cores (the campaign is most of it).
+# Regenerates docs/REPRODUCTION.md and docs/wind-sweep.{md,svg}:
+#   1. the main job (deploy/run-main.sh: the 240 s figure-eight, one process per component on
+#      the default vendor, recorded to runs/figure-eight-per-component/run.mcap);
+#   2. the wind-tolerance campaign (scenarios/wind-sweep.json);
+#   3. the same figure-eight with ideal (kinematic) vehicles in one process (the wind recovery's
+#      yardstick, issue 15);
+#   4. the report of the main run's recording, checked against its summary.json, with the
+#      campaign's knee and the kinematic run, which writes the table.
+# Took 7-8 minutes on 2 shared cores at load 7-13 (the campaign and the main run are most of it).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TANDEM_BUILD_DIR:-$repo/build}"
+tandem="$build/components/app/tandem"
 cd "$repo"
 ./deploy/run-main.sh
-"$build/components/app/tandem" campaign scenarios/wind-sweep.json
+"$tandem" campaign scenarios/wind-sweep.json
+"$tandem" run --scenario scenarios/figure-eight.json --deploy deploy/kinematic-single-process.json --dds local \
+  --name figure-eight-kinematic --no-progress --no-digests > /dev/null
 run_dir=runs/figure-eight-per-component
-"$build/components/app/tandem" report "$run_dir/run.mcap" -o "$run_dir/report" \
-  --campaign runs/wind-sweep/campaign.json --reproduction docs/REPRODUCTION.md
+"$tandem" report "$run_dir/run.mcap" -o "$run_dir/report" --summary "$run_dir/summary.json" \
+  --campaign runs/wind-sweep/campaign.json --kinematic runs/figure-eight-kinematic/summary.json \
+  --reproduction docs/REPRODUCTION.md
 # The campaign's table and plot beside it (generated too).
 cp runs/wind-sweep/campaign.md docs/wind-sweep.md
 cp runs/wind-sweep/campaign.svg docs/wind-sweep.svg

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The README's run command: install, build, and launch figure-eight.json in lock-step with one
 # process per component on the default vendor, recorded to runs/<name>/run.mcap; prints the
-# run's summary, then writes the report of its recording (tandem report) and prints the page
-# to open.
+# run's summary, then writes the report of its recording (tandem report, checked against the
+# summary) and prints the page to open.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$repo/deploy/build.sh"
@@ -28,7 +28,8 @@ run_dir="$runs_dir/$name"
 if ((${#record[@]} == 0)); then
   echo "run-main: --no-record, so no report" >&2
 elif [ -f "$run_dir/run.mcap" ]; then
-  "$build/components/app/tandem" report "$run_dir/run.mcap" -o "$run_dir/report"
+  # --summary: the report's figures must equal the monitor's summary.json of the same run.
+  "$build/components/app/tandem" report "$run_dir/run.mcap" -o "$run_dir/report" --summary "$run_dir/summary.json"
 else
   echo "run-main: no recording $run_dir/run.mcap, so no report" >&2
 fi
