@@ -1,7 +1,6 @@
 #include "run_host.hpp"
 
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -14,6 +13,7 @@
 #include <map>
 #include <thread>
 
+#include "child_process.hpp"
 #include "deployment.hpp"
 #include "monitor.hpp"
 #include "progress_display.hpp"
@@ -425,20 +425,8 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       if (p.name != progress_process) argv.push_back("--no-progress");
       if (!a.digests) argv.push_back("--no-digests");
       if (a.record) argv.insert(argv.end(), {"--record", *a.record});
-      const pid_t parent = getpid();
-      const pid_t pid = fork();
+      const pid_t pid = spawn_child(argv, std::nullopt, "launch");
       if (pid < 0) throw std::runtime_error("launch: fork failed");
-      if (pid == 0) {
-        // A child must not outlive the launcher, even when the launcher is killed with -9.
-        prctl(PR_SET_PDEATHSIG, SIGTERM);
-        if (getppid() != parent) _exit(1);
-        std::vector<char*> cargv;
-        for (auto& s : argv) cargv.push_back(s.data());
-        cargv.push_back(nullptr);
-        execv(self_exe.c_str(), cargv.data());
-        std::perror("launch: execv");
-        _exit(127);
-      }
       children.push_back({p.name, pid});
     }
 

@@ -3,10 +3,8 @@
 // its own), and writes runs/<campaign>/campaign.{md,json,svg}. One progress line for the
 // whole campaign (runs done, failed, running, ETA); a failed run is reported and the others go on.
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <fcntl.h>
 
 #include <chrono>
 #include <cmath>
@@ -17,6 +15,7 @@
 #include <memory>
 #include <thread>
 
+#include "child_process.hpp"
 #include "run_host.hpp"
 #include "tandem/common/json_reader.hpp"
 #include "tandem/scenario/campaign.hpp"
@@ -161,28 +160,10 @@ int run_campaign(const std::string& file, const std::string& runs_dir, std::opti
                                        "--dds", c.dds, "--runs-dir", out.string(), "--name", r.name,
                                        "--no-progress", "--no-digests"};
       if (c.dds != "local") argv.insert(argv.end(), {"--domain", std::to_string(c.domain_base + r.index)});
-      const fs::path log = out / r.name / "run.log";
-      const pid_t parent = getpid();
-      const pid_t pid = fork();
+      const pid_t pid = spawn_child(argv, (out / r.name / "run.log").string(), "campaign");
       if (pid < 0) {
         std::cerr << "campaign: fork failed\n";
         return 1;
-      }
-      if (pid == 0) {
-        prctl(PR_SET_PDEATHSIG, SIGTERM);  // never outlive the campaign
-        if (getppid() != parent) _exit(1);
-        const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-          dup2(fd, STDOUT_FILENO);
-          dup2(fd, STDERR_FILENO);
-          close(fd);
-        }
-        std::vector<char*> cargv;
-        for (auto& s : argv) cargv.push_back(s.data());
-        cargv.push_back(nullptr);
-        execv(self.c_str(), cargv.data());
-        std::perror("campaign: execv");
-        _exit(127);
       }
       active.push_back({r, pid, Clock::now()});
       ++next;
