@@ -4,8 +4,8 @@
 //   floor(j * 1000 / csv_rate_hz) + 1, each with the frames the monitor reads at that step (the
 //   1 kHz states of the step itself; the newest 60 Hz reference and telemetry at or before it);
 // - definitions: the fidelity block's (components/monitor/src/fidelity.{hpp,cpp}): the d band
-//   with its tolerance, the task-1 episodes and their settling time, the calm windows, the held
-//   command, the wind recovery window.
+//   with its tolerance, the task-1 episodes and their settling time, the calm windows, the load
+//   share from each rho phase's settling on, the held command, the wind recovery window.
 // tests/report/report_agreement.sh runs a real run and requires these to equal its summary.json.
 // Buildings (the fidelity block's minimum clearance) are not recomputed: the report has no use
 // for them yet.
@@ -18,6 +18,7 @@ export const DEFINITIONS = Object.freeze({
   task1_settle_s: 10.0,
   calm_settle_s: 10.0,
   rho_settle_s: 10.0,
+  share_tolerance: 0.03,
   wind_step_window_s: 10.0,
   turn_rate_threshold_rad_s: 0.1,
   recovery_window_s: 30.0,
@@ -108,9 +109,11 @@ export function monitorSamples(s) {
     const tm = tel(k);
     const fsum = forces[0] + forces[1];
     const cmd = held.map((at) => at(k));
+    const d = norm3(sub3(v1.p, v2.p));
     out.push({
       k, t,
-      d: norm3(sub3(v1.p, v2.p)),
+      d,
+      gamma1: d > 0 ? Math.asin(Math.min(1, Math.max(-1, (v2.p[2] - v1.p[2]) / d))) : 0.0, // paper eq. (1)
       err: sub3(payload.p, r.p),
       share: fsum > 0 ? forces[0] / fsum : 0.5,
       rho: r.rho,
@@ -145,6 +148,7 @@ export function fidelitySettings(cfg, definitions = {}) {
     ...definitions,
     d_min_m: cfg.controller.task2_distance.d_min_m,
     d_max_m: cfg.controller.task2_distance.d_max_m,
+    k_gamma1_1_rad_s: cfg.controller.task2_load_share?.k_gamma1_1 ?? 0,
     wind_change_times_s: change,
     wind_stop_times_s: stop,
     rho_phases: sched.map((r, i) => ({ t_start_s: r.t_s, t_end_s: i + 1 < sched.length ? sched[i + 1].t_s : T, rho: r.rho })),
@@ -161,7 +165,8 @@ export function fidelityFigures(samples, cfg, definitions = {}) {
   let lastTask1 = -Infinity, lastWind = -Infinity;
   let bandN = 0, bandIn = 0;
   const vel = [0, 1].map(() => WINDOWS.map(() => ({ sumSq: [0, 0, 0, 0], n: 0 })));
-  const share = k.rho_phases.map((p) => ({ ...p, sum: 0, sumErrSq: 0, n: 0 }));
+  const share = k.rho_phases.map((p) => ({ ...p, sum: 0, sumErrSq: 0, n: 0, seen: false, settled: false,
+    gamma1Start: 0, gamma1Settled: 0, tSettled: 0 }));
   const recovery = k.wind_stop_times_s.map((t) => ({ t_wind_stop_s: t, sumSq: 0, n: 0 }));
   const track = { whole: [0, 0, 0], settled: [0, 0, 0], n: 0, nSettled: 0 };
   const dRange = { min: Infinity, max: -Infinity, n: 0 };
@@ -187,7 +192,8 @@ export function fidelityFigures(samples, cfg, definitions = {}) {
     }
     let rhoSince = Infinity;
     for (let i = 1; i < share.length; ++i) if (t >= share[i].t_start_s) rhoSince = t - share[i].t_start_s;
-    const calm = settled && !task1Episode && !s.windOnAnyBody && t - lastWind >= k.calm_settle_s && rhoSince >= k.rho_settle_s;
+    const calmAir = settled && !task1Episode && !s.windOnAnyBody && t - lastWind >= k.calm_settle_s;
+    const calm = calmAir && rhoSince >= k.rho_settle_s;
     Object.assign(s, { settled, task1Episode, calm });
     if (settled && s.cmd[0] && s.cmd[1]) {
       const [vx, vy] = s.refV, [ax, ay] = s.refA;
@@ -204,11 +210,23 @@ export function fidelityFigures(samples, cfg, definitions = {}) {
         }
       }
     }
-    if (calm) {
-      for (const p of share) {
-        if (t < p.t_start_s || t >= p.t_end_s) continue;
+    // The load share per phase: calm air from the phase's settling on (its first calm-air
+    // sample within share_tolerance of rho), with the settling time and gamma1's change.
+    for (const p of share) {
+      if (t < p.t_start_s || t >= p.t_end_s) continue;
+      if (!p.seen) {
+        p.seen = true;
+        p.gamma1Start = s.gamma1;
+      }
+      const err = s.share - p.rho;
+      if (calmAir && !p.settled && Math.abs(err) <= k.share_tolerance) {
+        p.settled = true;
+        p.tSettled = t;
+        p.gamma1Settled = s.gamma1;
+      }
+      if (calmAir && p.settled) {
         p.sum += s.share;
-        p.sumErrSq += (s.share - p.rho) * (s.share - p.rho);
+        p.sumErrSq += err * err;
         ++p.n;
       }
     }
@@ -236,7 +254,11 @@ export function fidelityFigures(samples, cfg, definitions = {}) {
       distance_band: { band_m: [k.d_min_m, k.d_max_m], tolerance_m: k.d_tolerance_m, samples: bandN,
         fraction_inside: bandN ? bandIn / bandN : null },
       velocity_tracking_rms: velocity,
-      load_share_calm: share.map((p) => ({ t_start_s: p.t_start_s, t_end_s: p.t_end_s, rho: p.rho, calm_samples: p.n,
+      load_share_calm: share.map((p) => ({ t_start_s: p.t_start_s, t_end_s: p.t_end_s, rho: p.rho,
+        settle_s: p.settled ? p.tSettled - p.t_start_s : null,
+        gamma1_change_to_settle_rad: p.settled ? p.gamma1Settled - p.gamma1Start : null,
+        law_min_settle_s: p.settled && k.k_gamma1_1_rad_s > 0 ? Math.abs(p.gamma1Settled - p.gamma1Start) / k.k_gamma1_1_rad_s : null,
+        calm_samples: p.n,
         mean_share_f1: p.n ? p.sum / p.n : null, mean_error: p.n ? p.sum / p.n - p.rho : null,
         rms_error: p.n ? Math.sqrt(p.sumErrSq / p.n) : null })),
       wind_recovery: recovery.map((r) => ({ t_wind_stop_s: r.t_wind_stop_s, samples: r.n, payload_xy_rms_m: rmsOr(r.sumSq, r.n) })),

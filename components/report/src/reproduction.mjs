@@ -64,13 +64,14 @@ export function reproductionRows(m, campaign, kinematic = null) {
     strictOk ? "" : "while task 1 avoids an obstacle d may leave the band (J_V contains J_d through h(d), controller-notes), and the dead band lets d settle on its edge");
 
   // Load share in calm air (summary.json fidelity.load_share_calm).
-  const calmText = `calm: after ${f(fid.definitions.after_s, 0)} s, no wind on any body now and for ${f(fid.definitions.calm_settle_s, 0)} s, outside task-1 episodes, ${f(fid.definitions.rho_settle_s, 0)} s after a rho change`;
+  const calmText = `calm air: after ${f(fid.definitions.after_s, 0)} s, no wind on any body now and for ${f(fid.definitions.calm_settle_s, 0)} s, outside task-1 episodes; from the phase's settling on, its first calm-air sample within ${fid.definitions.share_tolerance} of rho`;
   for (const ph of fid.load_share_calm) {
     const ok = ph.mean_share_f1 !== null && within(ph.mean_share_f1, ph.rho, 0.03);
+    const settle = ph.settle_s === null ? "never settles" : `settles ${f(ph.settle_s, 1)} s into the phase${ph.law_min_settle_s !== null ? ` (the law's bound for its gamma1 change of ${f(ph.gamma1_change_to_settle_rad, 3)} rad: ${f(ph.law_min_settle_s, 1)} s)` : ""}`;
     row(`load share f1/(f1+f2) follows rho = ${f(ph.rho, 3)} in calm air, ${f(ph.t_start_s, 0)}-${f(ph.t_end_s, 0)} s (summary.json fidelity.load_share_calm; ${calmText})`,
-      `${f(ph.rho, 3)}`, ph.mean_share_f1 === null ? "no calm samples" : `mean ${f(ph.mean_share_f1, 3)} (error ${f(ph.mean_error, 3)}, RMS error ${f(ph.rms_error, 3)}, ${ph.calm_samples} samples)`,
+      `${f(ph.rho, 3)}`, ph.mean_share_f1 === null ? `no calm samples after the settling (${settle})` : `mean ${f(ph.mean_share_f1, 3)} (error ${f(ph.mean_error, 3)}, RMS error ${f(ph.rms_error, 3)}, ${ph.calm_samples} samples); ${settle}`,
       "mean within +/- 0.03 of rho (issue 15)", ok,
-      ok ? "" : ph.mean_share_f1 === null ? "no calm samples in this phase" : "the share has not settled on rho in the calm window");
+      ok ? "" : ph.mean_share_f1 === null ? "the share never came within the tolerance of rho in calm air in this phase" : "the share drifts off rho in calm air after settling");
   }
   const ph0 = fid.load_share_calm[0], pw0 = (m.load_share_in_wind ?? [])[0];
   if (ph0 && pw0 && pw0.rms_error !== null && ph0.rms_error !== null) {

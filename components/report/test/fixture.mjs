@@ -60,8 +60,8 @@ export async function writeFixture(path, { seconds = 3, topics = null, config = 
         p_joint_world_m: v3(x + (id === 1 ? 2 : -2), 0, 3.8), v_joint_world_m_s: v3(1, 0, 0), rotor_speed_rad_s: 160,
         servo_cmd: [0, 0, 0, 0, 0] });
     }
-    for (const id of [1, 2]) // f1 / (f1 + f2) = 0.4
-      await put("tandem/load_force", k, { vehicle_id: id, header: hdr(k), f_world_n: v3(0, 0, id === 1 ? 8 : 12), norm_n: id === 1 ? 8 : 12 });
+    for (const id of [1, 2]) // f1 / (f1 + f2) = 0.48
+      await put("tandem/load_force", k, { vehicle_id: id, header: hdr(k), f_world_n: v3(0, 0, id === 1 ? 9.6 : 10.4), norm_n: id === 1 ? 9.6 : 10.4 });
     await put("tandem/payload_state", k, { header: hdr(k), p_world_m: v3(x, 0, 0.5), v_world_m_s: v3(1, 0, 0), on_ground: false });
     if (k % 17 === 0 || k % 50 === 0) { // about 60 Hz
       const j = Math.floor(k / 16.667);

@@ -53,10 +53,15 @@ test("a good recording gives the series and metrics", async () => {
   // 10 s settling outlasts the run).
   assert.equal(fid.distance_band.fraction_inside, 1);
   assert.equal(fid.distance_band.samples, 31);
-  // Calm: those but the last (the wind starts at 1 s); the share is 8 / (8 + 12).
+  // Calm air: those but the last (the wind starts at 1 s); the share 9.6 / (9.6 + 10.4) is within
+  // 0.03 of rho = 0.5, so the phase settles at its first calm-air sample (t = 0.501 s).
   assert.equal(fid.load_share_calm[0].calm_samples, 30);
-  near(fid.load_share_calm[0].mean_error, -0.1, "calm share error");
-  assert.equal(fid.load_share_calm[1].mean_share_f1, null, "no calm sample after the rho change: null, not 0");
+  near(fid.load_share_calm[0].mean_error, -0.02, "calm share error");
+  near(fid.load_share_calm[0].settle_s, 0.501, "settling time");
+  assert.equal(fid.load_share_calm[0].law_min_settle_s, null, "no k_gamma1_1 in the fixture's configuration");
+  // After the rho change to 2/3 the share (0.48) never comes within 0.03: no settling, no figure.
+  assert.equal(fid.load_share_calm[1].settle_s, null);
+  assert.equal(fid.load_share_calm[1].mean_share_f1, null, "never settled: null, not 0");
   // The wind stops at 2 s: the 30 s after are cut by the run's end at 3 s.
   assert.equal(fid.wind_recovery.length, 1);
   assert.equal(fid.wind_recovery[0].samples, 60);

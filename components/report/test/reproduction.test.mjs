@@ -5,7 +5,7 @@ import assert from "node:assert/strict";
 import { reproductionRows, reproductionMarkdown } from "../src/reproduction.mjs";
 import { AGREEMENT_TOLERANCE, disagreements } from "../src/fidelity.mjs";
 
-const DEFS = { after_s: 20, task1_settle_s: 10, calm_settle_s: 10, rho_settle_s: 10, wind_step_window_s: 10,
+const DEFS = { after_s: 20, task1_settle_s: 10, calm_settle_s: 10, rho_settle_s: 10, share_tolerance: 0.03, wind_step_window_s: 10,
   turn_rate_threshold_rad_s: 0.1, recovery_window_s: 30 };
 const vel = (x) => ({ x_m_s: x, y_m_s: 0.1, z_m_s: 0.05, psi_dot_rad_s: 0.02, samples: 100 });
 function fidelity(over = {}) {
@@ -14,8 +14,10 @@ function fidelity(over = {}) {
     distance_band: { band_m: [3, 5], tolerance_m: 0.05, samples: 1000, fraction_inside: 0.97 },
     velocity_tracking_rms: { vehicle_1: { after_settling: vel(0.1), calm: vel(0.01), wind_steps: vel(0.15), turns: vel(0.02) },
       vehicle_2: { after_settling: vel(0.3), calm: vel(0.01), wind_steps: vel(0.15), turns: vel(0.02) } },
-    load_share_calm: [{ t_start_s: 0, t_end_s: 190, rho: 0.5, calm_samples: 100, mean_share_f1: 0.51, mean_error: 0.01, rms_error: 0.02 },
-      { t_start_s: 190, t_end_s: 240, rho: 2 / 3, calm_samples: 100, mean_share_f1: 0.6, mean_error: -0.067, rms_error: 0.07 }],
+    load_share_calm: [{ t_start_s: 0, t_end_s: 190, rho: 0.5, settle_s: 20, gamma1_change_to_settle_rad: 0.02, law_min_settle_s: 2,
+      calm_samples: 100, mean_share_f1: 0.51, mean_error: 0.01, rms_error: 0.02 },
+    { t_start_s: 190, t_end_s: 240, rho: 2 / 3, settle_s: 38, gamma1_change_to_settle_rad: -0.3, law_min_settle_s: 30,
+      calm_samples: 100, mean_share_f1: 0.6, mean_error: -0.067, rms_error: 0.07 }],
     wind_recovery: [{ t_wind_stop_s: 120, samples: 1800, payload_xy_rms_m: 0.6 }],
     ...over,
   };
