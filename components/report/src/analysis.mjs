@@ -1,7 +1,7 @@
 // From a decoded recording to the series of the paper's Figs. 7-10 and the run's metrics.
 // Time is simulation time, the frame's physics step (1 ms), never the recorder's log time.
 import { RecordingError } from "./recording.mjs";
-import { fidelityFigures, isMonitorStep, monitorSamples } from "./fidelity.mjs";
+import { fidelityFigures, headingRateWorld, isMonitorStep, monitorSamples } from "./fidelity.mjs";
 
 export const TOPICS = {
   vehicle: "tandem/vehicle_state",
@@ -55,7 +55,8 @@ export async function readSeries(rec, config) {
         const fr = frameAt(k);
         if (fr) fr.vehicles[m.vehicle_id - 1] = { p: [...m.p_world_m], v: [...m.v_world_m_s], q: [...m.q_world_body], omega: [...m.omega_body_rad_s] };
         if (k % STATE_EVERY_STEPS !== 0) return;
-        veh[m.vehicle_id - 1].set(k, { p: [...m.p_world_m], v: [...m.v_world_m_s], psi: m.psi_rad, joint: [...m.p_joint_world_m] });
+        veh[m.vehicle_id - 1].set(k, { p: [...m.p_world_m], v: [...m.v_world_m_s], psi: m.psi_rad, joint: [...m.p_joint_world_m],
+          psiDot: headingRateWorld(m.q_world_body, m.omega_body_rad_s) });
         return;
       }
       case TOPICS.payload: {
@@ -361,17 +362,6 @@ export function computeMetrics(s, { definitions = {} } = {}) {
     return [0, 1, 2, 3].map((a) => rms(cs.map((c) => c[a])));
   });
   return m;
-}
-
-/// Yaw rate from the heading (central difference, unwrapped), at the vehicle sample times.
-export function yawRates(rows) {
-  const out = [];
-  for (let i = 1; i + 1 < rows.length; ++i) {
-    let d = rows[i + 1].psi - rows[i - 1].psi;
-    d = Math.atan2(Math.sin(d), Math.cos(d));
-    out.push({ t: rows[i].t, r: d / (rows[i + 1].t - rows[i - 1].t) });
-  }
-  return out;
 }
 
 export { windWindows };

@@ -1,6 +1,6 @@
 // The report page: one self-contained HTML file that works offline. The plotting library
 // (plotly.js from npm, pinned in package-lock.json) is copied beside it; the data is inlined.
-import { nearest, detections, windWindows, yawRates } from "./analysis.mjs";
+import { nearest, detections, windWindows } from "./analysis.mjs";
 
 /// The paper's instants of Fig. 7.
 export const PAPER_INSTANTS_S = [0, 40, 60, 100, 122.5, 160, 240];
@@ -72,7 +72,8 @@ export function figureData(s, instants) {
     velocities: [0, 1].map((i) => {
       const cmd = thin(s.commands[i]);
       const act = veh[i];
-      const yaw = thin(yawRates(s.vehicles[i]));
+      // The heading rate from the body rates, as the monitor and fidelity.mjs compare it.
+      const yaw = act.map((r) => ({ t: r.t, r: r.psiDot }));
       return {
         cmd_t: col(cmd, (r) => r.t),
         cmd: [0, 1, 2].map((k) => col(cmd, (r) => r.v[k])).concat([col(cmd, (r) => r.psiDot)]),
