@@ -7,7 +7,8 @@
 #      yardstick, issue 15);
 #   4. the report of the main run's recording, checked against its summary.json, with the
 #      campaign's knee and the kinematic run, which writes the table.
-# Took 7-8 minutes on 2 shared cores at load 7-13 (the campaign and the main run are most of it).
+# Took 11 min on 2 shared cores at load 7-22: the main run 124 s and its report 49 s, the campaign
+# 319 s, the kinematic run about 5 s, the final report 161 s (longer at high load).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TANDEM_BUILD_DIR:-$repo/build}"
