@@ -275,13 +275,14 @@ export const AGREEMENT_TOLERANCE = 1e-9;
 /// The figures of a summary.json that the report recomputes, side by side with ours:
 /// [what, summary's, ours].
 function comparedFigures(summary, m) {
+  // Without a fidelity block (an older summary) the comparison fails: null against ours.
   const { buildings, ...fidelity } = summary.fidelity ?? {};
   const d = summary.distance_d_m?.after_20_s ?? null;
   return [
     ["samples", summary.samples, m.monitor_samples],
     ["payload_tracking_rms_m", summary.payload_tracking_rms_m, m.payload_tracking_rms_m],
     ["distance_d_m.after_20_s", d && { min: d.min, max: d.max }, m.distance_d_m_after_20_s],
-    ["fidelity", fidelity, m.fidelity],
+    ["fidelity", summary.fidelity ? fidelity : null, m.fidelity],
   ];
 }
 

@@ -106,6 +106,9 @@ test("the report's figures against a summary.json: equal ones agree, a changed o
   const nulled = structuredClone(summary);
   nulled.fidelity.wind_recovery[0].payload_xy_rms_m = null;
   assert.match(disagreements(nulled, m)[0], /wind_recovery\.0\.payload_xy_rms_m: summary null, report 0\.6/);
+  const old = structuredClone(summary);
+  delete old.fidelity;
+  assert.match(disagreements(old, m)[0], /^fidelity: summary null, report \{/);
   const extra = structuredClone(summary);
   extra.fidelity.velocity_tracking_rms.vehicle_1.new_window = vel(0.1);
   assert.match(disagreements(extra, m)[0], /new_window: summary .*the report has no such figure/);
