@@ -1,5 +1,5 @@
 tandem_add_gtest(test_helicopter_core
-  SOURCES test_params.cpp test_model.cpp test_trim.cpp test_adaptation.cpp test_closed_loop.cpp
+  SOURCES test_params.cpp test_model.cpp test_trim.cpp test_adaptation.cpp test_closed_loop.cpp test_position_hold.cpp
   LIBS tandem_helicopter_core
   LABELS core
   TIMEOUT 120)

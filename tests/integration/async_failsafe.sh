@@ -35,9 +35,18 @@ cable=$!; PIDS+=("$cable")
 "$TANDEM" run "${common[@]}" --process ctrl >"$WORK/ctrl.txt" 2>&1 &
 ctrl=$!; PIDS+=("$ctrl")
 now() { date +%s%N; }
-# Wait until the run steps (the controller process reports its start-up when the run ends, so
-# watch the wall clock from the moment all three are up instead).
-sleep 4
+# Wait until the formation is in the air, 3.8 s into the run (it climbs off the ground from
+# about 2.3 s). The processes report their start-up only when the run ends and a loaded
+# machine starts them late, so watch the monitor's time series (written in blocks, so it lags
+# by a few rows) instead of the wall clock.
+csv="$WORK/runs/run/timeseries.csv"
+for _ in $(seq 1 1200); do
+  t=$( [ -f "$csv" ] && tail -n 2 "$csv" | head -n 1 | cut -d, -f1 || true)
+  [[ "$t" =~ ^[0-9.]+$ ]] && python3 -c "import sys; sys.exit(0 if float('$t') >= 3.8 else 1)" && break
+  sleep 0.05
+done
+[[ "$t" =~ ^[0-9.]+$ ]] && python3 -c "import sys; sys.exit(0 if float('$t') >= 3.8 else 1)" ||
+  fail "the run did not reach t = 3.8 s within 60 s (last time series row: ${t:-none})"
 t_stop1=$(now); kill -STOP "$ctrl"; sleep 2.5; t_cont1=$(now); kill -CONT "$ctrl"
 sleep 2.5
 t_stop2=$(now); kill -STOP "$cable"; sleep 0.5; t_cont2=$(now); kill -CONT "$cable"

@@ -28,6 +28,8 @@ helicopter::Params load_params(const nlohmann::json& eff) {
   return helicopter::params_from_json(eff.at("helicopter").at("params"), "effective configuration: $.helicopter.params");
 }
 
+constexpr double kStep_s = 1e-3;  // the plant step (1 kHz)
+
 class HelicopterComponent final : public runtime::Component {
  public:
   explicit HelicopterComponent(const runtime::ComponentContext& ctx)
@@ -80,15 +82,16 @@ class HelicopterComponent final : public runtime::Component {
     if (const msg::WindField* w = io.get(wind_in_)) wind_ = wind_from_msg(*w);
     const helicopter::Outputs measured = helicopter::world_outputs(params_, state_, last_load_world_n_);
     if (io.mode() == runtime::RunMode::Async) {
-      // Stale commands (older than the topic's 50 ms deadline, or none): hold position and
-      // altitude; fresh ones release the hold. Lock-step always hands the scheduled command.
-      command_ = hold_.command(c ? std::optional(command_) : std::nullopt, measured.p_world_m);
+      // Stale commands (older than the topic's 50 ms deadline, or none): brake to rest and hold
+      // position, altitude and heading; fresh ones release the hold. Lock-step always hands the
+      // scheduled command, so the hold never runs there.
+      command_ = hold_.command(c ? std::optional(command_) : std::nullopt, measured);
     }
     if (helicopter::AdaptationStage::runs_on_step(static_cast<int64_t>(io.k()))) {
       servos_ = adaptation_.update(command_, measured);
     }
     env_.wind_world_m_s = wind_.at(measured.p_world_m, io.t_ns());
-    const helicopter::StepResult r = helicopter::step(params_, state_, servos_, env_, hook_, 1e-3);
+    const helicopter::StepResult r = helicopter::step(params_, state_, servos_, env_, hook_, kStep_s);
     state_ = r.state;
     last_load_world_n_ = r.load_force_world_n;
     publish(io);
@@ -124,7 +127,7 @@ class HelicopterComponent final : public runtime::Component {
   helicopter::State state_;
   helicopter::ServoInputs servos_;
   helicopter::VelocityCommand command_;
-  helicopter::PositionHold hold_;  // async failsafe
+  helicopter::PositionHold hold_{kStep_s};  // async failsafe
   physics::WindField wind_;
   Eigen::Vector3d last_load_world_n_ = Eigen::Vector3d::Zero();
   runtime::InputHandle<msg::HookState> hook_in_;
