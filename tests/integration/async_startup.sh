@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# async_startup.sh DDS: a one-process-per-component asynchronous run starts calmly.
+# async_startup.sh DDS: a one-process-per-component asynchronous run starts calmly, and its
+# summary counts the stale, deadline-missed and rejected inputs of every process.
 #
 # No component may act on an input it has not received: until every needed input has arrived
 # it holds its initial state (dds-runtime.md B.2: async streams are volatile, so a process
@@ -33,9 +34,36 @@ awk -F, -v bound=1.0 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     printf "largest x-y displacement in the first 2 s: %.3f m at t = %.3f s (%d samples)\n", worst, at, n
     exit worst > bound
   }' "$csv" || fail "the formation was flung at start"
-python3 - "$summary" <<'PY' || fail "summary check"
-import json, sys
+python3 - "$summary" "$SRC/deploy/per-component.json" "$WORK/out.txt" <<'PY' || fail "summary check"
+import json, re, sys
 s = json.load(open(sys.argv[1]))
+# Counts from every process (issue 11): tandem launch merged each process's own file into the
+# summary; they must be exactly what each process printed at its end, per process and in total.
+ai = s["async_inputs"]
+processes = [p["name"] for p in json.load(open(sys.argv[2]))["processes"]]
+assert ai["merged_by"] == "tandem launch", ai["merged_by"]
+assert ai["processes_missing"] == [] and ai["processes_unreadable"] == {}, ai
+assert sorted(ai["by_process"]) == sorted(processes), sorted(ai["by_process"])
+printed = {p: {"stale_iterations": 0, "deadline_misses": 0, "samples_rejected": 0, "readers": set(), "lines": 0} for p in processes}
+for m in re.finditer(r"^\[(\S+)\] async: input (\S+) (\S+)(?: key \d+)?: (\d+) stale iterations, (\d+) deadline misses, (\d+) samples rejected$",
+                     open(sys.argv[3]).read(), re.M):
+    p = printed[m.group(1)]
+    p["lines"] += 1
+    p["stale_iterations"] += int(m.group(4))
+    if (m.group(2), m.group(3)) not in p["readers"]:  # deadline and rejected are per reader, all keys
+        p["readers"].add((m.group(2), m.group(3)))
+        p["deadline_misses"] += int(m.group(5))
+        p["samples_rejected"] += int(m.group(6))
+for name in processes:
+    got, want = ai["by_process"][name], printed[name]
+    for k in ("stale_iterations", "deadline_misses", "samples_rejected"):
+        assert got[k] == want[k], f"{name} {k}: summary {got[k]}, the process printed {want[k]}"
+    assert len(got["by_input"]) == want["lines"], (name, got["by_input"])
+for k in ("stale_iterations", "deadline_misses", "samples_rejected"):
+    assert ai[k] == sum(ai["by_process"][p][k] for p in processes), k
+others = sum(ai["by_process"][p]["stale_iterations"] + ai["by_process"][p]["deadline_misses"] for p in processes if p != "monitor")
+print(f"async inputs, {len(processes)} processes: {ai['stale_iterations']} stale iterations, {ai['deadline_misses']} deadline misses, "
+      f"{ai['samples_rejected']} rejected; {others} of the stale and missed from processes other than the monitor's")
 det = s["obstacle_detections"]
 assert not det, f"detections in a 4 s run (the static obstacle is 5 m away): {det}"
 st = s["async_startup"]

@@ -14,6 +14,7 @@
 #include <map>
 #include <thread>
 
+#include "async_counts.hpp"
 #include "deployment.hpp"
 #include "monitor.hpp"
 #include "progress_display.hpp"
@@ -291,6 +292,8 @@ int run_here(const RunArgs& a) {
                   << " stale iterations, " << in.deadline_missed_total << " deadline misses, "
                   << in.samples_rejected_total << " samples rejected\n";
       }
+      // For the run's summary, which the monitor's process and tandem launch merge.
+      write_async_input_counts(run_dir, proc->name, run_id, result.inputs);
     }
     for (auto& [id, f] : digest_files) f.close();
     int record_failure = 0;
@@ -327,7 +330,9 @@ int run_here(const RunArgs& a) {
       }
     }
     if (monitor) {
-      const nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);
+      nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);
+      if (mode == transport::RunMode::Async)
+        summary = merge_async_input_counts_into_summary(run_dir, deploy, run_id, "the monitor's process " + proc->name);
       if (result.exit_code == 0) std::cout << pfx << "summary (" << (run_dir / "summary.json").string() << "):\n"
                                            << summary.dump(2) << "\n";
     }
@@ -473,6 +478,21 @@ int launch(const RunArgs& a, const std::string& self_exe) {
           if (c.running) kill(c.pid, SIGKILL);
       }
       if (pid <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    // Every process of this host has ended: the summary gets all their async input counts.
+    const fs::path summary_file = fs::path(a.runs_dir) / name / "summary.json";
+    if (a.mode == transport::RunMode::Async && fs::exists(summary_file)) {
+      try {
+        const nlohmann::json s = merge_async_input_counts_into_summary(summary_file.parent_path(), deploy, run_id, "tandem launch");
+        const auto& ai = s.at("async_inputs");
+        std::cerr << "launch: async inputs of " << ai.at("by_process").size() << " processes: " << ai.at("stale_iterations")
+                  << " stale iterations, " << ai.at("deadline_misses") << " deadline misses, " << ai.at("samples_rejected")
+                  << " samples rejected (" << summary_file.string() << ")\n";
+        if (!ai.at("processes_missing").empty()) std::cerr << "launch: no async input counts from " << ai.at("processes_missing").dump() << "\n";
+        for (const auto& [p, why] : ai.at("processes_unreadable").items()) std::cerr << "launch: async input counts of " << p << ": " << why.get<std::string>() << "\n";
+      } catch (const std::exception& e) {
+        std::cerr << "launch: async input counts not merged into " << summary_file.string() << ": " << e.what() << "\n";
+      }
     }
     if (!first_failure.empty()) {
       std::cerr << "launch: " << first_failure << "\n";

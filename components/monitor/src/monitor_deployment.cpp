@@ -1,7 +1,8 @@
 // The monitor's summary block on real deployments (issue 11): how the obstacle tracks of every
 // declared source were validated (counted by cause, from the controller's telemetry), how an
-// asynchronous run started, which inputs went stale or missed their deadline, and which members
-// were lost and rejoined. Kept apart from monitor.cpp, whose figures describe the flight.
+// asynchronous run started and which members were lost and rejoined. (The inputs that went stale
+// or missed their deadline, of every process, are merged in by the run host: async_counts.hpp.)
+// Kept apart from monitor.cpp, whose figures describe the flight.
 #include "monitor.hpp"
 
 namespace tandem::shells {
@@ -28,23 +29,8 @@ void Monitor::add_deployment_summary(nlohmann::json& s, const runtime::RunResult
     for (const auto& [id, h] : result.startup.held_s) held[std::to_string(id)] = h;
     st["held_initial_state_s_by_local_member_id"] = held;
     s["async_startup"] = st;
-    nlohmann::json inputs = nlohmann::json::array();
-    uint64_t stale = 0;
-    int64_t missed = 0, rejected = 0;
-    for (const auto& in : result.inputs) {
-      stale += in.stale_total;
-      missed += in.deadline_missed_total;
-      rejected += in.samples_rejected_total;
-      if (in.stale_total == 0 && in.deadline_missed_total == 0 && in.samples_rejected_total == 0) continue;
-      nlohmann::json j = {{"component", in.component}, {"topic", in.topic}, {"stale_iterations", in.stale_total},
-                          {"deadline_misses", in.deadline_missed_total}, {"samples_rejected", in.samples_rejected_total}};
-      if (in.key) j["key"] = *in.key;
-      inputs.push_back(j);
-    }
-    s["async_inputs_of_monitor_process"] = {{"stale_iterations", stale},
-                                            {"deadline_misses", missed},
-                                            {"samples_rejected", rejected},
-                                            {"by_input", inputs}};
+    // The async input counts (stale, deadline misses, rejected) of every process are merged
+    // into "async_inputs" by whoever writes the final summary (components/app/src/async_counts.hpp).
     s["async_events"] = result.events;
   }
 }
