@@ -90,13 +90,17 @@ if(TANDEM_WITH_CYCLONEDDS)
 endif()
 
 # An outside application injects an obstacle into an async run on the other vendor (issue 11):
-# the plain-C Cyclone client (tests/external, linked to libddsc only) into a Fast DDS run, and
-# tandem inject on Fast DDS into a Cyclone run.
+# the plain-C Cyclone client (tests/external, linked to libddsc only) into a Fast DDS run,
+# tandem inject on Fast DDS into a Cyclone run, and the C++ Fast DDS client (tests/external,
+# linked to libfastrtps/libfastcdr only) into a Cyclone run.
 if(TANDEM_WITH_CYCLONEDDS AND TANDEM_WITH_FASTDDS)
   tandem_add_it(external.c_client_cyclonedds_into_fastdds_run TIMEOUT 180
                 COMMAND ${it_dir}/external_client.sh fastdds $<TARGET_FILE:cyclone_obstacle_client>)
   tandem_add_it(external.inject_fastdds_into_cyclonedds_run TIMEOUT 180
                 COMMAND ${it_dir}/external_client.sh cyclonedds inject-fastdds)
+  # The independent Fast DDS client (fastddsgen + libfastrtps/libfastcdr only) into a Cyclone run.
+  tandem_add_it(external.fastdds_client_into_cyclonedds_run TIMEOUT 180
+                COMMAND ${it_dir}/external_client.sh cyclonedds $<TARGET_FILE:fastdds_obstacle_client>)
 endif()
 
 # Smoke runs: the city for 20 s (500 wall points as obstacles), an asynchronous run of 10 s,

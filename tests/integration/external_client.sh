@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # external_client.sh RUN_DDS CLIENT: an outside application moves an obstacle onto the
 # payload's path during an asynchronous run of scenarios/figure-eight-external.json.
-#   CLIENT = path of tests/external/cyclone_obstacle_client (plain C, libddsc only, no tandem)
-#            or "inject-fastdds" (tandem inject --pattern on Fast DDS).
+#   CLIENT = path of tests/external/cyclone_obstacle_client (plain C, libddsc only, no tandem),
+#            of tests/external/fastdds_obstacle_client (C++, libfastrtps/libfastcdr only, no
+#            tandem; the same arguments), or "inject-fastdds" (tandem inject --pattern on Fast DDS).
 # The obstacle (source 7, track 1) moves from (6, 12, 4) to (6, 4, 4) during the first 6 s,
 # then stays. Checks: task 1 activates (V above varsigma = 0.001); the summary lists a
 # detection of source 7; the formation centre's minimum distance to the obstacle stays above
