@@ -80,10 +80,9 @@ if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
   # Failsafes: stale commands -> hover and resume; stale payload -> the controller stops
   # commanding and says so; a restarted controller rejoins and the run goes on.
-  # Labelled soak because it does NOT pass yet: the stale-payload and restart checks pass, but
-  # the helicopters' position hold still drifts 0.13-0.40 m in the last 0.5 s of a 2.5 s hold
-  # (bound 0.1 m): helicopter::PositionHold is not tuned to the adaptation stage (issue 11).
-  tandem_add_it(async.failsafe_three_processes_cyclonedds TIMEOUT 180 LABELS soak
+  # The three async failsafes in three processes: hover on stale commands (helicopter::PositionHold),
+  # no commands on a stale payload state, a restarted controller rejoins.
+  tandem_add_it(async.failsafe_three_processes_cyclonedds TIMEOUT 180
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds)
   # Malformed tracks played by a roster member change no digest and are counted by cause.
   tandem_add_it(tracks.flood_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/track_flood.sh cyclonedds)

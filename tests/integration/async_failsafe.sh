@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # async_failsafe.sh DDS: an asynchronous run fails safe, and goes on.
 #
-# Three processes (controller | cable | helicopters, mission, obstacles, wind, monitor), 16 s
-# of figure-eight.json at real time. During the run:
+# Three processes (controller | cable | helicopters, mission, obstacles, wind, monitor), 20 s
+# of figure-eight.json at real time (the restarted controller needs a few seconds to start and
+# join on a loaded machine, and must then command for a while). During the run:
 #  1. the controller process is stopped (SIGSTOP) for 2.5 s: the helicopters' velocity
 #     commands go stale beyond their 50 ms deadline, so each holds its position and altitude
 #     (hover) and resumes when the commands return;
@@ -27,7 +28,7 @@ d["processes"] = [
 json.dump(d, open(sys.argv[2], "w"), indent=2)
 PY
 common=(--scenario "$SRC/scenarios/figure-eight.json" --deploy "$WORK/deploy.json" --dds "$dds" --mode async --rtf 1
-        --domain "$DOMAIN" --duration-s 16 --runs-dir "$WORK/runs" --name run --run-id 4242 --no-progress --no-digests)
+        --domain "$DOMAIN" --duration-s 20 --runs-dir "$WORK/runs" --name run --run-id 4242 --no-progress --no-digests)
 "$TANDEM" run "${common[@]}" --process rest >"$WORK/rest.txt" 2>&1 &
 rest=$!; PIDS+=("$rest")
 "$TANDEM" run "${common[@]}" --process cable >"$WORK/cable.txt" 2>&1 &
@@ -40,13 +41,13 @@ now() { date +%s%N; }
 # machine starts them late, so watch the monitor's time series (written in blocks, so it lags
 # by a few rows) instead of the wall clock.
 csv="$WORK/runs/run/timeseries.csv"
+airborne() { [[ "$t" =~ ^[0-9.]+$ ]] && awk -v t="$t" 'BEGIN { exit !(t >= 3.8) }'; }
 for _ in $(seq 1 1200); do
   t=$( [ -f "$csv" ] && tail -n 2 "$csv" | head -n 1 | cut -d, -f1 || true)
-  [[ "$t" =~ ^[0-9.]+$ ]] && python3 -c "import sys; sys.exit(0 if float('$t') >= 3.8 else 1)" && break
+  airborne && break
   sleep 0.05
 done
-[[ "$t" =~ ^[0-9.]+$ ]] && python3 -c "import sys; sys.exit(0 if float('$t') >= 3.8 else 1)" ||
-  fail "the run did not reach t = 3.8 s within 60 s (last time series row: ${t:-none})"
+airborne || fail "the run did not reach t = 3.8 s within 60 s (last time series row: ${t:-none})"
 t_stop1=$(now); kill -STOP "$ctrl"; sleep 2.5; t_cont1=$(now); kill -CONT "$ctrl"
 sleep 2.5
 t_stop2=$(now); kill -STOP "$cable"; sleep 0.5; t_cont2=$(now); kill -CONT "$cable"
@@ -67,9 +68,9 @@ t0 = int(re.search(r"simulated t = 0 at CLOCK_REALTIME (\d+) ns", rest).group(1)
 sim = lambda wall_ns: (wall_ns - t0) * 1e-9  # the rest process's simulated time (RTF 1)
 rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(f"{work}/runs/run/timeseries.csv"))]
 def pos(r, i): return [r[f"v{i}_{a}_m"] for a in "xyz"]
-def moved(t_a, t_b, i):
+def moved(t_a, t_b, i, min_samples=10):
     w = [r for r in rows if t_a <= r["t_s"] <= t_b]
-    assert len(w) > 10, f"only {len(w)} samples in [{t_a:.2f}, {t_b:.2f}] s"
+    assert len(w) > min_samples, f"only {len(w)} samples in [{t_a:.2f}, {t_b:.2f}] s"
     return max(math.dist(pos(r, i), pos(w[0], i)) for r in w)
 # 2. Stale payload state: the controller stopped commanding and said so.
 s = json.load(open(f"{work}/runs/run/summary.json"))
@@ -87,13 +88,28 @@ print(f"samples with a commanding controller after the restart: {len(after_resta
 assert len(after_restart) >= 30, "the restarted controller did not command"
 # 1. Stale commands: hover. From 0.2 s after the stop (deadline 50 ms, plus the reaction) to
 # the continue, each vehicle brakes to rest near where the hold engaged: within HOLD_M of it
-# (braking from the ~0.6 m/s of the climb through the 1/s hold loop), and in the last 0.5 s of
-# the hold within REST_M of itself (at rest: in flight it moves ~0.3 m in 0.5 s). After the
-# commands returned, it flies on: more than REST_M in 2.5 s.
+# (braking from the ~0.6 m/s of the climb), and in the last 0.5 s of the hold within REST_M of
+# itself (at rest: in flight it moves ~0.3 m in 0.5 s). After the commands returned, it flies
+# on: more than REST_M in 2.5 s.
+# The stop is found in the data, on the run's own time axis: while the controller is stopped
+# it publishes no command, so the commands in the time series stay exactly the same. (The wall
+# clock alone misplaces it when a loaded machine lets the helicopters' process fall behind
+# real time.) It is the pause of 2 s or more nearest to where the wall clock puts the stop.
 HOLD_M, REST_M = 0.6, 0.1
-a, b = sim(t_stop1) + 0.2, sim(t_cont1)
+cmd_cols = [f"v{i}_cmd_{c}" for i in (1, 2) for c in ("vx_m_s", "vy_m_s", "vz_m_s", "psi_dot_rad_s")]
+pauses, start = [], 0
+for j in range(1, len(rows) + 1):
+    if j == len(rows) or any(rows[j][c] != rows[j - 1][c] for c in cmd_cols):
+        if rows[j - 1]["t_s"] - rows[start]["t_s"] >= 2.0:
+            pauses.append((rows[start]["t_s"], rows[j - 1]["t_s"]))
+        start = j
+assert pauses, "no pause of the commands of 2 s or more in the time series"
+t_pause, t_resume = min(pauses, key=lambda p: abs(p[0] - sim(t_stop1)))
+print(f"commands paused from {t_pause:.3f} to {t_resume:.3f} s (the wall clock says {sim(t_stop1):.3f} to {sim(t_cont1):.3f} s)")
+a, b = t_pause + 0.2, t_resume
 for i in (1, 2):
-    before, held, rest_, after = moved(a - 1.5, a - 0.2, i), moved(a, b, i), moved(b - 0.5, b, i), moved(b + 0.3, b + 2.8, i)
+    # (before: printed only, so any two samples do)
+    before, held, rest_, after = moved(a - 1.5, a - 0.2, i, 1), moved(a, b, i), moved(b - 0.5, b, i), moved(b + 0.3, b + 2.8, i)
     print(f"vehicle {i}: moved {before:.3f} m in the 1.3 s before; while holding ({a:.2f}..{b:.2f} s) {held:.3f} m, "
           f"{rest_:.3f} m in its last 0.5 s; {after:.3f} m in 2.5 s after the commands returned")
     assert held < HOLD_M and rest_ < REST_M, f"vehicle {i} did not hold"
