@@ -107,6 +107,11 @@ assert pauses, "no pause of the commands of 2 s or more in the time series"
 t_pause, t_resume = min(pauses, key=lambda p: abs(p[0] - sim(t_stop1)))
 print(f"commands paused from {t_pause:.3f} to {t_resume:.3f} s (the wall clock says {sim(t_stop1):.3f} to {sim(t_cont1):.3f} s)")
 a, b = t_pause + 0.2, t_resume
+# For the triage of a failure on a starved machine: the helicopters' and the cable's processes
+# couple through the stiff hook spring in real time; when they fall behind, the hook forces
+# jump far above the load's weight (~1-10 N here) before the hold has anything to do with it.
+f_before = max(max(r["f1_n"], r["f2_n"]) for r in rows if a - 1.5 <= r["t_s"] <= a - 0.2)
+print(f"largest hook force in the 1.3 s before the stop: {f_before:.1f} N")
 for i in (1, 2):
     # (before: printed only, so any two samples do)
     before, held, rest_, after = moved(a - 1.5, a - 0.2, i, 1), moved(a, b, i), moved(b - 0.5, b, i), moved(b + 0.3, b + 2.8, i)
