@@ -80,8 +80,6 @@ if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
   # Failsafes: stale commands -> hover and resume; stale payload -> the controller stops
   # commanding and says so; a restarted controller rejoins and the run goes on.
-  # The three async failsafes in three processes: hover on stale commands (helicopter::PositionHold),
-  # no commands on a stale payload state, a restarted controller rejoins.
   tandem_add_it(async.failsafe_three_processes_cyclonedds TIMEOUT 180
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds)
   # Malformed tracks played by a roster member change no digest and are counted by cause.

@@ -331,8 +331,13 @@ int run_here(const RunArgs& a) {
     }
     if (monitor) {
       nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);
-      if (mode == transport::RunMode::Async)
-        summary = merge_async_input_counts_into_summary(run_dir, deploy, run_id, "the monitor's process " + proc->name);
+      if (mode == transport::RunMode::Async) {
+        try {  // the summary is written already: a failed merge must not fail the run
+          summary = merge_async_input_counts_into_summary(run_dir, deploy, run_id, "the monitor's process " + proc->name);
+        } catch (const std::exception& e) {
+          std::cerr << pfx << "async input counts not merged into the summary: " << e.what() << "\n";
+        }
+      }
       if (result.exit_code == 0) std::cout << pfx << "summary (" << (run_dir / "summary.json").string() << "):\n"
                                            << summary.dump(2) << "\n";
     }
