@@ -80,9 +80,12 @@ if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
   # Failsafes: stale commands -> hover and resume; stale payload -> the controller stops
   # commanding and says so; a restarted controller rejoins and the run goes on.
-  # Labelled soak because it does NOT pass yet: the stale-payload and restart checks pass, but
-  # the helicopters' position hold still drifts 0.13-0.40 m in the last 0.5 s of a 2.5 s hold
-  # (bound 0.1 m): helicopter::PositionHold is not tuned to the adaptation stage (issue 11).
+  # Still labelled soak: with the new helicopter::PositionHold it passed every run on a machine
+  # that kept real time (0.008-0.058 m in the last 0.5 s of the hold, bound 0.1 m), but on
+  # 2026-12-17, at load averages of 11-46 from other stress runs, it failed in more than half
+  # of the runs: the helicopters' and the cable's processes fall behind real time and their
+  # hook coupling breaks down (hook forces up to 85 N before the stop). Not reliable enough
+  # for the default set until the async physics coupling copes with starvation (issue 11).
   tandem_add_it(async.failsafe_three_processes_cyclonedds TIMEOUT 180 LABELS soak
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds)
   # Malformed tracks played by a roster member change no digest and are counted by cause.
@@ -90,13 +93,17 @@ if(TANDEM_WITH_CYCLONEDDS)
 endif()
 
 # An outside application injects an obstacle into an async run on the other vendor (issue 11):
-# the plain-C Cyclone client (tests/external, linked to libddsc only) into a Fast DDS run, and
-# tandem inject on Fast DDS into a Cyclone run.
+# the plain-C Cyclone client (tests/external, linked to libddsc only) into a Fast DDS run,
+# tandem inject on Fast DDS into a Cyclone run, and the C++ Fast DDS client (tests/external,
+# linked to libfastrtps/libfastcdr only) into a Cyclone run.
 if(TANDEM_WITH_CYCLONEDDS AND TANDEM_WITH_FASTDDS)
   tandem_add_it(external.c_client_cyclonedds_into_fastdds_run TIMEOUT 180
                 COMMAND ${it_dir}/external_client.sh fastdds $<TARGET_FILE:cyclone_obstacle_client>)
   tandem_add_it(external.inject_fastdds_into_cyclonedds_run TIMEOUT 180
                 COMMAND ${it_dir}/external_client.sh cyclonedds inject-fastdds)
+  # The independent Fast DDS client (fastddsgen + libfastrtps/libfastcdr only) into a Cyclone run.
+  tandem_add_it(external.fastdds_client_into_cyclonedds_run TIMEOUT 180
+                COMMAND ${it_dir}/external_client.sh cyclonedds $<TARGET_FILE:fastdds_obstacle_client>)
 endif()
 
 # Smoke runs: the city for 20 s (500 wall points as obstacles), an asynchronous run of 10 s,
