@@ -3,7 +3,7 @@
 and reports what the stalled streams' writers and readers hold, from the wire.
 
   tests/stress/fastdds_stall.py [--runs 50] [--seconds 20] [--load 2] [--deploy per-component.json]
-                                [--dds fastdds] [--stop-at-first] [--json FILE] [--tandem PATH]
+                                [--dds fastdds] [--secure] [--stop-at-first] [--json FILE] [--tandem PATH]
 
 Not a test (ctest does not run it): a tool to study the Fast DDS 2.9.1 stall (issue 14).
 Per run it starts --load busy loops (bounded: they end with the run), launches the placement
@@ -16,6 +16,8 @@ asks to be resent), the DATA / GAP / HEARTBEAT / ACKNACK counts, and the topic o
 endpoint (from SEDP). The run's own abort message (the executor names the missing frame and
 its reader's status: matched writers, samples lost, rejected, buffered steps) is kept beside.
 Without root, the capture is skipped and only the abort messages are reported.
+--secure runs every launch with DDS Security (a PKI from `tandem security init` for the deployment,
+made once); the wire capture then sees only encrypted submessages and is of little use.
 
 Prints one line per run and a summary (runs, stalls, other failures); --json writes it all.
 """
@@ -42,6 +44,7 @@ SILENT_S = 4.0
 INFO_DST, DATA, DATA_FRAG, HEARTBEAT, ACKNACK, GAP = 0x0E, 0x15, 0x16, 0x07, 0x06, 0x08
 SEDP_PUB, SEDP_SUB = bytes.fromhex("000003c2"), bytes.fromhex("000004c2")
 PID_SENTINEL, PID_TOPIC_NAME, PID_ENDPOINT_GUID = 0x0001, 0x0005, 0x005A
+SPDP_WRITER, PID_PARTICIPANT_GUID, PID_ENTITY_NAME = bytes.fromhex("000100c2"), 0x0050, 0x0062
 
 
 def sn(buf, off, e):
@@ -66,6 +69,7 @@ class Capture:
     def __init__(self, domain):
         self.lo_port, self.hi_port = 7400 + 250 * domain, 7400 + 250 * domain + 250
         self.topics = {}  # endpoint GUID (16 bytes) -> topic name
+        self.names = {}  # GUID prefix (12 bytes) -> participant name (tandem-<process>), from SPDP
         self.events = []  # (t, kind, writer_guid, reader_guid, fields)
         self.lock = threading.Lock()
         self.stop = False
@@ -128,7 +132,7 @@ class Capture:
                     w, r = dst + wid, src + rid
                 else:
                     w, r = src + wid, dst + rid
-                if sid == DATA and wid in (SEDP_PUB, SEDP_SUB) and flags & 0x04:
+                if sid == DATA and wid in (SEDP_PUB, SEDP_SUB, SPDP_WRITER) and flags & 0x04:
                     self.sedp(buf, b, end, flags, e)
                 elif sid in (DATA, DATA_FRAG):
                     self.add(t, "DATA", w, r, {"sn": sn(buf, b + 12, e)})
@@ -156,16 +160,24 @@ class Capture:
             p += 4
         scheme = struct.unpack_from(">H", buf, p)[0]
         pe = "<" if scheme in (0x0003, 0x0001) else ">"
-        guid = topic = None
+        guid = topic = pguid = name = None
         for pid, v in param_list(buf, p + 4, end, pe):
-            if pid == PID_TOPIC_NAME:
+            if pid in (PID_TOPIC_NAME, PID_ENTITY_NAME):
                 n = struct.unpack_from(pe + "I", v, 0)[0]
-                topic = v[4:4 + n].rstrip(b"\0").decode(errors="replace")
+                text = v[4:4 + n].rstrip(b"\0").decode(errors="replace")
+                if pid == PID_TOPIC_NAME:
+                    topic = text
+                else:
+                    name = text
             elif pid == PID_ENDPOINT_GUID:
                 guid = bytes(v[:16])
-        if guid and topic:
-            with self.lock:
+            elif pid == PID_PARTICIPANT_GUID:
+                pguid = bytes(v[:16])
+        with self.lock:
+            if guid and topic:
                 self.topics[guid] = topic
+            if pguid and name:
+                self.names[pguid[:12]] = name
 
     def add(self, t, kind, w, r, fields):
         with self.lock:
@@ -173,12 +185,14 @@ class Capture:
             if len(self.events) > 400_000:
                 del self.events[:200_000]
 
-    def summary(self, window_s):
-        """Per writer -> reader pair with traffic in the last window_s: the stream's state."""
+    def summary(self, window_s, end=None):
+        """Per writer -> reader pair with traffic in the window_s before end (default: now): the
+        stream's state."""
         with self.lock:
-            now = time.monotonic()
-            ev = [x for x in self.events if x[0] >= now - window_s]
+            now = time.monotonic() if end is None else end
+            ev = [x for x in self.events if now - window_s <= x[0] <= now]
             topics = dict(self.topics)
+            names = dict(self.names)
         pairs = defaultdict(lambda: {"DATA": 0, "HB": 0, "ACKNACK": 0, "GAP": 0})
         for t, kind, w, r, f in ev:
             p = pairs[(w, r)]
@@ -198,12 +212,68 @@ class Capture:
             acked = p.get("reader_acked_below")
             # Behind: the writer holds samples the reader has not acknowledged.
             p["behind"] = bool(hist and acked is not None and acked <= hist[1])
-            p.update(writer=w.hex(), reader=r.hex(), topic=topics.get(w, "?"))
+            p.update(writer=w.hex(), reader=r.hex(), topic=topics.get(w, "?"),
+                     writer_participant=names.get(w[:12], "?"), reader_participant=names.get(r[:12], "?"))
             out.append(p)
         out.sort(key=lambda p: (not p["behind"], p["topic"]))
         return out
 
 
+
+
+class SchedSampler:
+    """Every 0.25 s, per child process of the launcher (tandem run --process NAME): the CPU time it
+    ran and the time its threads waited runnable on a run queue (/proc/PID/task/*/schedstat, ns).
+    A member whose process waited most of a lease on the run queue was starved of CPU, not silent
+    by itself."""
+
+    def __init__(self, launcher_pid):
+        self.launcher, self.samples, self.stop = launcher_pid, [], False  # (t, name, ran_ns, waited_ns)
+        self.thread = threading.Thread(target=self.loop, daemon=True)
+        self.thread.start()
+
+    def children(self):
+        out = {}
+        for d in os.listdir("/proc"):
+            if not d.isdigit():
+                continue
+            try:
+                stat = open(f"/proc/{d}/stat").read()
+                if int(stat[stat.rindex(")") + 2:].split()[1]) != self.launcher:
+                    continue
+                argv = open(f"/proc/{d}/cmdline").read().split("\0")
+                out[int(d)] = argv[argv.index("--process") + 1] if "--process" in argv else d
+            except (OSError, ValueError, IndexError):
+                pass
+        return out
+
+    def loop(self):
+        while not self.stop:
+            t = time.monotonic()
+            for pid, name in self.children().items():
+                ran = waited = 0
+                try:
+                    for task in os.listdir(f"/proc/{pid}/task"):
+                        a, b, _ = open(f"/proc/{pid}/task/{task}/schedstat").read().split()
+                        ran, waited = ran + int(a), waited + int(b)
+                except (OSError, ValueError):
+                    continue
+                self.samples.append((t, name, ran, waited))
+            time.sleep(0.25)
+
+    def close(self):
+        self.stop = True
+        self.thread.join()
+
+    def window(self, start, end):
+        """Per process: CPU ms it ran and ms its threads waited runnable in [start, end]."""
+        first, last = {}, {}
+        for t, name, ran, waited in self.samples:
+            if start <= t <= end:
+                first.setdefault(name, (t, ran, waited))
+                last[name] = (t, ran, waited)
+        return {n: {"ran_ms": round((last[n][1] - first[n][1]) / 1e6), "waited_ms": round((last[n][2] - first[n][2]) / 1e6),
+                    "over_s": round(last[n][0] - first[n][0], 2)} for n in first if n in last}
 
 
 def digest_sizes(run_dir):
@@ -216,6 +286,8 @@ def one_run(a, domain, work, i):
     cmd = [a.tandem, "launch", str(REPO / "deploy" / a.deploy), "--scenario", str(REPO / "scenarios/figure-eight.json"),
            "--dds", a.dds, "--domain", str(domain), "--duration-s", str(a.seconds), "--runs-dir", str(run_dir),
            "--name", "run", "--no-progress"]
+    if a.pki:
+        cmd += ["--secure", a.pki]
     cap = Capture(domain) if not a.no_capture else None
     # One process per busy loop, bounded by itself (it ends after 3 x the run's length + 60 s at the
     # latest) and killed by its pid when the run is over.
@@ -224,8 +296,16 @@ def one_run(a, domain, work, i):
              for _ in range(a.load)]
     t0 = time.monotonic()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    out_lines = []
-    reader = threading.Thread(target=lambda: out_lines.extend(proc.stdout), daemon=True)
+    sched = SchedSampler(proc.pid)
+    out_lines, lost_at = [], []
+
+    def read_output():
+        for line in proc.stdout:
+            out_lines.append(line)
+            if " lost: no progress" in line and not lost_at:
+                lost_at.append(time.monotonic())
+
+    reader = threading.Thread(target=read_output, daemon=True)
     reader.start()
     # The verdict is the executor's own watchdog ("stalled for", 10 s without a step); a
     # silence of the digest files (flushed every 1024 steps) only triggers a wire snapshot,
@@ -248,9 +328,10 @@ def one_run(a, domain, work, i):
         for p in loads:
             p.kill()
             p.wait()
+        reader.join(timeout=5)
+        sched.close()
         if cap:
             cap.close()
-    reader.join(timeout=5)
     text = "".join(out_lines)
     aborted = [l.strip() for l in text.splitlines() if "stalled for" in l or "aborted" in l]
     r = {"run": i, "exit": proc.returncode, "wall_s": round(time.monotonic() - t0, 1),
@@ -258,6 +339,13 @@ def one_run(a, domain, work, i):
          "message": aborted[0] if aborted else (text.strip().splitlines() or [""])[-1]}
     if r["stalled"] and snap:
         r["stall"] = snap
+    if lost_at:
+        # A lease abort: what every process got to run, and how long it waited for a CPU, in the
+        # lease before it; and the Progress streams on the wire in that time.
+        t = lost_at[0]
+        r["lost"] = {"sched": sched.window(t - 2.5, t),
+                     "progress_wire": [p for p in cap.summary(2.5, end=t) if p["topic"] == "tandem/progress"]
+                     if cap and cap.sock else None}
     if cap and cap.error:
         r["capture"] = cap.error
     return r
@@ -273,11 +361,17 @@ def main():
     ap.add_argument("--tandem", default=str(Path(os.environ.get("TANDEM_BUILD_DIR", REPO / "build")) / "components/app/tandem"))
     ap.add_argument("--stop-at-first", action="store_true", help="stop at the first stall")
     ap.add_argument("--no-capture", action="store_true")
+    ap.add_argument("--secure", action="store_true", help="secured runs (tandem security init for --deploy)")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
     domain, _lock = acquire_domain('fastdds_stall')
     results = []
     with tempfile.TemporaryDirectory(prefix="tandem-stall.") as work:
+        a.pki = None
+        if a.secure:
+            a.pki = str(Path(work) / "pki")
+            subprocess.run([a.tandem, "security", "init", a.pki, "--deploy", str(REPO / "deploy" / a.deploy)],
+                           check=True, stdout=subprocess.DEVNULL)
         for i in range(1, a.runs + 1):
             r = one_run(a, domain, work, i)
             r["load_avg"] = open("/proc/loadavg").read().split()[:3]
@@ -291,6 +385,16 @@ def main():
                           f"{p.get('writer_history')}, reader acked below {p.get('reader_acked_below')}, asks "
                           f"{p.get('reader_requests')}; in {SILENT_S:g} s DATA {p['DATA']} HB {p['HB']} "
                           f"ACKNACK {p['ACKNACK']} GAP {p['GAP']}", flush=True)
+            if "lost" in r:
+                print("    CPU in the 2.5 s before the abort (ran / waited runnable, ms): " +
+                      ", ".join(f"{n} {v['ran_ms']}/{v['waited_ms']}" for n, v in sorted(r["lost"]["sched"].items())),
+                      flush=True)
+                for p in r["lost"]["progress_wire"] or []:
+                    if f"member {p['writer_participant'].removeprefix('tandem-')} (" in r["message"] or p["behind"]:
+                        print(f"    progress {p['writer_participant']} -> {p['reader_participant']}: DATA {p['DATA']} "
+                              f"(last sn {p.get('last_data_sn')}) HB {p['HB']} ACKNACK {p['ACKNACK']} GAP {p['GAP']}, "
+                              f"writer holds {p.get('writer_history')}, reader acked below "
+                              f"{p.get('reader_acked_below')}", flush=True)
             # Delete the per-run directory: 50 runs of digests add up.
             subprocess.run(["rm", "-rf", str(Path(work) / f"r{i}")])
             if r["stalled"] and a.stop_at_first:

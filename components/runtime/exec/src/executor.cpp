@@ -185,7 +185,12 @@ struct Executor::Impl {
       } else if (inputs_ready(*l, l->next_k, &missing)) {
         missing = "nothing (ready)";
       }
-      what += " " + l->member.name + " at step " + std::to_string(l->next_k) + " waits for " + missing + ";";
+      std::string writers;
+      for (const auto& out : l->ports->outputs())
+        writers += (writers.empty() ? "" : ", ") + out->topic.substr(out->topic.find('/') + 1) + " " +
+                   std::to_string(out->status().matched_readers);
+      what += " " + l->member.name + " at step " + std::to_string(l->next_k) + " waits for " + missing +
+              " (its writers' matched readers: " + writers + ");";
     }
     return what;
   }

@@ -399,19 +399,25 @@ class FastParticipant final : public Participant {
     builtin.discovery_config.leaseDuration_announcementperiod =
         to_duration(kFastKnobs.participant_announcement_period_ns, "knob participant_announcement_period_ns");
     builtin.use_WriterLivelinessProtocol = true;
+    // Secured, SPDP goes by unicast alone when there are unicast peers: with both, each
+    // announcement reaches a participant twice, on its multicast and on its unicast receive
+    // thread, and in one-process-per-component runs (8 participants, each authenticating every
+    // other at once) Fast DDS 2.9.1 then left endpoint pairs half matched for good: the reader
+    // reported the writer matched, the writer's samples never arrived (README, "Security").
+    const bool spdp_multicast = net.multicast_on_interface && !(o.security && !net.peers.empty());
     // Metatraffic: unicast on the pinned interface, and SPDP multicast (239.255.0.1) joined and
     // sent on that interface only. Port 0 = Fast's well-known port for the participant id.
     builtin.metatrafficUnicastLocatorList.clear();
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator(net.interface_address, 0));
     builtin.metatrafficMulticastLocatorList.clear();
-    if (net.multicast_on_interface) builtin.metatrafficMulticastLocatorList.push_back(udp_locator("239.255.0.1", 0));
+    if (spdp_multicast) builtin.metatrafficMulticastLocatorList.push_back(udp_locator("239.255.0.1", 0));
     // Initial peers: each address without a port expands to the discovery ports of participant
     // ids 0..initial_peer_participant_ids-1 (maxInitialPeersRange below).
     builtin.initialPeersList.clear();
     for (const std::string& peer : net.peers) builtin.initialPeersList.push_back(udp_locator(peer, 0));
     // Setting peers replaces Fast's default initial peer (the SPDP multicast group), so the group
     // is listed again, with its explicit port (a port-less entry would be expanded as unicast).
-    if (net.multicast_on_interface)
+    if (spdp_multicast)
       builtin.initialPeersList.push_back(
           udp_locator("239.255.0.1", pq.wire_protocol().port.getMulticastPort(o.domain_id)));
     // User data: unicast on the pinned interface only.

@@ -258,6 +258,8 @@ class OutputBase {
   /// component that holds its initial state until its inputs arrive keeps them visible to
   /// readers that matched after initialize() (the async streams are volatile).
   virtual void republish_initial(int64_t stamp_ns) = 0;
+  /// What the writer knows (matched readers), for the stall report.
+  virtual transport::WriterStatus status() = 0;
   std::string topic;
   Schedule frames;
   /// Samples written so far per instance key (message_key), so a recorder's file can be
@@ -275,6 +277,7 @@ class Output final : public OutputBase {
       writer.write(m);
     }
   }
+  transport::WriterStatus status() override { return writer.status(); }
   transport::Writer<T> writer;
   std::vector<T> initial;  // the step-0 frames
 };
