@@ -380,6 +380,72 @@ TEST(LockstepExecutor, ProgressWhoseDigestsDisagreeAbortsNamingTheSender) {
   EXPECT_NE(r.message.find("protocol error: liar (id 3) progress for step 1"), std::string::npos) << r.message;
 }
 
+namespace {
+
+// A remote roster member (id 3, "slow") on its own participant: READY for 1 s, then nothing
+// until `silent` has passed, then DONE at the last step. `progress_qos` lets a test give its Progress
+// writer a lease that lapses (the local bus keeps AUTOMATIC writers alive while they exist).
+rt::RunResult run_beside_a_silent_member(std::chrono::milliseconds silent, tr::QosProfile progress_qos) {
+  Rig run;
+  run.roster.push_back({3, "slow", "elsewhere"});
+  rt::RunOptions o;
+  o.steps = 100;
+  o.run_id = 81;
+  o.stall_timeout = std::chrono::milliseconds(6000);
+  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  exec.add(run.roster[0], std::make_unique<Producer>());
+  exec.add(run.roster[1], std::make_unique<Consumer>(0));
+  auto remote = tr::make_participant({tr::Vendor::Local, 77});
+  auto w = remote->create_writer<msg::Progress>("tandem/progress", progress_qos);
+  std::thread slow([&] {
+    msg::Progress p;
+    p.component_id = 3;
+    p.header.producer_id = 3;
+    p.header.run_id = 81;
+    p.last_completed_step = -1;
+    p.state = msg::ProgressState::PROGRESS_READY;
+    // READY for a second (every write renews a manual lease), so that the executor hears the
+    // member before any lease of it can lapse; then silence.
+    for (int i = 0; i < 10; ++i) {
+      w.write(p);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    std::this_thread::sleep_for(silent);
+    p.last_completed_step = 99;
+    p.state = msg::ProgressState::PROGRESS_DONE;
+    p.digest = 9;
+    p.step_digests = {9};
+    w.write(p);
+  });
+  rt::RunResult r = exec.run();
+  slow.join();
+  return r;
+}
+
+}  // namespace
+
+TEST(LockstepExecutor, MemberSilentLongerThanTheLeaseButAliveOnlySlowsTheRun) {
+  // A starved member's Progress can come seconds late; its DDS liveliness holds, so the run
+  // waits for it (up to the stall timeout) instead of declaring it lost after the 2 s lease.
+  const auto t0 = std::chrono::steady_clock::now();
+  const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(3000), lockstep_qos()("tandem/progress"));
+  EXPECT_EQ(r.exit_code, 0) << r.message;
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(4000));
+}
+
+TEST(LockstepExecutor, SilentMemberWhoseLivelinessLapsedIsLostAfterTheLease) {
+  // A dead member: its Progress writer's liveliness lapses (here a 300 ms MANUAL_BY_TOPIC
+  // lease that nobody renews), so after the 2 s Progress lease it counts as lost.
+  tr::QosProfile q = lockstep_qos()("tandem/progress");
+  q.liveliness = tr::LivelinessKind::ManualByTopic;
+  q.liveliness_lease_ns = 300'000'000;
+  const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(5000), q);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.message.find("member slow (id 3) lost: no progress for"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("DDS liveliness lost"), std::string::npos) << r.message;
+  EXPECT_LT(r.wall_s, 5.5) << "not detected before the stall timeout (6 s)";
+}
+
 TEST(PortSet, LatencyBelowMinusOneIsRejected) {
   auto participant = tr::make_participant({tr::Vendor::Local, 78});
   rt::PortSet ports(*participant, lockstep_qos(), tr::RunMode::Lockstep);
