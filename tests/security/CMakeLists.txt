@@ -30,9 +30,10 @@ endforeach()
 
 # Secured lock-step runs: every component's per-step digests equal the unsecured in-process
 # reference (the integration tests' digest5s.reference_local fixture). One process per component
-# on Cyclone; on Fast DDS and mixed vendors two processes (physics | control), because Fast DDS
-# 2.9.1 secured does not complete one process per component (README, "Security"): those two runs
-# are kept under soak to show it.
+# on Cyclone; on Fast DDS and mixed vendors two processes (physics | control) in the default set.
+# Fast DDS 2.9.1 secured one process per component now gets past start-up (SPDP by unicast only),
+# but still stalled mid-run once in 4 and delivered Progress out of order in 3 of ~27 runs
+# (README, "Security"): those two runs stay under soak.
 set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
 set(here ../tests/security)  # digest_run.sh takes deployments relative to deploy/
 set(secured_runs "")

@@ -214,7 +214,7 @@ struct Executor::Impl {
   ///
   /// Lock-step: silence for a lease is not yet loss. On a starved machine a live member's
   /// Progress arrives seconds late (tests/stress/fastdds_stall.py measured every process of a
-  /// run getting 4-8 % of a core, at load 21 on 2 cores, when a member was declared lost after
+  /// run getting 1-8 % of a core, at load 21-25 on 2 cores, when a member was declared lost after
   /// 2.0 s), and a slow member only slows a lock-step run. So after the lease a member is lost
   /// only if a Progress writer lost its DDS liveliness meanwhile (a dead process: the DDS
   /// thread of a live one renews it, profiles.xml "Progress"); else after the stall timeout (a
