@@ -211,6 +211,23 @@ TEST(FidelityMetrics, ShareErrorPerRhoPhaseInCalmAirFromTheSettlingOn) {
   EXPECT_NEAR(static_cast<double>(j[1]["calm_samples"].get<uint64_t>()), 8.0 * 60, 2.0);
 }
 
+TEST(FidelityMetrics, ShareThatTouchesTheToleranceOnceAndDriftsAwayShowsInTheFraction) {
+  FidelitySettings k = figure_eight_like();
+  FidelityMetrics m(k);
+  for (int j = 0; j < 6000; ++j) {
+    const double t = j * kPeriodS;
+    FidelitySample f = calm_sample(t);
+    // Phase 2 (from 80 s): 0.64 (inside 0.03 of 2/3) for 2 s only, then 0.55 (0.117 off).
+    if (t >= 80.0) f.share_f1 = t < 82.0 ? 0.64 : 0.55;
+    m.observe(f);
+  }
+  const auto j = m.to_json()["load_share_calm"][1];
+  EXPECT_NEAR(j["settle_s"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["fraction_within_tolerance"].get<double>(), 2.0 / 20.0, 2.0 / 1200.0);
+  EXPECT_LT(j["mean_error"].get<double>(), -0.03);  // the drift is not averaged away either
+  EXPECT_NEAR(m.to_json()["load_share_calm"][0]["fraction_within_tolerance"].get<double>(), 1.0, 1e-12);
+}
+
 TEST(FidelityMetrics, ShareThatNeverSettlesHasNoFigures) {
   FidelitySettings k = figure_eight_like();
   FidelityMetrics m(k);
@@ -224,6 +241,7 @@ TEST(FidelityMetrics, ShareThatNeverSettlesHasNoFigures) {
     EXPECT_TRUE(j[i]["settle_s"].is_null());
     EXPECT_TRUE(j[i]["mean_error"].is_null());
     EXPECT_EQ(j[i]["calm_samples"].get<uint64_t>(), 0u);
+    EXPECT_TRUE(j[i]["fraction_within_tolerance"].is_null());
   }
 }
 

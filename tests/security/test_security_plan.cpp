@@ -58,7 +58,9 @@ TEST(SecurityPlan, RecorderReadsAllWritesNothingAndSourcesWriteTracksOnly) {
       EXPECT_TRUE(id.publish.empty());
       EXPECT_EQ(id.subscribe, V{"*"});
     }
-    if (id.common_name == "ext1") EXPECT_EQ(id.publish, (V{"tandem/obstacle_track", "tandem/obstacle_tracks"}));
+    if (id.common_name == "ext1") {
+      EXPECT_EQ(id.publish, (V{"tandem/obstacle_track", "tandem/obstacle_tracks"}));
+    }
   }
   EXPECT_THROW(security_plan(d, transport::default_topic_table(), std::vector<std::string>{"bad/name"}), config::ConfigError);
 }

@@ -86,6 +86,7 @@ void FidelityMetrics::observe(const FidelitySample& s) {
       p.sum_share += s.share_f1;
       p.sum_err_sq += err * err;
       ++p.n;
+      p.n_within += std::fabs(err) <= k_.share_tolerance;
     }
   }
 
@@ -170,6 +171,7 @@ nlohmann::json FidelityMetrics::to_json() const {
                                               ? json(std::fabs(dgamma1) / k_.k_gamma1_1_rad_s)
                                               : json(nullptr)},
                      {"calm_samples", p.n},
+                     {"fraction_within_tolerance", p.n ? json(static_cast<double>(p.n_within) / n) : json(nullptr)},
                      {"mean_share_f1", p.n ? json(p.sum_share / n) : json(nullptr)},
                      {"mean_error", p.n ? json(p.sum_share / n - p.rho) : json(nullptr)},
                      {"rms_error", p.n ? json(std::sqrt(p.sum_err_sq / n)) : json(nullptr)}});

@@ -18,7 +18,9 @@
 //   (0.03). The paper's law moves gamma1 at most k_gamma1_1 rad/s (tanh <= 1), so a rho step
 //   that needs a change of gamma1 takes at least |delta gamma1| / k_gamma1_1 (about 25 s for
 //   the step to 2/3 with the paper's 0.01 rad/s); a fixed 10 s window averaged that transient.
-//   Each phase reports its settling time beside that bound (null when it never settles).
+//   Each phase reports its settling time beside that bound (null when it never settles), and
+//   which fraction of the samples after it stays within the tolerance (so a share that enters
+//   the band once and drifts away again shows).
 // - turns: after settling, |reference turn rate| >= turn_rate_threshold_rad_s, where the turn
 //   rate is (v_x a_y - v_y a_x) / (v_x^2 + v_y^2) of the payload reference.
 // - wind recovery: the recovery_window_s (30 s) after each wind window's end inside the run.
@@ -120,7 +122,7 @@ class FidelityMetrics {
     bool seen = false, settled = false;
     double gamma1_start_rad = 0, gamma1_settled_rad = 0, t_settled_s = 0;
     double sum_share = 0, sum_err_sq = 0;  // over the calm-air samples from the settling on
-    uint64_t n = 0;
+    uint64_t n = 0, n_within = 0;          // n_within: of those, |share - rho| <= share_tolerance
   };
   struct Recovery {
     double t_stop_s = 0;

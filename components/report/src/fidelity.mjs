@@ -165,7 +165,7 @@ export function fidelityFigures(samples, cfg, definitions = {}) {
   let lastTask1 = -Infinity, lastWind = -Infinity;
   let bandN = 0, bandIn = 0;
   const vel = [0, 1].map(() => WINDOWS.map(() => ({ sumSq: [0, 0, 0, 0], n: 0 })));
-  const share = k.rho_phases.map((p) => ({ ...p, sum: 0, sumErrSq: 0, n: 0, seen: false, settled: false,
+  const share = k.rho_phases.map((p) => ({ ...p, sum: 0, sumErrSq: 0, n: 0, nWithin: 0, seen: false, settled: false,
     gamma1Start: 0, gamma1Settled: 0, tSettled: 0 }));
   const recovery = k.wind_stop_times_s.map((t) => ({ t_wind_stop_s: t, sumSq: 0, n: 0 }));
   const track = { whole: [0, 0, 0], settled: [0, 0, 0], n: 0, nSettled: 0 };
@@ -228,6 +228,7 @@ export function fidelityFigures(samples, cfg, definitions = {}) {
         p.sum += s.share;
         p.sumErrSq += err * err;
         ++p.n;
+        if (Math.abs(err) <= k.share_tolerance) ++p.nWithin;
       }
     }
     for (const r of recovery) {
@@ -259,6 +260,7 @@ export function fidelityFigures(samples, cfg, definitions = {}) {
         gamma1_change_to_settle_rad: p.settled ? p.gamma1Settled - p.gamma1Start : null,
         law_min_settle_s: p.settled && k.k_gamma1_1_rad_s > 0 ? Math.abs(p.gamma1Settled - p.gamma1Start) / k.k_gamma1_1_rad_s : null,
         calm_samples: p.n,
+        fraction_within_tolerance: p.n ? p.nWithin / p.n : null,
         mean_share_f1: p.n ? p.sum / p.n : null, mean_error: p.n ? p.sum / p.n - p.rho : null,
         rms_error: p.n ? Math.sqrt(p.sumErrSq / p.n) : null })),
       wind_recovery: recovery.map((r) => ({ t_wind_stop_s: r.t_wind_stop_s, samples: r.n, payload_xy_rms_m: rmsOr(r.sumSq, r.n) })),

@@ -69,7 +69,7 @@ export function reproductionRows(m, campaign, kinematic = null) {
     const ok = ph.mean_share_f1 !== null && within(ph.mean_share_f1, ph.rho, 0.03);
     const settle = ph.settle_s === null ? "never settles" : `settles ${f(ph.settle_s, 1)} s into the phase${ph.law_min_settle_s !== null ? ` (the law's bound for its gamma1 change of ${f(ph.gamma1_change_to_settle_rad, 3)} rad: ${f(ph.law_min_settle_s, 1)} s)` : ""}`;
     row(`load share f1/(f1+f2) of the cable forces (tandem/load_force; Fig. 9 plots the controller's filtered norms) follows rho = ${f(ph.rho, 3)} in calm air, ${f(ph.t_start_s, 0)}-${f(ph.t_end_s, 0)} s (summary.json fidelity.load_share_calm; ${calmText})`,
-      `${f(ph.rho, 3)}`, ph.mean_share_f1 === null ? `no calm samples after the settling (${settle})` : `mean ${f(ph.mean_share_f1, 3)} (error ${f(ph.mean_error, 3)}, RMS error ${f(ph.rms_error, 3)}, ${ph.calm_samples} samples); ${settle}`,
+      `${f(ph.rho, 3)}`, ph.mean_share_f1 === null ? `no calm samples after the settling (${settle})` : `mean ${f(ph.mean_share_f1, 3)} (error ${f(ph.mean_error, 3)}, RMS error ${f(ph.rms_error, 3)}, ${ph.calm_samples} samples, ${f(100 * ph.fraction_within_tolerance, 1)} % of them within ${fid.definitions.share_tolerance}); ${settle}`,
       "mean within +/- 0.03 of rho (issue 15)", ok,
       ok ? "" : ph.mean_share_f1 === null ? "the share never came within the tolerance of rho in calm air in this phase" : "the share drifts off rho in calm air after settling");
   }

@@ -15,9 +15,9 @@ function fidelity(over = {}) {
     velocity_tracking_rms: { vehicle_1: { after_settling: vel(0.1), calm: vel(0.01), wind_steps: vel(0.15), turns: vel(0.02) },
       vehicle_2: { after_settling: vel(0.3), calm: vel(0.01), wind_steps: vel(0.15), turns: vel(0.02) } },
     load_share_calm: [{ t_start_s: 0, t_end_s: 190, rho: 0.5, settle_s: 20, gamma1_change_to_settle_rad: 0.02, law_min_settle_s: 2,
-      calm_samples: 100, mean_share_f1: 0.51, mean_error: 0.01, rms_error: 0.02 },
+      calm_samples: 100, fraction_within_tolerance: 0.9, mean_share_f1: 0.51, mean_error: 0.01, rms_error: 0.02 },
     { t_start_s: 190, t_end_s: 240, rho: 2 / 3, settle_s: 38, gamma1_change_to_settle_rad: -0.3, law_min_settle_s: 30,
-      calm_samples: 100, mean_share_f1: 0.6, mean_error: -0.067, rms_error: 0.07 }],
+      calm_samples: 100, fraction_within_tolerance: 0.2, mean_share_f1: 0.6, mean_error: -0.067, rms_error: 0.07 }],
     wind_recovery: [{ t_wind_stop_s: 120, samples: 1800, payload_xy_rms_m: 0.6 }],
     ...over,
   };
