@@ -33,7 +33,9 @@ class JointDriver : public rt::Component {
  public:
   explicit JointDriver(std::array<Eigen::Vector3d, 2> p0) : p0_(p0) {}
   void declare_ports(rt::PortSet& p) override {
-    out_ = p.output<msg::VehicleState>("tandem/vehicle_state", rt::Schedule::every_step());
+    // One output per vehicle: the topic is partitioned by key, as the helicopters write it.
+    for (uint32_t id = 1; id <= 2; ++id)
+      out_[id - 1] = p.output<msg::VehicleState>("tandem/vehicle_state", rt::Schedule::every_step(), id);
   }
   void initialize(rt::StepIO& io) override { publish(io, 0.0); }
   void step(rt::StepIO& io) override { publish(io, static_cast<double>(io.k() + 1) * 1e-3); }
@@ -47,11 +49,11 @@ class JointDriver : public rt::Component {
       v.vehicle_id = id;
       v.p_joint_world_m = rt::to_array(j.p_world_m);
       v.v_joint_world_m_s = rt::to_array(j.v_world_m_s);
-      io.publish(out_, v);
+      io.publish(out_[id - 1], v);
     }
   }
   std::array<Eigen::Vector3d, 2> p0_;
-  rt::OutputHandle<msg::VehicleState> out_;
+  std::array<rt::OutputHandle<msg::VehicleState>, 2> out_;
 };
 
 class PayloadProbe : public rt::Component {

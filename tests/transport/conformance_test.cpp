@@ -296,6 +296,47 @@ std::string qos_matching_name(const testing::TestParamInfo<std::tuple<Vendor, in
          incompatible_pairs().at(std::get<1>(info.param)).name;
 }
 
+// Partitions (a publisher/subscriber policy, here per writer and reader): a writer in
+// "vehicle-1" reaches a reader of {"", "vehicle-*"} (the readers of a partitioned topic) and no
+// reader of the default partition or of "vehicle-2"; a writer of the default partition reaches
+// the {"", "vehicle-*"} reader and the default one. The vendors' own matching decides.
+void check_partition_matching(transport::Participant& pw, transport::Participant& pr, const std::string& topic) {
+  QosProfile q = reliable_qos(8, Durability::Volatile, "test::Partitions");
+  QosProfile all = q, none = q, v1 = q, v2 = q;
+  all.partitions = {"", "vehicle-*"};
+  v1.partitions = {"vehicle-1"};
+  v2.partitions = {"vehicle-2"};
+  auto r_all = pr.create_reader<VehicleState>(topic, all);
+  auto r_none = pr.create_reader<VehicleState>(topic, none);
+  auto r_v2 = pr.create_reader<VehicleState>(topic, v2);
+  auto w1 = pw.create_writer<VehicleState>(topic, v1);
+  auto w0 = pw.create_writer<VehicleState>(topic, none);
+  EXPECT_EQ(r_all.qos_readback().partitions, all.partitions);
+  EXPECT_EQ(w1.qos_readback().partitions, v1.partitions);
+  EXPECT_TRUE(w0.qos_readback().partitions.empty());
+  ASSERT_TRUE(wait_until([&] {
+    return r_all.status().matched_writers == 2 && r_none.status().matched_writers == 1 &&
+           w1.status().matched_readers == 1 && w0.status().matched_readers == 2;
+  }, 10s)) << "r_all matched " << r_all.status().matched_writers << " of 2, r_none " << r_none.status().matched_writers
+           << " of 1, w1 " << w1.status().matched_readers << " of 1, w0 " << w0.status().matched_readers << " of 2";
+  w1.write(vehicle_sample(31, 0, 1));
+  w0.write(vehicle_sample(31, 1, 5));
+  auto got_all = take_until(r_all, 2, 10s);
+  auto got_none = take_until(r_none, 1, 10s);
+  ASSERT_EQ(got_all.size(), 2u);
+  ASSERT_EQ(got_none.size(), 1u);
+  EXPECT_EQ(got_none[0].vehicle_id, 5u);
+  EXPECT_TRUE(r_v2.take().empty());
+  EXPECT_EQ(r_v2.status().matched_writers, 0);
+  EXPECT_EQ(r_v2.status().incompatible_qos_total, 0) << "a partition mismatch is no QoS incompatibility";
+}
+
+TEST_P(Conformance, PartitionsMatchAsDdsSays) {
+  auto pw = participant("part_writer");
+  auto pr = participant("part_reader");
+  check_partition_matching(*pw, *pr, unique_topic("part"));
+}
+
 TEST_P(Conformance, NotifierSignalsMatchAndData) {
   auto pw = participant("notify_writer");
   auto pr = participant("notify_reader");
@@ -481,6 +522,13 @@ TEST_P(CrossVendor, IncompatibleReliabilityDoesNotMatch) {
       << "writer " << w.status().incompatible_qos_total << ", reader " << r.status().incompatible_qos_total;
   EXPECT_EQ(w.status().matched_readers, 0);
   EXPECT_EQ(r.status().matched_writers, 0);
+}
+
+TEST_P(CrossVendor, PartitionsMatchAsDdsSays) {
+  const auto [wv, rv] = GetParam();
+  auto pw = make_test_participant(wv, "cross_part_writer");
+  auto pr = make_test_participant(rv, "cross_part_reader");
+  check_partition_matching(*pw, *pr, unique_topic("part"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Pairs, CrossVendor, testing::ValuesIn(cross_pairs()),

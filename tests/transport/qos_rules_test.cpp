@@ -86,5 +86,24 @@ TEST(QosRules, ReaderComparisonIgnoresOnlyWriterPolicies) {
   EXPECT_NE(describe(b).find("history=KEEP_LAST(3)"), std::string::npos) << describe(b);
 }
 
+// The DDS partition rule (DDS 1.4 2.2.3.13, as Cyclone 0.10 q_qosmatch.c implements it).
+TEST(QosRules, PartitionsMatch) {
+  using P = std::vector<std::string>;
+  EXPECT_TRUE(partitions_match({}, {}));                              // both default
+  EXPECT_TRUE(partitions_match({}, P{""}));                           // "" is the default partition
+  EXPECT_FALSE(partitions_match(P{"vehicle-1"}, {}));                 // a reader of no partition: default only
+  EXPECT_TRUE(partitions_match(P{"vehicle-1"}, P{"", "vehicle-*"}));  // the readers of vehicle states
+  EXPECT_TRUE(partitions_match({}, P{"", "vehicle-*"}));
+  EXPECT_FALSE(partitions_match(P{"vehicle-2"}, P{"vehicle-1"}));
+  EXPECT_TRUE(partitions_match(P{"vehicle-2"}, P{"vehicle-1", "vehicle-2"}));
+  EXPECT_TRUE(partitions_match(P{"vehicle-?"}, P{"vehicle-7"}));      // a pattern on either side
+  EXPECT_FALSE(partitions_match(P{"vehicle-*"}, P{"vehicle-*"}));     // two patterns never match
+  EXPECT_FALSE(partitions_match(P{"vehicle-*"}, {}));                 // the pattern does not match ""
+  auto q = base();
+  q.partitions = {"", "vehicle-*"};
+  EXPECT_NE(describe(q).find("partitions='','vehicle-*'"), std::string::npos) << describe(q);
+  EXPECT_FALSE(q.same_policies(base()));
+}
+
 }  // namespace
 }  // namespace tandem::transport

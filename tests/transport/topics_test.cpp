@@ -86,6 +86,18 @@ TEST(TopicTable, LookupByNameAndByType) {
   }
 }
 
+TEST(TopicTable, VehicleStatesArePartitionedByVehicle) {
+  const TopicTable& t = default_topic_table();
+  const TopicInfo& vs = t.at("tandem/vehicle_state");
+  EXPECT_EQ(vs.writer_partitions(2), std::vector<std::string>{"vehicle-2"});
+  EXPECT_EQ(vs.reader_partitions(), (std::vector<std::string>{"", "vehicle-*"}));
+  for (const auto& info : t.topics()) {  // the only one: every other topic stays in the default partition
+    if (info.name == vs.name) continue;
+    EXPECT_TRUE(info.reader_partitions().empty()) << info.name;
+    EXPECT_TRUE(info.writer_partitions(1).empty()) << info.name;
+  }
+}
+
 TEST(TopicTable, ProfilePerMode) {
   const TopicTable& t = default_topic_table();
   const QosProfiles& q = default_qos_profiles();
@@ -143,6 +155,10 @@ TEST(TopicTable, StrictErrors) {
       {entry(R"(, "colour": "red")"), "topics[0] ('x/y'): unknown field 'colour'"},
       {entry(R"(, "writers": "controller")"), "topics[0] ('x/y'): field 'writers': expected an array"},
       {entry(R"(, "writers": [""])"), "topics[0] ('x/y'): field 'writers': expected an array"},
+      {entry(R"(, "partition_by_key": "v*")"), "topics[0] ('x/y'): field 'partition_by_key': expected a non-empty"},
+      {entry(R"(, "partition_by_key": 3)"), "topics[0] ('x/y'): field 'partition_by_key': expected a non-empty"},
+      {R"({"topics": [{"name": "x/y", "type": "tandem::msg::PayloadState", "key": [], "rate_hz": 1, "partition_by_key": "p-", "qos": {"lockstep": "a::b", "async": "a::b"}}]})",
+       "field 'partition_by_key': the topic must have exactly one key field"},
       {R"({"topics": [{"name": "x/y", "type": "tandem::msg::VehicleState", "key": ["vehicle_id"], "qos": {}}]})",
        "missing field 'rate_hz'"},
       {R"({"topics": [{"name": "x/y", "type": "tandem::msg::Nope", "key": [], "rate_hz": 1, "qos": {"lockstep": "a::b", "async": "a::b"}}]})",

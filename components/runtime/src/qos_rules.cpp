@@ -1,5 +1,7 @@
 #include "tandem/transport/qos_rules.hpp"
 
+#include <fnmatch.h>
+
 #include <sstream>
 
 namespace tandem::transport {
@@ -80,7 +82,33 @@ std::string describe(const QosProfile& q) {
     << " liveliness=" << to_string(q.liveliness) << "(lease=" << duration_text(q.liveliness_lease_ns) << ")"
     << " resource_limits=" << limit_text(q.max_samples) << "/" << limit_text(q.max_instances) << "/"
     << limit_text(q.max_samples_per_instance) << " representation=" << to_string(q.representation);
+  if (!q.partitions.empty()) {
+    o << " partitions=";
+    for (std::size_t i = 0; i < q.partitions.size(); ++i) o << (i ? "," : "") << "'" << q.partitions[i] << "'";
+  }
   return o.str();
+}
+
+namespace {
+bool is_pattern(const std::string& s) { return s.find_first_of("*?") != std::string::npos; }
+// One name against another: equal, or one a pattern the other (a plain name) matches.
+bool partition_names_match(const std::string& a, const std::string& b) {
+  if (!is_pattern(a) && !is_pattern(b)) return a == b;
+  if (is_pattern(a) && is_pattern(b)) return false;
+  const std::string& pattern = is_pattern(a) ? a : b;
+  const std::string& name = is_pattern(a) ? b : a;
+  return fnmatch(pattern.c_str(), name.c_str(), FNM_NOESCAPE) == 0;
+}
+}  // namespace
+
+bool partitions_match(const std::vector<std::string>& writer, const std::vector<std::string>& reader) {
+  static const std::vector<std::string> kDefault{""};
+  const auto& w = writer.empty() ? kDefault : writer;
+  const auto& r = reader.empty() ? kDefault : reader;
+  for (const std::string& a : w)
+    for (const std::string& b : r)
+      if (partition_names_match(a, b)) return true;
+  return false;
 }
 
 }  // namespace tandem::transport

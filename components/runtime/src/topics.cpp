@@ -81,8 +81,9 @@ TopicTable parse_topic_table(std::string_view text, const std::string& source) {
     if (!e.is_object()) fail(where, "expected an object");
     if (e.contains("name") && e["name"].is_string()) where += " ('" + e["name"].get<std::string>() + "')";
     for (const auto& [k, v] : e.items()) {
-      if (k != "name" && k != "type" && k != "key" && k != "rate_hz" && k != "qos" && k != "writers")
-        fail(where, "unknown field '" + k + "' (allowed: name, type, key, rate_hz, qos, writers)");
+      if (k != "name" && k != "type" && k != "key" && k != "rate_hz" && k != "qos" && k != "writers" &&
+          k != "partition_by_key")
+        fail(where, "unknown field '" + k + "' (allowed: name, type, key, rate_hz, qos, writers, partition_by_key)");
     }
     for (const char* req : {"name", "type", "key", "rate_hz", "qos"}) {
       if (!e.contains(req)) fail(where, std::string("missing field '") + req + "'");
@@ -136,10 +137,28 @@ TopicTable parse_topic_table(std::string_view text, const std::string& source) {
         t.writers->push_back(x.get<std::string>());
       }
     }
+    if (e.contains("partition_by_key")) {
+      const json& p = e["partition_by_key"];
+      if (!p.is_string() || p.get<std::string>().empty() ||
+          p.get<std::string>().find_first_of("*?[]\\") != std::string::npos)
+        fail(where, "field 'partition_by_key': expected a non-empty partition name prefix without wildcards");
+      if (t.key.size() != 1) fail(where, "field 'partition_by_key': the topic must have exactly one key field");
+      t.partition_by_key = p.get<std::string>();
+    }
     table.topics_.push_back(std::move(t));
   }
   if (table.topics_.empty()) fail("topics", "the table lists no topic");
   return table;
+}
+
+std::vector<std::string> TopicInfo::writer_partitions(uint32_t k) const {
+  if (partition_by_key.empty()) return {};
+  return {partition_by_key + std::to_string(k)};
+}
+
+std::vector<std::string> TopicInfo::reader_partitions() const {
+  if (partition_by_key.empty()) return {};
+  return {"", partition_by_key + "*"};
 }
 
 const TopicInfo* TopicTable::find(std::string_view name) const {

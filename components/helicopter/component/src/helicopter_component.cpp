@@ -54,7 +54,9 @@ class HelicopterComponent final : public runtime::Component {
         "tandem/velocity_command",
         {.key = vehicle_id_, .frames = runtime::Schedule::at_rate(60, 1), .latency_steps = scenario_.command_latency_steps});
     wind_in_ = ports.input<msg::WindField>("tandem/wind_field", {.frames = runtime::Schedule::once_at(0)});
-    state_out_ = ports.output<msg::VehicleState>("tandem/vehicle_state", runtime::Schedule::every_step());
+    // Written in partition vehicle-<id> only (idl/topics.json partition_by_key): in a secured run
+    // this identity may publish vehicle states nowhere else.
+    state_out_ = ports.output<msg::VehicleState>("tandem/vehicle_state", runtime::Schedule::every_step(), vehicle_id_);
   }
 
   void initialize(runtime::StepIO& io) override {

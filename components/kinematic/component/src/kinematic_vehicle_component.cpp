@@ -34,7 +34,9 @@ class KinematicVehicleComponent final : public runtime::Component {
     command_in_ = ports.input<msg::VelocityCommand>(
         "tandem/velocity_command",
         {.key = vehicle_id_, .frames = runtime::Schedule::at_rate(60, 1), .latency_steps = scenario_.command_latency_steps});
-    state_out_ = ports.output<msg::VehicleState>("tandem/vehicle_state", runtime::Schedule::every_step());
+    // Written in partition vehicle-<id> only (idl/topics.json partition_by_key): in a secured run
+    // this identity may publish vehicle states nowhere else.
+    state_out_ = ports.output<msg::VehicleState>("tandem/vehicle_state", runtime::Schedule::every_step(), vehicle_id_);
   }
 
   void initialize(runtime::StepIO& io) override {

@@ -80,12 +80,15 @@ RawRecorder::RawRecorder(const RecorderConfig& config, const transport::TopicTab
     });
     if (!found) throw McapError(config.path + ": topic '" + info->name + "' has type '" + info->type_name + "', which is no topic type");
     const transport::QosProfile& q = table.qos(info->name, config.mode, profiles);
+    std::string partitions;  // the reader's: comma-separated, "" first on a partitioned topic
+    const std::vector<std::string> reader_partitions = info->reader_partitions();
+    for (std::size_t i = 0; i < reader_partitions.size(); ++i) partitions += (i ? "," : "") + reader_partitions[i];
     StringMap md{{"dds.reliability", to_text(q.reliability)},
                  {"dds.durability", to_text(q.durability)},
                  {"dds.history", q.history == transport::HistoryKind::KeepAll ? "keep_all" : "keep_last"},
                  {"dds.history_depth", std::to_string(q.history_depth)},
                  {"dds.ownership", "shared"},
-                 {"dds.partitions", ""},
+                 {"dds.partitions", partitions},
                  {"dds.domain_id", std::to_string(config.domain_id)},
                  {"dds.keyed", info->keyed() ? "true" : "false"},
                  {"dds.vendor", transport::to_string(config.vendor)},

@@ -4,7 +4,8 @@
 //
 // It is the reference for the QoS semantics the conformance suite checks on every vendor:
 // - matching by topic name and type name, with DDS request-vs-offered checks (qos_rules.hpp);
-//   an incompatible pair does not match and both sides count incompatible_qos;
+//   an incompatible pair does not match and both sides count incompatible_qos; a pair with no
+//   partition in common (qos_rules.hpp partitions_match, the vendors' rule) does not match either;
 // - keyed instances (TypeOps::key), KEEP_LAST depth per instance, KEEP_ALL bounded by the
 //   resource limits (a RELIABLE writer blocks up to max_blocking_time for room, then fails;
 //   a BEST_EFFORT reader rejects the sample and counts it);
@@ -204,6 +205,7 @@ void replay_kept(const WriterEnt& w, ReaderEnt& r, Clock::time_point now) {
 
 void connect(WriterEnt& w, ReaderEnt& r) {
   if (w.domain != r.domain) return;
+  if (!partitions_match(w.qos.partitions, r.qos.partitions)) return;  // no partition in common: no match, no fault
   if (rxo_mismatch(w.qos, r.qos)) {
     ++w.status.incompatible_qos_total;
     ++r.status.incompatible_qos_total;

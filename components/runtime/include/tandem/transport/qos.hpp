@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace tandem::transport {
 
@@ -36,6 +37,12 @@ struct QosProfile {
   int32_t max_instances = kUnlimited;
   int32_t max_samples_per_instance = kUnlimited;
   DataRepresentation representation = DataRepresentation::Xcdr1;
+  // PARTITION of the entity's publisher or subscriber; empty = the default partition "".
+  // Not in qos/profiles.xml: the topic table says which topics are partitioned, by key
+  // (TopicInfo::partition_by_key), and the ports set it per writer and reader. A writer and a
+  // reader match if some name of one equals a name of the other, or one is a wildcard pattern
+  // ('*', '?') the other matches (two patterns never match: DDS 1.4 2.2.3.13, Cyclone's rule).
+  std::vector<std::string> partitions;
 
   bool same_policies(const QosProfile& o) const {
     return reliability == o.reliability && max_blocking_time_ns == o.max_blocking_time_ns &&
@@ -44,7 +51,7 @@ struct QosProfile {
            lifespan_ns == o.lifespan_ns && liveliness == o.liveliness &&
            liveliness_lease_ns == o.liveliness_lease_ns && max_samples == o.max_samples &&
            max_instances == o.max_instances && max_samples_per_instance == o.max_samples_per_instance &&
-           representation == o.representation;
+           representation == o.representation && partitions == o.partitions;
   }
 };
 

@@ -10,6 +10,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tandem/transport/qos.hpp"
 
@@ -23,6 +24,11 @@ std::optional<std::string> qos_inconsistency(const QosProfile& q);
 /// Checked: reliability kind, durability kind, deadline period, liveliness kind and lease,
 /// data representation.
 std::optional<std::string> rxo_mismatch(const QosProfile& offered, const QosProfile& requested);
+
+/// Whether a writer in partitions `writer` and a reader in `reader` share a partition (the rule
+/// at QosProfile::partitions; an empty list is the default partition ""). A partition mismatch
+/// is no incompatible QoS: the pair simply does not match.
+bool partitions_match(const std::vector<std::string>& writer, const std::vector<std::string>& reader);
 
 /// Equality of the policies a DDS DataReader has. A reader's QoS has no lifespan and no
 /// durability_service (DDS 1.4 2.2.3: both are topic/writer policies; the reader applies the

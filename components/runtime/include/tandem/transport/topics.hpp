@@ -36,6 +36,18 @@ struct TopicInfo {
   // publishes RunConfig, "@obstacle_source": an external identity made for injecting tracks).
   // Absent = not stated; `tandem security init` refuses a table with such a topic.
   std::optional<std::vector<std::string>> writers;
+  // Partitioned by key (DDS Security: permissions restrict partitions, not key values): each
+  // writer writes the instance of one key, in the partition partition_by_key + <key>
+  // ("vehicle-1"), and readers read every such partition and the default one. Empty = the
+  // topic lives in the default partition only.
+  std::string partition_by_key;
+
+  /// The partitions a writer of key `key` writes in: {partition_by_key + key}; {} if unpartitioned.
+  std::vector<std::string> writer_partitions(uint32_t key) const;
+  /// The partitions every reader reads: {"", partition_by_key + "*"}; {} if unpartitioned. The
+  /// default partition keeps samples of writers that state none (replays, outside tools)
+  /// visible; in a secured run no identity may publish the topic there (security_plan.cpp).
+  std::vector<std::string> reader_partitions() const;
 
   const std::string& qos_profile(RunMode m) const { return m == RunMode::Lockstep ? qos_lockstep : qos_async; }
   TopicSpec spec() const { return TopicSpec{name, type_name}; }

@@ -174,7 +174,11 @@ class CycloneWriter final : public ErasedWriter {
     return s;
   }
 
-  QosProfile qos_readback() override { return cyclonedds::readback_qos(writer_, EntityRole::Writer, profile_name_); }
+  QosProfile qos_readback() override {
+    QosProfile p = cyclonedds::readback_qos(writer_, EntityRole::Writer, profile_name_);
+    p.partitions = cyclonedds::readback_partitions(dds_get_parent(writer_));  // the publisher's
+    return p;
+  }
 
   // dds_assert_liveliness renews the MANUAL_BY_TOPIC lease and sends a liveliness heartbeat.
   // Cyclone 0.10 limitation: once the lease has expired, a heartbeat only renews the lease and
@@ -296,7 +300,11 @@ class CycloneReader final : public ErasedReader {
     return s;
   }
 
-  QosProfile qos_readback() override { return cyclonedds::readback_qos(reader_, EntityRole::Reader, profile_name_); }
+  QosProfile qos_readback() override {
+    QosProfile p = cyclonedds::readback_qos(reader_, EntityRole::Reader, profile_name_);
+    p.partitions = cyclonedds::readback_partitions(dds_get_parent(reader_));  // the subscriber's
+    return p;
+  }
 
  private:
   TopicSpec spec_;
@@ -332,12 +340,16 @@ class CycloneParticipant final : public Participant {
   std::unique_ptr<ErasedWriter> create_writer_erased(const TopicSpec& topic, const TypeOps& ops,
                                                      const QosProfile& qos) override {
     const CycloneType& type = lookup(topic, ops);
-    return std::make_unique<CycloneWriter>(participant_, topic_for(topic, type), topic, type, qos, notifier_);
+    const dds_entity_t topic_handle = topic_for(topic, type);
+    return std::make_unique<CycloneWriter>(group_for(publishers_, qos.partitions, true), topic_handle, topic, type, qos,
+                                           notifier_);
   }
   std::unique_ptr<ErasedReader> create_reader_erased(const TopicSpec& topic, const TypeOps& ops,
                                                      const QosProfile& qos) override {
     const CycloneType& type = lookup(topic, ops);
-    return std::make_unique<CycloneReader>(participant_, topic_for(topic, type), topic, type, qos, notifier_);
+    const dds_entity_t topic_handle = topic_for(topic, type);
+    return std::make_unique<CycloneReader>(group_for(subscribers_, qos.partitions, false), topic_handle, topic, type,
+                                           qos, notifier_);
   }
 
  private:
@@ -367,6 +379,28 @@ class CycloneParticipant final : public Participant {
     return t;
   }
 
+  // PARTITION is a publisher/subscriber policy: one publisher (subscriber) per partition list,
+  // made on first use, deleted with the participant. Writers and readers are created in it.
+  dds_entity_t group_for(std::map<std::vector<std::string>, dds_entity_t>& groups,
+                         const std::vector<std::string>& partitions, bool publisher) {
+    std::lock_guard<std::mutex> lock(topics_mutex_);
+    auto it = groups.find(partitions);
+    if (it != groups.end()) return it->second;
+    cyclonedds::QosPtr qos(dds_create_qos());
+    std::vector<const char*> names;
+    for (const std::string& n : partitions) names.push_back(n.c_str());
+    if (!names.empty()) dds_qset_partition(qos.get(), static_cast<uint32_t>(names.size()), names.data());
+    const dds_entity_t g = publisher ? dds_create_publisher(participant_, qos.get(), nullptr)
+                                     : dds_create_subscriber(participant_, qos.get(), nullptr);
+    if (g < 0) {
+      std::string list;
+      for (const std::string& n : partitions) list += (list.empty() ? "'" : ", '") + n + "'";
+      fail_rc("cyclonedds: participant '" + options_.name + "', partitions [" + list + "]",
+              publisher ? "dds_create_publisher" : "dds_create_subscriber", g);
+    }
+    return groups.emplace(partitions, g).first->second;
+  }
+
   struct TopicEntry {
     dds_entity_t handle;
     std::string type_name;
@@ -378,6 +412,7 @@ class CycloneParticipant final : public Participant {
   Notifier notifier_;
   std::mutex topics_mutex_;
   std::map<std::string, TopicEntry> topics_;
+  std::map<std::vector<std::string>, dds_entity_t> publishers_, subscribers_;
 };
 
 }  // namespace

@@ -189,4 +189,20 @@ QosProfile readback_qos(dds_entity_t entity, EntityRole role, const std::string&
   return read_dds_qos(q.get(), role, name);
 }
 
+std::vector<std::string> readback_partitions(dds_entity_t group) {
+  QosPtr q(dds_create_qos());
+  const dds_return_t rc = dds_get_qos(group, q.get());
+  if (rc != DDS_RETCODE_OK) throw TransportError(std::string("cyclonedds: dds_get_qos of a publisher/subscriber failed: ") + dds_strretcode(rc));
+  uint32_t n = 0;
+  char** names = nullptr;
+  std::vector<std::string> out;
+  if (!dds_qget_partition(q.get(), &n, &names)) return out;  // not set: the default partition
+  for (uint32_t i = 0; i < n; ++i) {
+    out.emplace_back(names[i]);
+    dds_free(names[i]);
+  }
+  dds_free(names);
+  return out;
+}
+
 }  // namespace tandem::transport::cyclonedds

@@ -20,6 +20,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dds/dds.h"
 #include "tandem/transport/qos.hpp"
@@ -47,5 +48,8 @@ QosProfile read_dds_qos(const dds_qos_t* qos, EntityRole role, const std::string
 
 /// dds_get_qos on the entity, then read_dds_qos.
 QosProfile readback_qos(dds_entity_t entity, EntityRole role, const std::string& name);
+
+/// The PARTITION of a publisher or subscriber (empty: the default partition).
+std::vector<std::string> readback_partitions(dds_entity_t group);
 
 }  // namespace tandem::transport::cyclonedds

@@ -232,7 +232,11 @@ class FastWriter final : public ErasedWriter {
     s.liveliness_lost_total = listener_.liveliness_lost_total.load();
     return s;
   }
-  QosProfile qos_readback() override { return from_writer_qos(writer_->get_qos(), profile_); }
+  QosProfile qos_readback() override {
+    QosProfile p = from_writer_qos(writer_->get_qos(), profile_);
+    p.partitions = publisher_->get_qos().partition().names();  // a publisher policy
+    return p;
+  }
   void assert_liveliness() override {
     if (writer_->get_qos().liveliness().kind == dds::AUTOMATIC_LIVELINESS_QOS) return;  // Fast asserts it itself
     const ReturnCode_t rc = writer_->assert_liveliness();
@@ -346,7 +350,11 @@ class FastReader final : public ErasedReader {
     s.samples_rejected_total = listener_.rejected_total.load() + rejected_by_backend_.load();
     return s;
   }
-  QosProfile qos_readback() override { return from_reader_qos(reader_->get_qos(), profile_); }
+  QosProfile qos_readback() override {
+    QosProfile p = from_reader_qos(reader_->get_qos(), profile_);
+    p.partitions = subscriber_->get_qos().partition().names();  // a subscriber policy
+    return p;
+  }
 
  private:
   std::shared_ptr<Lifeline> life_;
@@ -437,12 +445,12 @@ class FastParticipant final : public Participant {
                            (o.security ? "; the security plugins refused the identity " + o.security->identity_certificate +
                                              " or its governance/permissions (Fast DDS logs why)"
                                        : std::string()));
-    publisher_ = participant_->create_publisher(dds::PublisherQos(), nullptr, dds::StatusMask::none());
-    subscriber_ = participant_->create_subscriber(dds::SubscriberQos(), nullptr, dds::StatusMask::none());
-    if (publisher_ == nullptr || subscriber_ == nullptr) {
+    try {
+      publisher_for({});
+      subscriber_for({});
+    } catch (const TransportError&) {
       cleanup();
-      throw TransportError("fastdds: creating the publisher or subscriber failed on domain " +
-                           std::to_string(o.domain_id));
+      throw;
     }
   }
   ~FastParticipant() override { cleanup(); }
@@ -459,8 +467,9 @@ class FastParticipant final : public Participant {
     dds::Topic* t = topic_for(topic, entry);
     const QosContext ctx{topic.name, topic.type_name, max_size_[entry->wire_name]};
     dds::DataWriterQos wq = to_writer_qos(qos, ctx);
-    auto w = std::make_unique<FastWriter>(life_, publisher_, entry, topic.name, qos.name, notifier_);
-    dds::DataWriter* dw = publisher_->create_datawriter(t, wq, w->listener(), dds::StatusMask::all());
+    dds::Publisher* publisher = publisher_for(qos.partitions);
+    auto w = std::make_unique<FastWriter>(life_, publisher, entry, topic.name, qos.name, notifier_);
+    dds::DataWriter* dw = publisher->create_datawriter(t, wq, w->listener(), dds::StatusMask::all());
     if (dw == nullptr)
       throw TransportError("fastdds: create_datawriter failed for topic '" + topic.name + "' with QoS profile '" +
                            qos.name + "' (Fast DDS refused the QoS or the type" + refusal_hint() + ")");
@@ -479,8 +488,9 @@ class FastParticipant final : public Participant {
     dds::Topic* t = topic_for(topic, entry);
     const QosContext ctx{topic.name, topic.type_name, max_size_[entry->wire_name]};
     dds::DataReaderQos rq = to_reader_qos(qos, ctx);
-    auto r = std::make_unique<FastReader>(life_, subscriber_, entry, topic.name, qos.name, notifier_);
-    dds::DataReader* dr = subscriber_->create_datareader(t, rq, r->listener(), dds::StatusMask::all());
+    dds::Subscriber* subscriber = subscriber_for(qos.partitions);
+    auto r = std::make_unique<FastReader>(life_, subscriber, entry, topic.name, qos.name, notifier_);
+    dds::DataReader* dr = subscriber->create_datareader(t, rq, r->listener(), dds::StatusMask::all());
     if (dr == nullptr)
       throw TransportError("fastdds: create_datareader failed for topic '" + topic.name + "' with QoS profile '" +
                            qos.name + "' (Fast DDS refused the QoS or the type" + refusal_hint() + ")");
@@ -489,6 +499,36 @@ class FastParticipant final : public Participant {
   }
 
  private:
+  // PARTITION is a publisher/subscriber policy: one publisher and one subscriber per partition
+  // list, made on first use and kept for the participant's life (the default partition's at once).
+  dds::Publisher* publisher_for(const std::vector<std::string>& partitions) {
+    auto it = publishers_.find(partitions);
+    if (it != publishers_.end()) return it->second;
+    dds::PublisherQos q;
+    for (const std::string& name : partitions) q.partition().push_back(name.c_str());
+    dds::Publisher* p = participant_->create_publisher(q, nullptr, dds::StatusMask::none());
+    if (p == nullptr)
+      throw TransportError("fastdds: creating a publisher (partitions " + partition_list(partitions) +
+                           ") failed on domain " + std::to_string(domain_));
+    return publishers_.emplace(partitions, p).first->second;
+  }
+  dds::Subscriber* subscriber_for(const std::vector<std::string>& partitions) {
+    auto it = subscribers_.find(partitions);
+    if (it != subscribers_.end()) return it->second;
+    dds::SubscriberQos q;
+    for (const std::string& name : partitions) q.partition().push_back(name.c_str());
+    dds::Subscriber* sub = participant_->create_subscriber(q, nullptr, dds::StatusMask::none());
+    if (sub == nullptr)
+      throw TransportError("fastdds: creating a subscriber (partitions " + partition_list(partitions) +
+                           ") failed on domain " + std::to_string(domain_));
+    return subscribers_.emplace(partitions, sub).first->second;
+  }
+  static std::string partition_list(const std::vector<std::string>& partitions) {
+    std::string s = "[";
+    for (const std::string& n : partitions) s += (s.size() > 1 ? ", '" : "'") + n + "'";
+    return s + "]";
+  }
+
   // One Topic per name per participant, reused by every writer and reader on it.
   dds::Topic* topic_for(const TopicSpec& spec, const TypeEntry*& entry) {
     entry = fastdds_gen::find_type(spec.type_name);
@@ -534,8 +574,8 @@ class FastParticipant final : public Participant {
   std::shared_ptr<Lifeline> life_ = std::make_shared<Lifeline>();
   std::mutex mutex_;
   dds::DomainParticipant* participant_ = nullptr;
-  dds::Publisher* publisher_ = nullptr;
-  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::vector<std::string>, dds::Publisher*> publishers_;
+  std::map<std::vector<std::string>, dds::Subscriber*> subscribers_;
   std::map<std::string, dds::Topic*> topics_;
   std::set<std::string> registered_;
   std::map<std::string, uint64_t> max_size_;

@@ -260,6 +260,7 @@ class OutputBase {
   virtual void republish_initial(int64_t stamp_ns) = 0;
   std::string topic;
   Schedule frames;
+  std::optional<uint32_t> key;  // the one instance it writes, if the component named it
   /// Samples written so far per instance key (message_key), so a recorder's file can be
   /// checked against what the producers wrote.
   std::map<uint32_t, uint64_t> written;
@@ -302,7 +303,7 @@ class PortSet {
     auto it = topic_inputs_.find(topic);
     const transport::QosProfile profile = qos_(topic);
     if (it == topic_inputs_.end()) {
-      auto reader = participant_.create_reader<T>(topic, profile);
+      auto reader = participant_.create_reader<T>(topic, reader_qos(topic, profile));
       it = topic_inputs_.emplace(topic, std::make_unique<TopicInput<T>>(std::move(reader))).first;
       topic_order_.emplace_back(topic, it->second.get());
     }
@@ -314,11 +315,21 @@ class PortSet {
     return InputHandle<T>{slots_.size() - 1};
   }
 
+  /// `key`: the one instance this output writes. A topic partitioned by key (idl/topics.json
+  /// partition_by_key) needs it: its writer writes in that key's partition only.
   template <FramedMessage T>
-  OutputHandle<T> output(const std::string& topic, Schedule frames) {
-    auto out = std::make_unique<Output<T>>(participant_.create_writer<T>(topic, qos_(topic)));
+  OutputHandle<T> output(const std::string& topic, Schedule frames, std::optional<uint32_t> key = std::nullopt) {
+    transport::QosProfile profile = qos_(topic);
+    if (const transport::TopicInfo* t = partitioned(topic)) {
+      if (!key)
+        throw std::logic_error("output " + topic + ": the topic is partitioned by key; the component must name the "
+                               "key it writes");
+      profile.partitions = t->writer_partitions(*key);
+    }
+    auto out = std::make_unique<Output<T>>(participant_.create_writer<T>(topic, profile));
     out->topic = topic;
     out->frames = frames;
+    out->key = key;
     outputs_.push_back(std::move(out));
     return OutputHandle<T>{outputs_.size() - 1};
   }
@@ -342,7 +353,8 @@ class PortSet {
         profile.max_samples_per_instance = std::max(profile.max_samples_per_instance, history_depth);
       if (profile.max_samples != transport::kUnlimited) profile.max_samples = transport::kUnlimited;
     }
-    auto reader = participant_.create_reader_erased(transport::TopicSpec{topic, ops.type_name}, ops, profile);
+    auto reader = participant_.create_reader_erased(transport::TopicSpec{topic, ops.type_name}, ops,
+                                                    reader_qos(topic, profile));
     auto in = topic_inputs_.emplace(topic, std::make_unique<RawTopicInput>(std::move(reader), std::move(tap))).first;
     topic_order_.emplace_back(topic, in->second.get());
   }
@@ -359,6 +371,14 @@ class PortSet {
   const std::vector<std::pair<std::string, TopicInputBase*>>& topic_inputs() const { return topic_order_; }
 
  private:
+  static const transport::TopicInfo* partitioned(const std::string& topic) {
+    const transport::TopicInfo* t = transport::default_topic_table().find(topic);
+    return t && !t->partition_by_key.empty() ? t : nullptr;
+  }
+  static transport::QosProfile reader_qos(const std::string& topic, transport::QosProfile profile) {
+    if (const transport::TopicInfo* t = partitioned(topic)) profile.partitions = t->reader_partitions();
+    return profile;
+  }
   transport::Participant& participant_;
   QosResolver qos_;
   RunMode mode_;
@@ -412,6 +432,9 @@ class StepIO {
     sample.header.step = step;
     sample.header.run_id = run_id_;
     sample.header.stamp_ns = stamp_for(step);
+    if (base.key && message_key(sample) != *base.key)
+      throw std::logic_error("component publishes " + base.topic + " key " + std::to_string(message_key(sample)) +
+                             " on its output of key " + std::to_string(*base.key));
     auto& out = static_cast<Output<T>&>(base);
     if (initializing_ && mode_ == RunMode::Async) out.initial.push_back(sample);
     out.writer.write(sample);
