@@ -13,7 +13,10 @@
 //     Creates a writer (prints "RESULT writer=refused: <why>" and exits 3 if the vendor refuses
 //     it), waits up to S for a matched reader, then writes samples with header.run_id = M every
 //     --period-ms (10): N of them, or until stdin closes. Prints "WRITING" at the first write and
-//     "RESULT writer=created matched=W written=N" at the end.
+//     "RESULT writer=created matched=W written=N" at the end. --key K sets the samples' key
+//     (vehicle_id, source_id; default 1); --partition P (repeatable) puts the writer in those
+//     partitions (default: none, the default partition). Readers of a topic partitioned by key
+//     read its reader partitions, as tandem's own readers do (idl/topics.json partition_by_key).
 #include <poll.h>
 #include <unistd.h>
 
@@ -52,14 +55,14 @@ uint64_t marker_of(const T& s) {
 }
 
 template <class T>
-T make_sample(uint64_t marker, uint64_t i) {
+T make_sample(uint64_t marker, uint64_t i, uint32_t key) {
   T s{};
   if constexpr (requires { s.header.run_id; }) {
     s.header.run_id = marker;
     s.header.step = i;
   }
-  if constexpr (requires { s.vehicle_id; }) s.vehicle_id = 1;
-  if constexpr (requires { s.source_id; }) s.source_id = 1;
+  if constexpr (requires { s.vehicle_id; }) s.vehicle_id = key;
+  if constexpr (requires { s.source_id; }) s.source_id = key;
   if constexpr (requires { s.tracks.emplace_back(); }) s.tracks.emplace_back();  // one obstacle
   return s;
 }
@@ -83,6 +86,10 @@ int main(int argc, char** argv) {
   double match_timeout_s = 30;
   int period_ms = 10;
   std::string half;
+  uint32_t key = 1;
+  std::vector<std::string> partitions;
+  app.add_option("--key", key);
+  app.add_option("--partition", partitions);
   app.add_option("role", role)->required()->check(CLI::IsMember({"pub", "sub"}));
   app.add_option("--dds", dds)->required()->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--domain", domain)->required();
@@ -128,7 +135,9 @@ int main(int argc, char** argv) {
         const TopicInfo& info = table.at(n);
         with_topic_type(info.type_name, [&]<class T>(TypeTag<T>) {
           auto& c = counts[n];
-          c.reader = participant->create_reader_erased(info.spec(), TypeOps::of<T>(), qos(n));
+          QosProfile rq = qos(n);
+          rq.partitions = info.reader_partitions();
+          c.reader = participant->create_reader_erased(info.spec(), TypeOps::of<T>(), rq);
           takers[n] = [&c, n, report] {
             c.reader->take([&](const void* p) {
               ++c.samples;
@@ -156,7 +165,9 @@ int main(int argc, char** argv) {
     with_topic_type(info.type_name, [&]<class T>(TypeTag<T>) {
       std::unique_ptr<ErasedWriter> w;
       try {
-        w = participant->create_writer_erased(info.spec(), TypeOps::of<T>(), qos(topic));
+        QosProfile wq = qos(topic);
+        wq.partitions = partitions;
+        w = participant->create_writer_erased(info.spec(), TypeOps::of<T>(), wq);
       } catch (const TransportError& e) {
         std::cout << "RESULT writer=refused: " << e.what() << "\n";
         rc = 3;
@@ -169,7 +180,7 @@ int main(int argc, char** argv) {
       std::size_t written = 0;
       for (;; ++written) {
         if (!until_eof && written == count) break;
-        const T s = make_sample<T>(marker, written);
+        const T s = make_sample<T>(marker, written, key);
         w->write(&s);
         if (written == 0) std::cout << "WRITING\n";
         if (until_eof ? stdin_closed(period_ms) : (std::this_thread::sleep_for(std::chrono::milliseconds(period_ms)), false)) {

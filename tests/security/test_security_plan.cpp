@@ -42,10 +42,46 @@ TEST(SecurityPlan, OnlyTheControllerWritesVelocityCommands) {
 TEST(SecurityPlan, EachProcessWritesWhatItsKindsWrite) {
   const Deployment d = per_component();
   // heli1 hosts component 1, so it also publishes RunConfig; heli2 does not.
-  EXPECT_EQ(publishes(d, "heli1"), (V{"tandem/progress", "tandem/run_config", "tandem/vehicle_state"}));
-  EXPECT_EQ(publishes(d, "heli2"), (V{"tandem/progress", "tandem/vehicle_state"}));
+  // (Vehicle states: per partition, below.)
+  EXPECT_EQ(publishes(d, "heli1"), (V{"tandem/progress", "tandem/run_config"}));
+  EXPECT_EQ(publishes(d, "heli2"), (V{"tandem/progress"}));
   EXPECT_EQ(publishes(d, "obstacles"), (V{"tandem/obstacle_track", "tandem/obstacle_tracks", "tandem/progress"}));
   EXPECT_EQ(publishes(d, "monitor"), (V{"tandem/progress"}));
+}
+
+// The one partition rule of a grant (tandem/vehicle_state is the table's one partitioned topic).
+security::IdentitySpec::PartitionRule vehicle_rule(const security::IdentitySpec& id) {
+  EXPECT_EQ(id.partition_rules.size(), 1u) << id.name;
+  return id.partition_rules.empty() ? security::IdentitySpec::PartitionRule{} : id.partition_rules.front();
+}
+
+TEST(SecurityPlan, EachHelicopterPublishesVehicleStatesOnlyInItsOwnPartition) {
+  const Deployment d = per_component();
+  const auto& topics = transport::default_topic_table();
+  for (const auto& p : d.processes) {
+    const auto rule = vehicle_rule(process_grant(d, p, topics));
+    EXPECT_EQ(rule.topic, "tandem/vehicle_state");
+    // Every process reads the vehicles' partitions and the default one.
+    EXPECT_EQ(rule.subscribe, (V{"", "vehicle-*"})) << p.name;
+    const V want = p.name == "heli1" ? V{"vehicle-1"} : p.name == "heli2" ? V{"vehicle-2"} : V{};
+    EXPECT_EQ(rule.publish, want) << p.name;
+  }
+  // Both helicopters in one process: both partitions, never the default one.
+  register_builtin_components();
+  const Deployment one = load_deployment(std::string(TANDEM_SOURCE_DIR) + "/deploy/single-process.json");
+  EXPECT_EQ(vehicle_rule(process_grant(one, one.processes.front(), topics)).publish, (V{"vehicle-1", "vehicle-2"}));
+}
+
+TEST(SecurityPlan, PermissionsDocumentPutsThePartitionRuleFirst) {
+  const Deployment d = per_component();
+  const auto id = process_grant(d, d.process("heli1"), transport::default_topic_table());
+  const std::string xml = security::permissions_xml(id, "CN=tandem-heli1", "2020-01-01T00:00:00", "2030-01-01T00:00:00");
+  const auto partition_rule = xml.find("<partition>vehicle-1</partition>");
+  ASSERT_NE(partition_rule, std::string::npos) << xml;
+  EXPECT_EQ(xml.find("vehicle-2"), std::string::npos) << xml;
+  // Fast DDS 2.9.1 judges a writer by the first allow_rule naming its topic: the general rule,
+  // whose criteria are in the default partition, must come after the partitioned one.
+  EXPECT_LT(partition_rule, xml.find("<topic>tandem/run_config</topic>")) << xml;
 }
 
 TEST(SecurityPlan, RecorderReadsAllWritesNothingAndSourcesWriteTracksOnly) {
@@ -57,6 +93,8 @@ TEST(SecurityPlan, RecorderReadsAllWritesNothingAndSourcesWriteTracksOnly) {
     if (id.common_name == "tandem-recorder") {
       EXPECT_TRUE(id.publish.empty());
       EXPECT_EQ(id.subscribe, V{"*"});
+      EXPECT_TRUE(vehicle_rule(id).publish.empty());
+      EXPECT_EQ(vehicle_rule(id).subscribe, (V{"", "vehicle-*"}));
     }
     if (id.common_name == "ext1") EXPECT_EQ(id.publish, (V{"tandem/obstacle_track", "tandem/obstacle_tracks"}));
   }

@@ -10,7 +10,10 @@
 //   <source>.<half>           an external obstacle source (--obstacle-source): writes obstacle
 //                             tracks, reads RunConfig and Progress
 // Every process identity subscribes to every topic: reading is confined to the roster by
-// authentication; what the permissions restrict is who writes.
+// authentication; what the permissions restrict is who writes. A topic partitioned by key
+// (idl/topics.json partition_by_key: tandem/vehicle_state) is granted per partition: a process
+// publishes it only in the partitions of its own keys (helicopter i: "vehicle-<i>"), and reads
+// it in every partition and the default one.
 #pragma once
 #include <string>
 #include <vector>
@@ -42,6 +45,14 @@ security::PkiSpec security_plan(const Deployment& d, const transport::TopicTable
 /// must match what the deployment needs (security::check_identity).
 security::IdentityFiles process_security(const std::string& dir, const Deployment& d, const ProcessSpec& process,
                                          transport::Vendor vendor);
+
+/// The checked files of external obstacle source `name` (`tandem security init --obstacle-source
+/// NAME`) on `vendor`: its permissions must be a source's (write obstacle tracks, read RunConfig
+/// and Progress), or the error names the permissions file and the first rule that differs.
+security::IdentityFiles source_security(const std::string& dir, const std::string& name, transport::Vendor vendor);
+
+/// The checked files of the recorder identity (tandem-recorder: reads everything, writes nothing).
+security::IdentityFiles recorder_security(const std::string& dir, transport::Vendor vendor);
 
 /// The checked files of a non-process identity (recorder, external source) on `vendor`.
 security::IdentityFiles tool_security(const std::string& dir, const std::string& base, transport::Vendor vendor);

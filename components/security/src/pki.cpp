@@ -192,13 +192,33 @@ struct Grant {
   std::vector<std::string> publish, subscribe;
 };
 
-std::vector<std::string> topics_under(const tinyxml2::XMLElement* rule, const char* kind) {
-  std::vector<std::string> out;
-  for (auto* k = rule->FirstChildElement(kind); k; k = k->NextSiblingElement(kind))
+// A criteria's topic as the deployment check compares it: the name, and its partitions if any.
+std::string criteria_text(const std::string& topic, const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return topic;
+  std::string s = topic + " in partitions [";
+  for (std::size_t i = 0; i < partitions.size(); ++i) s += (i ? ", '" : "'") + partitions[i] + "'";
+  return s + "]";
+}
+
+void topics_under(const tinyxml2::XMLElement* rule, const char* kind, std::vector<std::string>& out) {
+  for (auto* k = rule->FirstChildElement(kind); k; k = k->NextSiblingElement(kind)) {
+    std::vector<std::string> partitions;
+    for (auto* ps = k->FirstChildElement("partitions"); ps; ps = ps->NextSiblingElement("partitions"))
+      for (auto* p = ps->FirstChildElement("partition"); p; p = p->NextSiblingElement("partition"))
+        partitions.push_back(p->GetText() ? p->GetText() : "");
     for (auto* ts = k->FirstChildElement("topics"); ts; ts = ts->NextSiblingElement("topics"))
       for (auto* t = ts->FirstChildElement("topic"); t; t = t->NextSiblingElement("topic"))
-        out.push_back(t->GetText() ? t->GetText() : "");
-  std::sort(out.begin(), out.end());
+        out.push_back(criteria_text(t->GetText() ? t->GetText() : "", partitions));
+  }
+}
+
+// What a spec grants, in criteria_text form, per kind.
+std::vector<std::string> expected_criteria(const IdentitySpec& id, bool publish) {
+  std::vector<std::string> out = publish ? id.publish : id.subscribe;
+  for (const auto& r : id.partition_rules) {
+    const auto& parts = publish ? r.publish : r.subscribe;
+    if (!parts.empty()) out.push_back(criteria_text(r.topic, parts));
+  }
   return out;
 }
 
@@ -212,10 +232,12 @@ Grant parse_grant(const std::string& xml, const std::string& file) {
   Grant out;
   auto* s = g->FirstChildElement("subject_name");
   out.subject = s && s->GetText() ? s->GetText() : "";
-  if (auto* rule = g->FirstChildElement("allow_rule")) {
-    out.publish = topics_under(rule, "publish");
-    out.subscribe = topics_under(rule, "subscribe");
+  for (auto* rule = g->FirstChildElement("allow_rule"); rule; rule = rule->NextSiblingElement("allow_rule")) {
+    topics_under(rule, "publish", out.publish);
+    topics_under(rule, "subscribe", out.subscribe);
   }
+  std::sort(out.publish.begin(), out.publish.end());
+  std::sort(out.subscribe.begin(), out.subscribe.end());
   return out;
 }
 
@@ -274,8 +296,22 @@ std::string permissions_xml(const IdentitySpec& id, const std::string& subject, 
        "  <permissions>\n"
        "    <grant name=\"" << xml_escape(id.name) << "\">\n"
        "      <subject_name>" << xml_escape(subject) << "</subject_name>\n"
-       "      <validity><not_before>" << not_before << "</not_before><not_after>" << not_after << "</not_after></validity>\n"
-       "      <allow_rule>\n"
+       "      <validity><not_before>" << not_before << "</not_before><not_after>" << not_after << "</not_after></validity>\n";
+  auto partitions = [](const std::vector<std::string>& ps) {
+    std::string o = "          <partitions>\n";
+    for (const auto& p : ps) o += "            <partition>" + xml_escape(p) + "</partition>\n";
+    return o + "          </partitions>\n";
+  };
+  for (const auto& r : id.partition_rules) {  // first: see IdentitySpec::PartitionRule
+    x << "      <allow_rule>\n"
+         "        <domains><id_range><min>0</min><max>230</max></id_range></domains>\n";
+    if (!r.publish.empty())
+      x << "        <publish>\n" << topics({r.topic}) << partitions(r.publish) << "        </publish>\n";
+    if (!r.subscribe.empty())
+      x << "        <subscribe>\n" << topics({r.topic}) << partitions(r.subscribe) << "        </subscribe>\n";
+    x << "      </allow_rule>\n";
+  }
+  x << "      <allow_rule>\n"
        "        <domains><id_range><min>0</min><max>230</max></id_range></domains>\n";
   // An empty <publish> would be a schema error: an identity that writes nothing has none.
   if (!id.publish.empty()) x << "        <publish>\n" << topics(id.publish) << "        </publish>\n";
@@ -345,7 +381,8 @@ void create_pki(const std::string& dir_text, const PkiSpec& spec) {
     write_file(perm, permissions_xml(id, subject, not_before, not_after));
     sign(perm, dir / (id.name + ".permissions.p7s"));
     manifest["identities"].push_back({{"name", id.name}, {"subject", subject}, {"handshake_half", to_string(id.half)},
-                                      {"publish", id.publish}, {"subscribe", id.subscribe}});
+                                      {"publish", expected_criteria(id, true)},
+                                      {"subscribe", expected_criteria(id, false)}});
   }
   fs::remove(dir / "ca.cert.srl");
   write_file(dir / "pki.json", manifest.dump(2) + "\n");
@@ -385,8 +422,10 @@ IdentityFiles check_identity(const std::string& dir_text, const std::string& ide
     throw SecurityError(f.permissions + ": grants subject '" + grant.subject + "', but the certificate's subject is '" +
                         subject + "'");
   if (expected) {
-    for (auto [what, have, want] : {std::tuple{"publish", &grant.publish, &expected->publish},
-                                    std::tuple{"subscribe", &grant.subscribe, &expected->subscribe}}) {
+    const std::vector<std::string> want_publish = expected_criteria(*expected, true);
+    const std::vector<std::string> want_subscribe = expected_criteria(*expected, false);
+    for (auto [what, have, want] : {std::tuple{"publish", &grant.publish, &want_publish},
+                                    std::tuple{"subscribe", &grant.subscribe, &want_subscribe}}) {
       const std::string d = first_difference(*have, *want);
       if (!d.empty())
         throw SecurityError(f.permissions + ": does not match the deployment: its " + what + " rule " + d +

@@ -39,6 +39,18 @@ struct IdentitySpec {
   HandshakeHalf half = HandshakeHalf::Any;
   std::vector<std::string> publish;    // topic names (fnmatch patterns allowed)
   std::vector<std::string> subscribe;  // topic names; "*" = every topic
+  /// A topic whose publishing and subscribing are limited to partitions (permissions restrict
+  /// partitions, not key values). Each becomes an allow_rule of its own, written before the
+  /// rule of publish/subscribe: Fast DDS 2.9.1 judges an entity by the first rule naming its
+  /// topic, and checks each of its partitions against every criteria of that rule, whatever
+  /// their topics (Permissions.cpp check_rule); Cyclone 0.10 wants one criteria that holds
+  /// both the topic and every partition (access_control.c is_readwrite_allowed_by_permissions).
+  struct PartitionRule {
+    std::string topic;
+    std::vector<std::string> publish;    // partitions it may publish in; {} = it may not publish
+    std::vector<std::string> subscribe;  // partitions it may subscribe in ("" = default); {} = none
+  };
+  std::vector<PartitionRule> partition_rules;
 };
 
 /// Protection of user data and submessages in one governance variant. `rtps` protection stays
