@@ -86,3 +86,18 @@ if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
                        TIMEOUT 600 LABELS "security;integration;hosts" RUN_SERIAL TRUE
                        FIXTURES_REQUIRED digest_ref_5 SKIP_RETURN_CODE 77)
 endif()
+
+# Helicopter 1 may write only its own vehicle state: tandem/vehicle_state is partitioned by key and
+# the permissions grant each helicopter its own partition (partition_attack.sh), on each vendor;
+# and the outside tools with identities of their own.
+foreach(v cyclonedds fastdds)
+  if((v STREQUAL "cyclonedds" AND TANDEM_WITH_CYCLONEDDS) OR (v STREQUAL "fastdds" AND TANDEM_WITH_FASTDDS))
+    add_test(NAME security.partition_attack_${v} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/partition_attack.sh ${v})
+    set_tests_properties(security.partition_attack_${v} PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
+                         LABELS "security;integration" RUN_SERIAL TRUE)
+    # tandem inject --secure and tandem record --secure in a secured async run (secure_tools.sh).
+    add_test(NAME security.secure_tools_${v} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_tools.sh ${v})
+    set_tests_properties(security.secure_tools_${v} PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
+                         LABELS "security;integration;recorder" RUN_SERIAL TRUE)
+  endif()
+endforeach()

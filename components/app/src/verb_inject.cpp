@@ -8,6 +8,9 @@
 // Lock-step (--lockstep FILE): joins a lock-step run as a roster member (the deployment's
 // track_player "tracks-<id>") and plays the file at the run's steps, so the run's digests are
 // the same every time.
+// Secured runs (--secure DIR): live, the participant authenticates as an external obstacle source
+// (--identity NAME, made by `tandem security init DIR --obstacle-source NAME`), whose permissions
+// allow writing obstacle tracks only; with --lockstep, as the deployment process it hosts.
 #include <time.h>
 
 #include <chrono>
@@ -17,6 +20,7 @@
 
 #include "deployment.hpp"
 #include "run_host.hpp"
+#include "security_plan.hpp"
 #include "tandem/obstacles/track_file.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
@@ -64,6 +68,8 @@ struct InjectArgs {
   // transport
   std::optional<std::string> dds;
   uint32_t domain = 0;
+  std::optional<std::string> secure_dir;  // DDS Security: a tandem security init directory
+  std::optional<std::string> identity;    // live: the obstacle source's identity in it
   RunArgs run;                           // --lockstep: the run to join
 };
 
@@ -87,6 +93,11 @@ int inject_live(const InjectArgs& a) {
   popts.vendor = vendor;
   popts.domain_id = a.domain;
   popts.name = "tandem-inject";
+  if (a.secure_dir) {
+    // The participant's name is its identity's CN, as the run's processes have theirs.
+    popts.security = source_security(*a.secure_dir, *a.identity, vendor);
+    popts.name = *a.identity;
+  }
   auto participant = transport::make_participant(popts);
   const auto& topics = transport::default_topic_table();
   const auto& profiles = transport::default_qos_profiles();
@@ -184,6 +195,11 @@ Verb add_inject_verb(CLI::App& app) {
                                    "with --lockstep it replaces the deployment's \"default\"")
       ->check(CLI::IsMember({"fastdds", "cyclonedds", "local"}));
   cmd->add_option("--domain", a->domain, "DDS domain id")->check(CLI::Range(0, 232));
+  cmd->add_option("--secure", a->secure_dir,
+                  "DDS Security: the directory of `tandem security init`; live: with --identity, with --lockstep: "
+                  "the deployment process's identity");
+  cmd->add_option("--identity", a->identity,
+                  "live, with --secure: the obstacle source's identity (made by security init --obstacle-source NAME)");
   // --lockstep: the run to join
   cmd->add_option("--scenario", a->run.scenario_path, "--lockstep: the run's scenario")->check(CLI::ExistingFile);
   cmd->add_option("--deploy", a->run.deploy_path, "--lockstep: the run's deployment (with a track_player)")->check(CLI::ExistingFile);
@@ -206,6 +222,10 @@ Verb add_inject_verb(CLI::App& app) {
                 r.track_file = *a->lockstep_file;
                 r.progress = false;
                 r.log_prefix = "[inject] ";
+                if (a->identity)
+                  throw CLI::ValidationError("--identity", "is for live injection; with --lockstep the deployment "
+                                                           "process's identity of --secure is used");
+                r.secure_dir = a->secure_dir;
                 if (!r.process) {
                   const Deployment d = load_deployment(r.deploy_path);
                   for (const auto& p : d.processes)
@@ -217,6 +237,10 @@ Verb add_inject_verb(CLI::App& app) {
               }
               if (!a->pattern && a->input.empty()) throw CLI::ValidationError("input", "give a track file, - for stdin, or --pattern");
               if (a->pattern && !a->input.empty()) throw CLI::ValidationError("input", "give either a file or --pattern");
+              if (a->secure_dir && !a->identity)
+                throw CLI::ValidationError("--secure", "needs --identity NAME: the obstacle source made by "
+                                                       "`tandem security init DIR --obstacle-source NAME`");
+              if (a->identity && !a->secure_dir) throw CLI::ValidationError("--identity", "needs --secure DIR");
               return inject_live(*a);
             } catch (const obstacles::TrackFileError& e) {
               std::cerr << "inject: error: " << e.what() << "\n";

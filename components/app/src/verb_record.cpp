@@ -1,7 +1,8 @@
 // `tandem record`: records whatever is on a domain into an MCAP file, standalone (no roster,
 // no flow control: a recorder that must not miss a lock-step frame is the recorder component,
 // `tandem run/launch --record`). SIGINT and SIGTERM end the file cleanly, as does --duration-s.
-// `tandem record recover FILE` finalizes a file a killed recorder left behind.
+// `tandem record recover FILE` finalizes a file a killed recorder left behind. `--secure DIR`
+// records a secured run as the recorder identity of DIR (reads every topic, writes none).
 #include <signal.h>
 
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <memory>
 #include <thread>
 
+#include "security_plan.hpp"
 #include "tandem/recorder/raw_recorder.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "verb.hpp"
@@ -30,6 +32,7 @@ struct RecordArgs {
   std::string compression = "zstd";
   std::optional<double> duration_s;
   std::optional<std::string> qos_path;
+  std::optional<std::string> secure_dir;  // DDS Security: record as tandem-recorder of this directory
   // recover
   std::string recover_input, recover_output;
 };
@@ -53,6 +56,10 @@ int record(const RecordArgs& a) {
   po.vendor = vendor;
   po.domain_id = a.domain;
   po.name = "tandem-record";
+  if (a.secure_dir) {
+    po.security = recorder_security(*a.secure_dir, vendor);
+    po.name = "tandem-recorder";  // the identity's CN
+  }
   auto participant = transport::make_participant(po);
   recorder::RawRecorder rec(cfg, table, profiles);
   std::vector<std::unique_ptr<transport::ErasedReader>> readers;
@@ -64,6 +71,7 @@ int record(const RecordArgs& a) {
       q.durability_service_depth = q.history_depth;  // Fast DDS requires them equal
       q.max_samples = q.max_samples_per_instance = transport::kUnlimited;
     }
+    q.partitions = t.info->reader_partitions();  // every vehicle's partition (idl/topics.json)
     readers.push_back(participant->create_reader_erased(t.info->spec(), t.ops, q));
   }
   struct sigaction sa {};
@@ -108,6 +116,9 @@ Verb add_record_verb(CLI::App& app) {
   cmd->add_option("--compression", a->compression, "zstd, lz4 or none")->check(CLI::IsMember({"zstd", "lz4", "none"}));
   cmd->add_option("--duration-s", a->duration_s, "stop after this many wall-clock seconds")->check(CLI::PositiveNumber);
   cmd->add_option("--qos", a->qos_path, "QoS profile file (default: the embedded qos/profiles.xml)")->check(CLI::ExistingFile);
+  cmd->add_option("--secure", a->secure_dir,
+                  "DDS Security: record a secured run with the recorder identity (tandem-recorder) of this "
+                  "`tandem security init` directory");
   auto* rec = cmd->add_subcommand("recover", "finalize a file left by a killed recorder (FILE.mcap.active): keeps every complete chunk");
   rec->add_option("FILE", a->recover_input, "the unfinished file")->required();
   rec->add_option("-o,--output", a->recover_output, "output (default: FILE without .active, or FILE.recovered.mcap)");
