@@ -1,7 +1,6 @@
 #include "run_host.hpp"
 
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -14,6 +13,8 @@
 #include <map>
 #include <thread>
 
+#include "async_counts.hpp"
+#include "child_process.hpp"
 #include "deployment.hpp"
 #include "monitor.hpp"
 #include "progress_display.hpp"
@@ -251,9 +252,7 @@ int run_here(const RunArgs& a) {
                                      {"scenario_file", scenario.file},
                                      {"run_id", std::to_string(run_id)},
                                      {"session_id", std::to_string(run_id)},
-                                     {"dds_version", transport::to_string(vendor) == std::string("fastdds") ? "Fast DDS 2.9.1 (Debian 12)"
-                                                     : transport::to_string(vendor) == std::string("cyclonedds") ? "Cyclone DDS 0.10.2 (Debian 12)"
-                                                                                                                 : "in-process"}};
+                                     {"dds_version", transport::vendor_version(vendor)}};
         const std::string qos_text = a.qos_path ? [&] {
           std::ifstream f(*a.qos_path);
           return std::string(std::istreambuf_iterator<char>(f), {});
@@ -291,6 +290,8 @@ int run_here(const RunArgs& a) {
                   << " stale iterations, " << in.deadline_missed_total << " deadline misses, "
                   << in.samples_rejected_total << " samples rejected\n";
       }
+      // For the run's summary, which the monitor's process and tandem launch merge.
+      write_async_input_counts(run_dir, proc->name, run_id, result.inputs);
     }
     for (auto& [id, f] : digest_files) f.close();
     int record_failure = 0;
@@ -327,7 +328,14 @@ int run_here(const RunArgs& a) {
       }
     }
     if (monitor) {
-      const nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);
+      nlohmann::json summary = monitor->write_summary(result, transport::to_string(vendor), deploy.name);
+      if (mode == transport::RunMode::Async) {
+        try {  // the summary is written already: a failed merge must not fail the run
+          summary = merge_async_input_counts_into_summary(run_dir, deploy, run_id, "the monitor's process " + proc->name);
+        } catch (const std::exception& e) {
+          std::cerr << pfx << "async input counts not merged into the summary: " << e.what() << "\n";
+        }
+      }
       if (result.exit_code == 0) std::cout << pfx << "summary (" << (run_dir / "summary.json").string() << "):\n"
                                            << summary.dump(2) << "\n";
     }
@@ -425,20 +433,8 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       if (p.name != progress_process) argv.push_back("--no-progress");
       if (!a.digests) argv.push_back("--no-digests");
       if (a.record) argv.insert(argv.end(), {"--record", *a.record});
-      const pid_t parent = getpid();
-      const pid_t pid = fork();
+      const pid_t pid = spawn_child(argv, std::nullopt, "launch");
       if (pid < 0) throw std::runtime_error("launch: fork failed");
-      if (pid == 0) {
-        // A child must not outlive the launcher, even when the launcher is killed with -9.
-        prctl(PR_SET_PDEATHSIG, SIGTERM);
-        if (getppid() != parent) _exit(1);
-        std::vector<char*> cargv;
-        for (auto& s : argv) cargv.push_back(s.data());
-        cargv.push_back(nullptr);
-        execv(self_exe.c_str(), cargv.data());
-        std::perror("launch: execv");
-        _exit(127);
-      }
       children.push_back({p.name, pid});
     }
 
@@ -473,6 +469,21 @@ int launch(const RunArgs& a, const std::string& self_exe) {
           if (c.running) kill(c.pid, SIGKILL);
       }
       if (pid <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    // Every process of this host has ended: the summary gets all their async input counts.
+    const fs::path summary_file = fs::path(a.runs_dir) / name / "summary.json";
+    if (a.mode == transport::RunMode::Async && fs::exists(summary_file)) {
+      try {
+        const nlohmann::json s = merge_async_input_counts_into_summary(summary_file.parent_path(), deploy, run_id, "tandem launch");
+        const auto& ai = s.at("async_inputs");
+        std::cerr << "launch: async inputs of " << ai.at("by_process").size() << " processes: " << ai.at("stale_iterations")
+                  << " stale iterations, " << ai.at("deadline_misses") << " deadline misses, " << ai.at("samples_rejected")
+                  << " samples rejected (" << summary_file.string() << ")\n";
+        if (!ai.at("processes_missing").empty()) std::cerr << "launch: no async input counts from " << ai.at("processes_missing").dump() << "\n";
+        for (const auto& [p, why] : ai.at("processes_unreadable").items()) std::cerr << "launch: async input counts of " << p << ": " << why.get<std::string>() << "\n";
+      } catch (const std::exception& e) {
+        std::cerr << "launch: async input counts not merged into " << summary_file.string() << ": " << e.what() << "\n";
+      }
     }
     if (!first_failure.empty()) {
       std::cerr << "launch: " << first_failure << "\n";
