@@ -20,17 +20,15 @@ endfunction()
 # Digest equality over the first seconds of figure-eight.json: every component, every step, in
 # every placement and vendor, against the in-process run on the local transport. 5 s (take-off)
 # in every placement; 20 s (the payload lifts off at about 8 s) on the local transport and
-# Cyclone DDS, and one process per component on Fast DDS (its lease aborts under load were CPU
-# starvation, no longer taken as loss in lock-step: 0 stalls and 0 aborts in the campaign of
-# tests/stress/fastdds_stall.py, README "Speed"). The other 20 s runs with a component on Fast
-# DDS stay soak: under CPU contention Fast DDS 2.9.1 was seen to stop delivering reliable
-# streams (the writer wrote, the kernel dropped no packet, no repair came: the run stalls and
-# aborts naming the missing frame; see the closing note of issue 6), and single_fastdds has
-# had no campaign of its own.
+# Cyclone DDS. The 20 s runs with a component on Fast DDS stay soak: under CPU contention
+# Fast DDS 2.9.1 was seen to stop delivering reliable streams (the writer wrote, the kernel
+# dropped no packet, no repair came: the run stalls and aborts naming the missing frame; see the
+# closing note of issue 6), and on a starved machine a live member's Progress can come later
+# than its 2 s lease ("member lost": CPU starvation, README "Speed").
 set(placements "")
 if(TANDEM_WITH_FASTDDS)
   list(APPEND placements "single_fastdds:run:single-process.json:fastdds:soak"
-                         "per_component_fastdds:launch:per-component.json:fastdds:")
+                         "per_component_fastdds:launch:per-component.json:fastdds:soak")
 endif()
 if(TANDEM_WITH_CYCLONEDDS)
   list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds:"

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "async_counts.hpp"
@@ -285,10 +286,14 @@ int run_here(const RunArgs& a) {
       std::cerr << pfx << "async: simulated t = 0 at CLOCK_REALTIME " << result.startup.t0_realtime_ns << " ns\n";
       for (const auto& in : result.inputs) {
         if (in.stale_total == 0 && in.deadline_missed_total == 0 && in.samples_rejected_total == 0) continue;
-        std::cerr << pfx << "async: input " << in.component << " " << in.topic
-                  << (in.key ? " key " + std::to_string(*in.key) : std::string()) << ": " << in.stale_total
-                  << " stale iterations, " << in.deadline_missed_total << " deadline misses, "
-                  << in.samples_rejected_total << " samples rejected\n";
+        // One write per line: the processes of a launch share stderr, and std::cerr writes each
+        // << on its own, so pieces of lines of different processes would interleave.
+        std::ostringstream line;
+        line << pfx << "async: input " << in.component << " " << in.topic
+             << (in.key ? " key " + std::to_string(*in.key) : std::string()) << ": " << in.stale_total
+             << " stale iterations, " << in.deadline_missed_total << " deadline misses, " << in.samples_rejected_total
+             << " samples rejected\n";
+        std::cerr << line.str();
       }
       // For the run's summary, which the monitor's process and tandem launch merge.
       write_async_input_counts(run_dir, proc->name, run_id, result.inputs);

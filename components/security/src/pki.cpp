@@ -100,14 +100,6 @@ void write_file(const fs::path& p, const std::string& text) {
   if (!out) throw SecurityError(p.string() + ": cannot write");
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw SecurityError(p.string() + ": cannot read");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void require_file(const fs::path& p) {
   if (!fs::exists(p)) throw SecurityError(p.string() + ": missing; make it with `tandem security init`");
 }

@@ -58,9 +58,6 @@ struct Executor::Impl {
   transport::Reader<msg::Progress> progress_reader;
   std::map<uint32_t, MemberStatus> members;
   std::map<uint32_t, Clock::time_point> last_heard;
-  // Lock-step: the Progress reader's count of writers that lost their DDS liveliness, when each
-  // member was last heard (check_silence).
-  std::map<uint32_t, int32_t> not_alive_at_heard;
   std::chrono::nanoseconds lease{std::chrono::seconds(2)};
   Clock::time_point last_heartbeat{};
   std::string abort_reason;
@@ -131,7 +128,6 @@ struct Executor::Impl {
 
   /// Takes every Progress sample; aborts on ABORT from anyone or on a regressed step.
   void poll_progress() {
-    const int32_t progress_not_alive = progress_reader.status().not_alive_writers_total;
     progress_reader.take_each([&](const msg::Progress& p) {
       if (p.header.run_id != opt.run_id) return;  // another run's leftovers
       auto it = members.find(p.component_id);
@@ -168,7 +164,6 @@ struct Executor::Impl {
       m.digest = p.digest;
       m.reason = p.reason;
       last_heard[p.component_id] = Clock::now();
-      not_alive_at_heard[p.component_id] = progress_not_alive;
       if (p.state == msg::ProgressState::PROGRESS_ABORT) {
         // What this process was waiting for goes with it: in a stall, the member that notices
         // first is rarely the one whose frame is missing.
@@ -211,32 +206,17 @@ struct Executor::Impl {
 
   /// A remote member that was heard once and has been silent for longer than the lease has
   /// died or hangs: its DDS liveliness alone would not show a hang, its Progress heartbeat does.
-  ///
-  /// Lock-step: silence for a lease is not yet loss. On a starved machine a live member's
-  /// Progress arrives seconds late (tests/stress/fastdds_stall.py measured every process of a
-  /// run getting 1-8 % of a core, at load 21-25 on 2 cores, when a member was declared lost after
-  /// 2.0 s), and a slow member only slows a lock-step run. So after the lease a member is lost
-  /// only if a Progress writer lost its DDS liveliness meanwhile (a dead process: the DDS
-  /// thread of a live one renews it, profiles.xml "Progress"); else after the stall timeout (a
-  /// hang), when the stall watchdog would also fire. Async runs keep the lease: there a lost
-  /// member fails safe and may rejoin.
   void check_silence() {
     const auto now = Clock::now();
-    const int32_t not_alive = opt.mode == RunMode::Lockstep ? progress_reader.status().not_alive_writers_total : 0;
     for (auto& [id, m] : members) {
       if (is_local(id) || !m.heard || m.state == msg::ProgressState::PROGRESS_DONE || lost[id]) continue;
       const auto silent = now - last_heard[id];
-      const bool liveliness_lost = not_alive > not_alive_at_heard[id];
-      const std::chrono::nanoseconds limit = opt.mode == RunMode::Async || liveliness_lost
-                                                 ? lease
-                                                 : std::max<std::chrono::nanoseconds>(lease, opt.stall_timeout);
-      if (silent > limit) {
+      if (silent > lease) {
         std::ostringstream s;
         s.precision(2);
         s << std::fixed << "member " << member_name(id) << " lost: no progress for "
           << std::chrono::duration<double>(silent).count() << " s (lease "
-          << std::chrono::duration<double>(lease).count() << " s" << (liveliness_lost ? ", DDS liveliness lost" : "")
-          << ") at step " << m.last_completed_step;
+          << std::chrono::duration<double>(lease).count() << " s) at step " << m.last_completed_step;
         if (opt.mode == RunMode::Async) {
           // Async runs fail safe instead: the consumers of the lost member's streams see them
           // go stale and hold (hover, no commands); a restarted member rejoins.

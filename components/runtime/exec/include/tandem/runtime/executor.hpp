@@ -4,8 +4,7 @@
 // it holds, for every input, the exact frame the wait rule names (component.hpp); Progress
 // samples carry per-step digests (batched, RunOptions::progress_every_steps) and drive the
 // flow-control window; a READY barrier precedes
-// step 0; a member that goes silent for longer than the Progress lease after its DDS
-// liveliness was lost (or for longer than the stall timeout), a duplicate or
+// step 0; a member that goes silent for longer than the Progress lease, a duplicate or
 // regressed frame, an ABORT from anyone, or a stall aborts the run with a message naming the
 // culprit. The numbers never depend on timing, placement or vendor.
 //
