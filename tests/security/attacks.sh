@@ -23,26 +23,7 @@ acquire_domain
 "$TANDEM" security init "$WORK/pki" --deploy "$SRC/deploy/per-component.json" --obstacle-source ext1 >/dev/null || fail "security init"
 "$TANDEM" security init "$WORK/rogue" --deploy "$SRC/deploy/per-component.json" --obstacle-source ext1 >/dev/null || fail "rogue security init"
 
-# start NAME ARGS...: a probe reading its stdin from a fifo held open by this shell.
-declare -A FD
-start() {
-  local name="$1"
-  shift
-  mkfifo "$WORK/$name.in"
-  "$PROBE" "$@" --dds "$vendor" --domain "$DOMAIN" <"$WORK/$name.in" >"$WORK/$name.out" 2>"$WORK/$name.err" &
-  PIDS+=($!)
-  exec {fd}>"$WORK/$name.in"
-  FD[$name]=$fd
-}
-stop() { eval "exec ${FD[$1]}>&-"; }
-# wait_for FILE REGEX SECONDS: until a line of FILE matches (observable condition, no sleep-for-time).
-wait_for() {
-  local deadline=$((SECONDS + $3))
-  until grep -qE "$2" "$1" 2>/dev/null; do
-    [ $SECONDS -lt $deadline ] || { cat "$WORK"/*.out "$WORK"/*.err >&2; fail "timeout waiting for '$2' in $(basename "$1")"; }
-    sleep 0.1
-  done
-}
+source "$(dirname "$0")/probe_lib.sh"
 result() { grep -E "^RESULT topic=$2 " "$WORK/$1.out" || fail "$1 printed no result for $2"; }
 marker_count() { result "$1" "$2" | grep -oE "marker\.$3=[0-9]+" | cut -d= -f2 || true; }
 

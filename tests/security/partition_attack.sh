@@ -22,24 +22,7 @@ set -f  # the pattern partition "vehicle-*" below is an argument, not a glob
 grep -q '<partition>vehicle-1</partition>' "$WORK/pki/tandem-heli1.lower.permissions.xml" ||
   fail "heli1's permissions name no partition vehicle-1"
 
-declare -A FD
-start() {
-  local name="$1"
-  shift
-  mkfifo "$WORK/$name.in"
-  "$PROBE" "$@" --dds "$vendor" --domain "$DOMAIN" <"$WORK/$name.in" >"$WORK/$name.out" 2>"$WORK/$name.err" &
-  PIDS+=($!)
-  exec {fd}>"$WORK/$name.in"
-  FD[$name]=$fd
-}
-stop() { eval "exec ${FD[$1]}>&-"; }
-wait_for() {
-  local deadline=$((SECONDS + $3))
-  until grep -qE "$2" "$1" 2>/dev/null; do
-    [ $SECONDS -lt $deadline ] || { cat "$WORK"/*.out "$WORK"/*.err >&2; fail "timeout waiting for '$2' in $(basename "$1")"; }
-    sleep 0.1
-  done
-}
+source "$(dirname "$0")/probe_lib.sh"
 sec() { echo --secure "$WORK/pki" --identity "$1"; }
 T=tandem/vehicle_state
 delivered() {  # delivered MARKER: samples of that marker the secured reader got
