@@ -3,6 +3,11 @@
 // missing member is named at start.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <map>
 #include <optional>
@@ -10,6 +15,7 @@
 
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/executor.hpp"
+#include "tandem/runtime/process_probe.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
 
@@ -378,6 +384,111 @@ TEST(LockstepExecutor, ProgressWhoseDigestsDisagreeAbortsNamingTheSender) {
   liar.join();
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.message.find("protocol error: liar (id 3) progress for step 1"), std::string::npos) << r.message;
+}
+
+namespace {
+
+// A remote roster member (id 3, "slow") on its own participant: READY for 1 s, then nothing
+// until `silent` has passed, then DONE at the last step. Its Progress says it runs as process
+// `pid` on the host `host_tag`.
+rt::RunResult run_beside_a_silent_member(std::chrono::milliseconds silent, uint64_t host_tag, int32_t pid) {
+  Rig run;
+  run.roster.push_back({3, "slow", "elsewhere"});
+  rt::RunOptions o;
+  o.steps = 100;
+  o.run_id = 81;
+  o.stall_timeout = std::chrono::milliseconds(6000);
+  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  exec.add(run.roster[0], std::make_unique<Producer>());
+  exec.add(run.roster[1], std::make_unique<Consumer>(0));
+  auto remote = tr::make_participant({tr::Vendor::Local, 77});
+  auto w = remote->create_writer<msg::Progress>("tandem/progress", lockstep_qos()("tandem/progress"));
+  std::thread slow([&] {
+    msg::Progress p;
+    p.component_id = 3;
+    p.header.producer_id = 3;
+    p.header.run_id = 81;
+    p.last_completed_step = -1;
+    p.state = msg::ProgressState::PROGRESS_READY;
+    p.host_tag = host_tag;
+    p.pid = pid;
+    for (int i = 0; i < 10; ++i) {
+      w.write(p);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    std::this_thread::sleep_for(silent);
+    p.last_completed_step = 99;
+    p.state = msg::ProgressState::PROGRESS_DONE;
+    p.digest = 9;
+    p.step_digests = {9};
+    w.write(p);
+  });
+  rt::RunResult r = exec.run();
+  slow.join();
+  return r;
+}
+
+/// A forked child that sleeps until killed (the silent member's process).
+pid_t sleeping_child() {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    for (;;) pause();
+  }
+  return pid;
+}
+
+bool has_event(const rt::RunResult& r, const std::string& what) {
+  return std::any_of(r.events.begin(), r.events.end(), [&](const std::string& e) { return e.find(what) != std::string::npos; });
+}
+
+}  // namespace
+
+TEST(LockstepExecutor, MemberSilentLongerThanTheLeaseWhoseProcessRunsOnlySlowsTheRun) {
+  // A starved member's Progress can come seconds late. Its process exists, so the run waits
+  // for it (bounded by the stall timeout) instead of declaring it lost after the 2 s lease.
+  const pid_t child = sleeping_child();
+  ASSERT_GT(child, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(3000), rt::this_host_tag(), child);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  EXPECT_EQ(r.exit_code, 0) << r.message;
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(4000));
+  EXPECT_TRUE(has_event(r, "member slow (id 3) silent for the lease but its process " + std::to_string(child) + " runs"));
+}
+
+TEST(LockstepExecutor, SilentMemberWhoseProcessEndedIsLostAfterTheLease) {
+  const pid_t child = sleeping_child();
+  ASSERT_GT(child, 0);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(5000), rt::this_host_tag(), child);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.message.find("member slow (id 3) lost: no progress for"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("its process " + std::to_string(child) + " gone"), std::string::npos) << r.message;
+  EXPECT_LT(r.wall_s, 5.5) << "not detected before the stall timeout (6 s)";
+}
+
+TEST(LockstepExecutor, SilentMemberWhoseProcessIsStoppedIsLostAfterTheLease) {
+  // A stopped process makes no progress until someone continues it: a hang, not starvation.
+  const pid_t child = sleeping_child();
+  ASSERT_GT(child, 0);
+  kill(child, SIGSTOP);
+  const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(5000), rt::this_host_tag(), child);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.message.find("its process " + std::to_string(child) + " stopped"), std::string::npos) << r.message;
+  EXPECT_LT(r.wall_s, 5.5);
+}
+
+TEST(LockstepExecutor, SilentMemberOnAnotherHostIsLostAfterTheLeaseEvenIfAPidMatches) {
+  // Its pid means nothing here: the plain lease decides (a live process of ours has that pid).
+  const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(5000), rt::this_host_tag() ^ 1, getpid());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.message.find("member slow (id 3) lost: no progress for"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find("its process"), std::string::npos) << r.message;
+  EXPECT_LT(r.wall_s, 5.5);
 }
 
 TEST(PortSet, LatencyBelowMinusOneIsRejected) {

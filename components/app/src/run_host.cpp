@@ -297,6 +297,8 @@ int run_here(const RunArgs& a) {
       }
       // For the run's summary, which the monitor's process and tandem launch merge.
       write_async_input_counts(run_dir, proc->name, run_id, result.inputs);
+    } else {
+      for (const auto& e : result.events) std::cerr << pfx << "lock-step: " << e << "\n";
     }
     for (auto& [id, f] : digest_files) f.close();
     int record_failure = 0;

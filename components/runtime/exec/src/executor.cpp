@@ -1,6 +1,7 @@
 #include "tandem/runtime/executor.hpp"
 
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <optional>
@@ -8,6 +9,7 @@
 #include <thread>
 
 #include "tandem/runtime/digest.hpp"
+#include "tandem/runtime/process_probe.hpp"
 
 namespace tandem::runtime {
 
@@ -58,6 +60,13 @@ struct Executor::Impl {
   transport::Reader<msg::Progress> progress_reader;
   std::map<uint32_t, MemberStatus> members;
   std::map<uint32_t, Clock::time_point> last_heard;
+  struct Whereabouts {
+    uint64_t host_tag = 0;
+    int32_t pid = 0;
+  };
+  std::map<uint32_t, Whereabouts> whereabouts;  // of remote members, from their Progress
+  const Whereabouts here{this_host_tag(), static_cast<int32_t>(getpid())};
+  std::map<uint32_t, bool> reported_alive;  // lock-step: "silent but alive" said once per silence
   std::chrono::nanoseconds lease{std::chrono::seconds(2)};
   Clock::time_point last_heartbeat{};
   std::string abort_reason;
@@ -66,7 +75,7 @@ struct Executor::Impl {
   std::map<uint32_t, double> first_running_s;
   std::map<uint32_t, double> held_s;  // local members: how long each held its initial state
   std::map<uint32_t, bool> lost;      // async: members reported lost (the run goes on)
-  std::vector<std::string> events;    // async: losses and rejoins, in order
+  std::vector<std::string> events;    // losses, rejoins (async) and late members (lock-step), in order
   int64_t t0_realtime_ns = 0;
 
   Impl(transport::Participant& p, QosResolver q, std::vector<RosterMember> r, RunOptions o)
@@ -105,6 +114,8 @@ struct Executor::Impl {
     p.step_digests.assign(l.unpublished_digests.end() - static_cast<std::ptrdiff_t>(n), l.unpublished_digests.end());
     l.unpublished_digests.clear();
     p.reason = reason.substr(0, 128);
+    p.host_tag = here.host_tag;
+    p.pid = here.pid;
     l.state = state;
     l.progress.write(p);
   }
@@ -164,6 +175,8 @@ struct Executor::Impl {
       m.digest = p.digest;
       m.reason = p.reason;
       last_heard[p.component_id] = Clock::now();
+      whereabouts[p.component_id] = {p.host_tag, p.pid};
+      reported_alive[p.component_id] = false;
       if (p.state == msg::ProgressState::PROGRESS_ABORT) {
         // What this process was waiting for goes with it: in a stall, the member that notices
         // first is rarely the one whose frame is missing.
@@ -206,17 +219,40 @@ struct Executor::Impl {
 
   /// A remote member that was heard once and has been silent for longer than the lease has
   /// died or hangs: its DDS liveliness alone would not show a hang, its Progress heartbeat does.
+  ///
+  /// Lock-step, same machine: silence is not yet loss. On a starved machine every process of a
+  /// run can get 1-8 % of a core for seconds (tests/stress/fastdds_stall.py), and a late member
+  /// only slows a lock-step run. So a member whose process this one can probe (same boot and
+  /// pid namespace, from its Progress) is lost after the lease only if that process has ended
+  /// or is stopped; while it exists and may run, the run waits for it, bounded by the stall
+  /// timeout (a hang). Members elsewhere, and async runs (where a lost member fails safe and may
+  /// rejoin), keep the plain lease.
   void check_silence() {
     const auto now = Clock::now();
     for (auto& [id, m] : members) {
       if (is_local(id) || !m.heard || m.state == msg::ProgressState::PROGRESS_DONE || lost[id]) continue;
       const auto silent = now - last_heard[id];
       if (silent > lease) {
+        std::string process_state;
+        const Whereabouts w = whereabouts[id];
+        if (opt.mode == RunMode::Lockstep && here.host_tag != 0 && w.host_tag == here.host_tag && w.pid > 0) {
+          const ProcessState st = probe_process(w.pid);
+          if (st == ProcessState::Running) {
+            if (!reported_alive[id]) {
+              reported_alive[id] = true;
+              events.push_back("member " + member_name(id) + " silent for the lease but its process " +
+                               std::to_string(w.pid) + " runs: waiting");
+            }
+            continue;
+          }
+          process_state = std::string(", its process ") + std::to_string(w.pid) + " " + to_string(st);
+        }
         std::ostringstream s;
         s.precision(2);
         s << std::fixed << "member " << member_name(id) << " lost: no progress for "
           << std::chrono::duration<double>(silent).count() << " s (lease "
-          << std::chrono::duration<double>(lease).count() << " s) at step " << m.last_completed_step;
+          << std::chrono::duration<double>(lease).count() << " s" << process_state << ") at step "
+          << m.last_completed_step;
         if (opt.mode == RunMode::Async) {
           // Async runs fail safe instead: the consumers of the lost member's streams see them
           // go stale and hold (hover, no commands); a restarted member rejoins.
@@ -431,8 +467,8 @@ struct Executor::Impl {
         }
       }
       if (all_running) r.startup.all_running_after_s = latest;
-      r.events = events;
     }
+    r.events = events;
     for (const auto& l : locals) {
       for (const auto& slot : l->ports->slots()) {
         InputStats st;

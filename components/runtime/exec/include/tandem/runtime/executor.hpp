@@ -4,8 +4,9 @@
 // it holds, for every input, the exact frame the wait rule names (component.hpp); Progress
 // samples carry per-step digests (batched, RunOptions::progress_every_steps) and drive the
 // flow-control window; a READY barrier precedes
-// step 0; a member that goes silent for longer than the Progress lease, a duplicate or
-// regressed frame, an ABORT from anyone, or a stall aborts the run with a message naming the
+// step 0; a member that goes silent for longer than the Progress lease (on the same machine:
+// and whose process has ended or is stopped; a live one is waited for up to the stall
+// timeout), a duplicate or regressed frame, an ABORT from anyone, or a stall aborts the run with a message naming the
 // culprit. The numbers never depend on timing, placement or vendor.
 //
 // Asynchronous (RunMode::Async): the same components paced by the wall clock (times a
@@ -83,7 +84,7 @@ struct RunResult {
   uint64_t final_digest = 0;
   StartupReport startup;                 // async runs
   std::vector<InputStats> inputs;        // every input slot of the local components
-  std::vector<std::string> events;       // async: members lost and rejoined
+  std::vector<std::string> events;       // async: members lost and rejoined; lock-step: late but alive members
 };
 
 class Executor {
