@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <thread>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "bench_machine.hpp"
@@ -34,6 +35,8 @@ namespace msg = tandem::msg;
 namespace ctl = tandem::controller;
 
 namespace {
+
+constexpr const char* kControllerSide = "--controller-side";  // argv[1] of the child
 
 int64_t mono_ns() {
   timespec ts{};
@@ -81,8 +84,15 @@ tr::QosProfile qos(const std::string& topic) {
 
 void BM_StateToCommand(benchmark::State& state, tr::Vendor state_vendor, tr::Vendor controller_vendor) {
   const uint32_t domain = tandem::test::test_domain();
+  // A fresh process, not a bare fork: after an earlier pair, this process holds a vendor's
+  // singletons whose threads a forked child would not have (a forked Fast DDS controller side
+  // then received nothing: 2000 of 2000 lost).
   const pid_t child = fork();
-  if (child == 0) controller_side(controller_vendor, domain);
+  if (child == 0) {
+    const std::string vendor = tr::to_string(controller_vendor), dom = std::to_string(domain);
+    execl("/proc/self/exe", "bench_state_to_command", kControllerSide, vendor.c_str(), dom.c_str(), nullptr);
+    _exit(127);
+  }
   auto p = tr::make_participant({state_vendor, domain, "bench-vehicle"});
   auto states = p->create_writer<msg::VehicleState>("tandem/vehicle_state", qos("tandem/vehicle_state"));
   auto commands = p->create_reader<msg::VelocityCommand>("tandem/velocity_command", qos("tandem/velocity_command"));
@@ -140,6 +150,14 @@ void BM_StateToCommand(benchmark::State& state, tr::Vendor state_vendor, tr::Ven
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == kControllerSide) {
+    const auto vendor = tr::parse_vendor(argv[2]);
+    if (!vendor) {
+      std::fprintf(stderr, "bench_state_to_command: unknown vendor '%s'\n", argv[2]);
+      return 2;
+    }
+    controller_side(*vendor, static_cast<uint32_t>(std::stoul(argv[3])));
+  }
   tandem::test::add_machine_context();
   const auto vendors = tr::available_vendors();
   auto has = [&](tr::Vendor v) { return std::find(vendors.begin(), vendors.end(), v) != vendors.end(); };

@@ -337,6 +337,11 @@ def one_run(a, domain, work, i):
     r = {"run": i, "exit": proc.returncode, "wall_s": round(time.monotonic() - t0, 1),
          "stalled": any("stalled for" in l for l in aborted),
          "message": aborted[0] if aborted else (text.strip().splitlines() or [""])[-1]}
+    # Members that were silent for the lease while their process ran: the executor waited for
+    # them (a starved machine); before, each of these runs aborted "member lost".
+    late = [l.strip() for l in text.splitlines() if "silent for the lease but its process" in l]
+    if late:
+        r["late_members"] = late
     if r["stalled"] and snap:
         r["stall"] = snap
     if lost_at:
@@ -378,6 +383,7 @@ def main():
             results.append(r)
             state = "STALL" if r["stalled"] else ("ok" if r["exit"] == 0 else f"FAILED exit {r['exit']}")
             print(f"run {i:3}/{a.runs}: {state:14} {r['wall_s']:6.1f} s  load {' '.join(r['load_avg'])}"
+                  + (f"  {len(r['late_members'])} late member(s) waited for" if r.get("late_members") else "")
                   + ("" if state == "ok" else f"  {r['message'][:300]}"), flush=True)
             if r.get("stall", {}).get("wire"):
                 for p in [p for p in r["stall"]["wire"] if p["behind"]][:12]:
@@ -403,8 +409,10 @@ def main():
                 a.json.write_text(json.dumps({"args": vars(a) | {"json": str(a.json)}, "results": results}, indent=1))
     n, stalls = len(results), sum(r["stalled"] for r in results)
     other = sum(1 for r in results if not r["stalled"] and r["exit"] != 0)
+    late = sum(1 for r in results if r.get("late_members"))
     print(f"\n{n} runs of {a.deploy} on {a.dds}, {a.seconds:g} s each, {a.load} busy loops: "
-          f"{stalls} stalled, {other} failed otherwise, {n - stalls - other} ok")
+          f"{stalls} stalled, {other} failed otherwise, {n - stalls - other} ok; "
+          f"{late} runs waited for a late member (silent for the lease, its process running)")
     if a.json:
         a.json.write_text(json.dumps({"args": vars(a) | {"json": str(a.json)}, "results": results}, indent=1))
     return 1 if stalls or other else 0
