@@ -15,6 +15,7 @@
 
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/executor.hpp"
+#include "sleeping_child.hpp"
 #include "tandem/runtime/process_probe.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
@@ -428,15 +429,6 @@ rt::RunResult run_beside_a_silent_member(std::chrono::milliseconds silent, uint6
   return r;
 }
 
-/// A forked child that sleeps until killed (the silent member's process).
-pid_t sleeping_child() {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    for (;;) pause();
-  }
-  return pid;
-}
-
 bool has_event(const rt::RunResult& r, const std::string& what) {
   return std::any_of(r.events.begin(), r.events.end(), [&](const std::string& e) { return e.find(what) != std::string::npos; });
 }
@@ -446,7 +438,7 @@ bool has_event(const rt::RunResult& r, const std::string& what) {
 TEST(LockstepExecutor, MemberSilentLongerThanTheLeaseWhoseProcessRunsOnlySlowsTheRun) {
   // A starved member's Progress can come seconds late. Its process exists, so the run waits
   // for it (bounded by the stall timeout) instead of declaring it lost after the 2 s lease.
-  const pid_t child = sleeping_child();
+  const pid_t child = tandem::test::sleeping_child();
   ASSERT_GT(child, 0);
   const auto t0 = std::chrono::steady_clock::now();
   const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(3000), rt::this_host_tag(), child);
@@ -458,7 +450,7 @@ TEST(LockstepExecutor, MemberSilentLongerThanTheLeaseWhoseProcessRunsOnlySlowsTh
 }
 
 TEST(LockstepExecutor, SilentMemberWhoseProcessEndedIsLostAfterTheLease) {
-  const pid_t child = sleeping_child();
+  const pid_t child = tandem::test::sleeping_child();
   ASSERT_GT(child, 0);
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
@@ -471,7 +463,7 @@ TEST(LockstepExecutor, SilentMemberWhoseProcessEndedIsLostAfterTheLease) {
 
 TEST(LockstepExecutor, SilentMemberWhoseProcessIsStoppedIsLostAfterTheLease) {
   // A stopped process makes no progress until someone continues it: a hang, not starvation.
-  const pid_t child = sleeping_child();
+  const pid_t child = tandem::test::sleeping_child();
   ASSERT_GT(child, 0);
   kill(child, SIGSTOP);
   const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(5000), rt::this_host_tag(), child);

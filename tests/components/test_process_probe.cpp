@@ -9,20 +9,12 @@
 #include <chrono>
 #include <thread>
 
+#include "sleeping_child.hpp"
 #include "tandem/runtime/process_probe.hpp"
 
 namespace rt = tandem::runtime;
 
 namespace {
-
-/// A child that sleeps until killed.
-pid_t sleeping_child() {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    for (;;) pause();
-  }
-  return pid;
-}
 
 /// Waits (bounded) until the probe of `pid` says `want`.
 bool becomes(pid_t pid, rt::ProcessState want) {
@@ -38,7 +30,7 @@ bool becomes(pid_t pid, rt::ProcessState want) {
 TEST(ProcessProbe, ThisProcessRuns) { EXPECT_EQ(rt::probe_process(getpid()), rt::ProcessState::Running); }
 
 TEST(ProcessProbe, SleepingChildRunsStoppedChildIsStoppedAndContinuedRunsAgain) {
-  const pid_t child = sleeping_child();
+  const pid_t child = tandem::test::sleeping_child();
   ASSERT_GT(child, 0);
   EXPECT_EQ(rt::probe_process(child), rt::ProcessState::Running);
   kill(child, SIGSTOP);
@@ -50,7 +42,7 @@ TEST(ProcessProbe, SleepingChildRunsStoppedChildIsStoppedAndContinuedRunsAgain) 
 }
 
 TEST(ProcessProbe, KilledChildIsGoneAsAZombieAndOnceReaped) {
-  const pid_t child = sleeping_child();
+  const pid_t child = tandem::test::sleeping_child();
   ASSERT_GT(child, 0);
   kill(child, SIGKILL);
   // Not reaped yet: a zombie, which has ended all the same.
