@@ -19,16 +19,17 @@ endfunction()
 
 # Digest equality over the first seconds of figure-eight.json: every component, every step, in
 # every placement and vendor, against the in-process run on the local transport. 5 s (take-off)
-# in every placement; 20 s (the payload lifts off at about 8 s) on the local transport and
-# Cyclone DDS. The 20 s runs with a component on Fast DDS stay soak: under CPU contention
-# Fast DDS 2.9.1 was seen to stop delivering reliable streams (the writer wrote, the kernel
-# dropped no packet, no repair came: the run stalls and aborts naming the missing frame; see the
-# closing note of issue 6), and on a starved machine a live member's Progress can come later
-# than its 2 s lease ("member lost": CPU starvation, README "Speed").
+# in every placement; 20 s (the payload lifts off at about 8 s) on the local transport, Cyclone
+# DDS, and one process per component on Fast DDS: its "member lost" aborts under load were CPU
+# starvation, and a lock-step member on the same machine is now lost only when its process has
+# ended or is stopped (50 of 50 runs of tests/stress/fastdds_stall.py at load 16-37: 0 stalls,
+# 0 aborts; README "Speed"). single_fastdds and mixed_vendor at 20 s stay soak: they have had
+# no campaign of their own since Fast DDS 2.9.1 was seen to stop delivering reliable streams
+# under CPU contention (closing note of issue 6).
 set(placements "")
 if(TANDEM_WITH_FASTDDS)
   list(APPEND placements "single_fastdds:run:single-process.json:fastdds:soak"
-                         "per_component_fastdds:launch:per-component.json:fastdds:soak")
+                         "per_component_fastdds:launch:per-component.json:fastdds:")
 endif()
 if(TANDEM_WITH_CYCLONEDDS)
   list(APPEND placements "single_cyclonedds:run:single-process.json:cyclonedds:"
