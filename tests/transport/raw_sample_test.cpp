@@ -5,6 +5,8 @@
 // back bit-equal, and carries a source timestamp (Fast DDS, Cyclone) near the writing time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <chrono>
 #include <random>
 
@@ -112,7 +114,10 @@ TEST(Xcdr1, DecoderErrorsNameTheField) {
   msg::Progress back;
   transport::xcdr1::decode(b.data(), b.size(), back);
   EXPECT_EQ(back, p);
-  std::vector<uint8_t> cut(b.begin(), b.end() - 6);  // into the string "boom"
+  const std::string boom = "boom";
+  const auto in_boom = std::search(b.begin(), b.end(), boom.begin(), boom.end());
+  ASSERT_NE(in_boom, b.end());
+  std::vector<uint8_t> cut(b.begin(), in_boom + 2);  // into the string "boom"
   try {
     transport::xcdr1::decode(cut.data(), cut.size(), back);
     FAIL();
