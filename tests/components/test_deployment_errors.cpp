@@ -39,6 +39,27 @@ TEST(Deployment, ShippedDeploymentsLoad) {
   EXPECT_EQ(tandem::app::load_deployment(kSrc + "/deploy/per-component.json").processes.size(), 8u);
 }
 
+TEST(Deployment, AsyncHookCouplingSplitAcrossProcessesIsNamed) {
+  tandem::app::register_builtin_components();
+  // The physics in one process, or everything in one: nothing to say.
+  for (const char* f : {"single-process.json", "physics-process.json", "kinematic-single-process.json"})
+    EXPECT_EQ(tandem::app::async_hook_coupling_warning(tandem::app::load_deployment(kSrc + "/deploy/" + f)), "") << f;
+  // One process per component: both helicopters are split from the cable, each named.
+  const std::string w =
+      tandem::app::async_hook_coupling_warning(tandem::app::load_deployment(kSrc + "/deploy/per-component.json"));
+  EXPECT_NE(w.find("per-component.json"), std::string::npos) << w;
+  EXPECT_NE(w.find("heli1 (process heli1) and cable (process cable)"), std::string::npos) << w;
+  EXPECT_NE(w.find("heli2 (process heli2) and cable (process cable)"), std::string::npos) << w;
+  EXPECT_NE(w.find("physics-process.json"), std::string::npos) << w;
+  // Only heli2 moved out of the physics process: only it is named.
+  auto j = tandem::config::read_json_file(kSrc + "/deploy/physics-process.json");
+  j["processes"][0]["components"] = {"heli1", "cable"};
+  j["processes"][1]["components"] = {"controller", "heli2"};
+  const std::string w2 = tandem::app::async_hook_coupling_warning(tandem::app::parse_deployment(j, "deploy/test.json"));
+  EXPECT_EQ(w2.find("heli1"), std::string::npos) << w2;
+  EXPECT_NE(w2.find("heli2 (process controller) and cable (process physics)"), std::string::npos) << w2;
+}
+
 TEST(Deployment, UnknownKindIsNamed) {
   auto j = per_component();
   j["components"][2]["kind"] = "cabel";

@@ -1,4 +1,5 @@
-// The monitor's detection log: task-1 activations grouped into detections.
+// The monitor's detection log: task-1 activations grouped into detections; and its log of the
+// controller's ticks without fresh inputs (async failsafe), in episodes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,6 +7,7 @@
 #include "monitor.hpp"
 
 using tandem::shells::DetectionLog;
+using tandem::shells::InputsMissingLog;
 
 namespace {
 constexpr double kPeriodS = 1.0 / 60.0;
@@ -60,6 +62,40 @@ TEST(DetectionLog, NeverActiveIsEmpty) {
   EXPECT_TRUE(log.detections().empty());
   EXPECT_TRUE(log.to_json().is_array());
   EXPECT_TRUE(log.to_json().empty());
+}
+
+TEST(InputsMissingLog, FlaggedTelemetryFormsEpisodesAndARestartedControllerCountsAgain) {
+  InputsMissingLog log;
+  // The controller counts 3 ticks at start-up without a sample of ours (flag seen on 2 of them:
+  // the monitor sees the latest telemetry only), then 30 ticks of a stalled physics process
+  // from t = 9 s; then it is killed and restarted, and its new count starts from 0 with 4 more.
+  uint64_t count = 0;
+  for (int j = 0; j < 60 * 12; ++j) {
+    const double t = j * kPeriodS;
+    const bool start = j == 1 || j == 3, stall = t >= 9.0 && t < 9.5;
+    if (start) count += j == 1 ? 1 : 2;
+    if (stall) ++count;
+    log.observe(t, start || stall, count);
+  }
+  count = 0;
+  for (int j = 60 * 12; j < 60 * 14; ++j) {
+    const bool missing = j >= 60 * 13 && j < 60 * 13 + 4;
+    if (missing) ++count;
+    log.observe(j * kPeriodS, missing, count);
+  }
+  ASSERT_EQ(log.episodes().size(), 4u);
+  EXPECT_EQ(log.episodes()[0].ticks, 1u);
+  EXPECT_EQ(log.episodes()[1].ticks, 2u);
+  EXPECT_NEAR(log.episodes()[2].t_s, 9.0, kPeriodS);
+  EXPECT_NEAR(log.episodes()[2].t_last_s, 9.5, 2 * kPeriodS);
+  EXPECT_EQ(log.episodes()[2].ticks, 30u);
+  EXPECT_NEAR(log.episodes()[3].t_s, 13.0, kPeriodS);
+  EXPECT_EQ(log.episodes()[3].ticks, 4u);
+  EXPECT_EQ(log.total(), 37u);  // the largest count alone (33) would miss the restarted controller's
+  const auto json = log.to_json();
+  ASSERT_EQ(json.size(), 4u);
+  EXPECT_EQ(json[2].at("ticks").get<uint64_t>(), 30u);
+  EXPECT_DOUBLE_EQ(json[2].at("t_s").get<double>(), log.episodes()[2].t_s);
 }
 
 TEST(SignalRange, EmptyIsNullAndValuesGiveTheirExtremes) {

@@ -79,16 +79,19 @@ endif()
 # Asynchronous runs that fail safe (issue 11): one process per component starts calmly.
 if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
-  # Failsafes: stale commands -> hover and resume; stale payload -> the controller stops
-  # commanding and says so; a restarted controller rejoins and the run goes on.
-  # Still labelled soak: with the new helicopter::PositionHold it passed every run on a machine
-  # that kept real time (0.008-0.058 m in the last 0.5 s of the hold, bound 0.1 m), but on
-  # 2026-12-17, at load averages of 11-46 from other stress runs, it failed in more than half
-  # of the runs: the helicopters' and the cable's processes fall behind real time and their
-  # hook coupling breaks down (hook forces up to 85 N before the stop). Not reliable enough
-  # for the default set until the async physics coupling copes with starvation (issue 11).
-  tandem_add_it(async.failsafe_three_processes_cyclonedds TIMEOUT 180 LABELS soak
-                COMMAND ${it_dir}/async_failsafe.sh cyclonedds)
+  # Failsafes: stale commands -> hover and resume; stale vehicle and payload states -> the
+  # controller stops commanding and says so; a restarted controller rejoins and the run goes on.
+  # The physics (both helicopters and the cable) in one process, as an async deployment should
+  # keep it (deploy/physics-process.json, README "Asynchronous runs").
+  tandem_add_it(async.failsafe_physics_process_cyclonedds TIMEOUT 180
+                COMMAND ${it_dir}/async_failsafe.sh cyclonedds physics)
+  # The same with the helicopters and the cable in two processes: the stiff hook spring then
+  # couples two processes across DDS at 1 kHz in real time. Soak: on 2026-12-17, at load
+  # averages of 11-46 from other stress runs, it passed 17 of 35 runs: the two processes fell
+  # behind real time and their hook coupling broke down (hook forces up to 85 N before the
+  # stop). That is the nature of such a split, not of the failsafes.
+  tandem_add_it(async.failsafe_split_physics_cyclonedds TIMEOUT 180 LABELS soak
+                COMMAND ${it_dir}/async_failsafe.sh cyclonedds split)
   # Malformed tracks played by a roster member change no digest and are counted by cause.
   tandem_add_it(tracks.flood_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/track_flood.sh cyclonedds)
 endif()

@@ -1,29 +1,43 @@
 #!/usr/bin/env bash
-# async_failsafe.sh DDS: an asynchronous run fails safe, and goes on.
+# async_failsafe.sh DDS LAYOUT: an asynchronous run fails safe, and goes on.
 #
-# Three processes (controller | cable | helicopters, mission, obstacles, wind, monitor), 20 s
-# of figure-eight.json at real time (the restarted controller needs a few seconds to start and
-# join on a loaded machine, and must then command for a while). During the run:
+# Three processes, 20 s of figure-eight.json at real time (the restarted controller needs a few
+# seconds to start and join on a loaded machine, and must then command for a while):
+#   LAYOUT physics: controller | physics (both helicopters and the cable) | the rest (mission,
+#     obstacles, wind, monitor), as deploy/physics-process.json keeps the physics together;
+#   LAYOUT split: controller | cable | the rest (both helicopters among them): the stiff hook
+#     spring couples two processes at 1 kHz across DDS, which a loaded machine breaks (see the
+#     test's registration in CMakeLists.txt).
+# During the run:
 #  1. the controller process is stopped (SIGSTOP) for 2.5 s: the helicopters' velocity
 #     commands go stale beyond their 50 ms deadline, so each holds its position and altitude
 #     (hover) and resumes when the commands return;
-#  2. the cable process is stopped for 0.5 s: the payload state goes stale, so the controller
-#     stops commanding and says so (telemetry flag, counted in the summary);
+#  2. the physics process (LAYOUT physics: the vehicle and payload states go stale) or the
+#     cable process (LAYOUT split: the payload state and load forces go stale) is stopped for
+#     0.5 s: the controller stops commanding and says so (telemetry flag, counted in the
+#     summary);
 #  3. the controller process is killed (-9) and started again: it rejoins (the RunConfig is
 #     transient-local: late-joiner durability), starts at the run's current step, and the run
 #     completes.
 source "$(dirname "$0")/lib.sh"
 dds="$1"
+layout="${2:?LAYOUT: physics or split}"
+case "$layout" in
+  physics) stale_proc=physics; stale_components='["heli1", "heli2", "cable"]'; heli_proc=physics ;;
+  split) stale_proc=cable; stale_components='["cable"]'; heli_proc=rest ;;
+  *) fail "unknown LAYOUT $layout (physics or split)" ;;
+esac
 acquire_domain
-python3 - "$SRC/deploy/per-component.json" "$WORK/deploy.json" <<'PY'
+python3 - "$SRC/deploy/per-component.json" "$WORK/deploy.json" "$stale_proc" "$stale_components" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 names = [c["name"] for c in d["components"]]
+stale_proc, stale_components = sys.argv[3], json.loads(sys.argv[4])
 d["name"] = "failsafe-three-processes"
 d["processes"] = [
     {"name": "ctrl", "vendor": "default", "components": ["controller"]},
-    {"name": "cable", "vendor": "default", "components": ["cable"]},
-    {"name": "rest", "vendor": "default", "components": [n for n in names if n not in ("controller", "cable")]},
+    {"name": stale_proc, "vendor": "default", "components": stale_components},
+    {"name": "rest", "vendor": "default", "components": [n for n in names if n not in ["controller"] + stale_components]},
 ]
 json.dump(d, open(sys.argv[2], "w"), indent=2)
 PY
@@ -31,8 +45,8 @@ common=(--scenario "$SRC/scenarios/figure-eight.json" --deploy "$WORK/deploy.jso
         --domain "$DOMAIN" --duration-s 20 --runs-dir "$WORK/runs" --name run --run-id 4242 --no-progress --no-digests)
 "$TANDEM" run "${common[@]}" --process rest >"$WORK/rest.txt" 2>&1 &
 rest=$!; PIDS+=("$rest")
-"$TANDEM" run "${common[@]}" --process cable >"$WORK/cable.txt" 2>&1 &
-cable=$!; PIDS+=("$cable")
+"$TANDEM" run "${common[@]}" --process "$stale_proc" >"$WORK/$stale_proc.txt" 2>&1 &
+stale=$!; PIDS+=("$stale")
 "$TANDEM" run "${common[@]}" --process ctrl >"$WORK/ctrl.txt" 2>&1 &
 ctrl=$!; PIDS+=("$ctrl")
 now() { date +%s%N; }
@@ -50,19 +64,20 @@ done
 airborne || fail "the run did not reach t = 3.8 s within 60 s (last time series row: ${t:-none})"
 t_stop1=$(now); kill -STOP "$ctrl"; sleep 2.5; t_cont1=$(now); kill -CONT "$ctrl"
 sleep 2.5
-t_stop2=$(now); kill -STOP "$cable"; sleep 0.5; t_cont2=$(now); kill -CONT "$cable"
+t_stop2=$(now); kill -STOP "$stale"; sleep 0.5; t_cont2=$(now); kill -CONT "$stale"
 sleep 2
 t_kill=$(now); kill -9 "$ctrl"; wait "$ctrl" 2>/dev/null || true
 "$TANDEM" run "${common[@]}" --process ctrl >"$WORK/ctrl2.txt" 2>&1 &
 ctrl2=$!; PIDS+=("$ctrl2")
-for p in "$rest" "$cable" "$ctrl2"; do
-  wait "$p" || { for f in rest cable ctrl ctrl2; do echo "== $f"; tail -n 20 "$WORK/$f.txt"; done; fail "a process failed"; }
+for p in "$rest" "$stale" "$ctrl2"; do
+  wait "$p" || { for f in rest "$stale_proc" ctrl ctrl2; do echo "== $f"; tail -n 20 "$WORK/$f.txt"; done; fail "a process failed"; }
 done
-grep -h "async:\|start-up: every" "$WORK/rest.txt" "$WORK/cable.txt" "$WORK/ctrl2.txt" | head -30
-python3 - "$WORK" "$t_stop1" "$t_cont1" "$t_stop2" "$t_cont2" "$t_kill" <<'PY' || fail "check"
+grep -h "async:\|start-up: every" "$WORK/rest.txt" "$WORK/$stale_proc.txt" "$WORK/ctrl2.txt" | head -30
+python3 - "$WORK" "$t_stop1" "$t_cont1" "$t_stop2" "$t_cont2" "$t_kill" "$heli_proc" "$stale_proc" <<'PY' || fail "check"
 import csv, json, math, re, sys
 work = sys.argv[1]
 t_stop1, t_cont1, t_stop2, t_cont2, t_kill = (int(x) for x in sys.argv[2:7])
+heli_out = open(f"{work}/{sys.argv[7]}.txt").read()  # the output of the helicopters' process
 rest = open(f"{work}/rest.txt").read()
 t0 = int(re.search(r"simulated t = 0 at CLOCK_REALTIME (\d+) ns", rest).group(1))
 sim = lambda wall_ns: (wall_ns - t0) * 1e-9  # the rest process's simulated time (RTF 1)
@@ -72,11 +87,20 @@ def moved(t_a, t_b, i, min_samples=10):
     w = [r for r in rows if t_a <= r["t_s"] <= t_b]
     assert len(w) > min_samples, f"only {len(w)} samples in [{t_a:.2f}, {t_b:.2f}] s"
     return max(math.dist(pos(r, i), pos(w[0], i)) for r in w)
-# 2. Stale payload state: the controller stopped commanding and said so.
+# 2. Stale vehicle or payload state: the controller stopped commanding and said so.
+# The controller also stops after its own stop (its receive buffers give it old samples first),
+# so the count that proves it is the one of the episode at the stall, not the run's total.
 s = json.load(open(f"{work}/runs/run/summary.json"))
-missing = s["obstacle_tracks"]["controller_ticks_without_fresh_inputs"]
-print(f"controller ticks without fresh inputs (summary): {missing}")
-assert missing >= 15, "the controller did not report the stale payload state (0.5 s = 30 ticks)"
+ot = s["obstacle_tracks"]
+print(f"controller ticks without fresh inputs (summary): {ot['controller_ticks_without_fresh_inputs']}, "
+      f"episodes (monitor time, s): {[(round(e['t_s'], 2), round(e['t_last_s'], 2), e['ticks']) for e in ot['controller_inputs_missing_episodes']]}")
+# The episode that began while the process was stopped (on the monitor's time axis, which lags
+# the wall clock on a loaded machine: up to 1 s later is taken).
+stall = [e for e in ot["controller_inputs_missing_episodes"] if sim(t_stop2) <= e["t_s"] <= sim(t_cont2) + 1.0]
+print(f"the stop of the {sys.argv[8]} process: "
+      f"{sim(t_stop2):.2f} to {sim(t_cont2):.2f} s; episodes in it: {stall}")
+assert stall and max(e["ticks"] for e in stall) >= 15, \
+    "the controller did not report the stale vehicle or payload state (0.5 s stopped: ~24 ticks past the 100 ms max age)"
 # 3. The restarted controller rejoined and the run completed.
 assert "lost: no progress" in rest and "rejoined" in rest, "the rest process did not see the controller leave and rejoin"
 ctrl2 = open(f"{work}/ctrl2.txt").read()
@@ -107,9 +131,10 @@ assert pauses, "no pause of the commands of 2 s or more in the time series"
 t_pause, t_resume = min(pauses, key=lambda p: abs(p[0] - sim(t_stop1)))
 print(f"commands paused from {t_pause:.3f} to {t_resume:.3f} s (the wall clock says {sim(t_stop1):.3f} to {sim(t_cont1):.3f} s)")
 a, b = t_pause + 0.2, t_resume
-# For the triage of a failure on a starved machine: the helicopters' and the cable's processes
-# couple through the stiff hook spring in real time; when they fall behind, the hook forces
-# jump far above the load's weight (~1-10 N here) before the hold has anything to do with it.
+# For the triage of a failure on a starved machine: with LAYOUT split the helicopters' and the
+# cable's processes couple through the stiff hook spring in real time; when they fall behind,
+# the hook forces jump far above the load's weight (~1-10 N here) before the hold has anything
+# to do with it. (With LAYOUT physics the executor steps the three back to back.)
 f_before = max(max(r["f1_n"], r["f2_n"]) for r in rows if a - 1.5 <= r["t_s"] <= a - 0.2)
 print(f"largest hook force in the 1.3 s before the stop: {f_before:.1f} N")
 for i in (1, 2):
@@ -119,8 +144,8 @@ for i in (1, 2):
           f"{rest_:.3f} m in its last 0.5 s; {after:.3f} m in 2.5 s after the commands returned")
     assert held < HOLD_M and rest_ < REST_M, f"vehicle {i} did not hold"
     assert after > REST_M, f"vehicle {i} did not resume after the commands returned"
-assert re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", rest), "no stale commands counted"
-stale_cmd = int(re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", rest).group(1))
+assert re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", heli_out), "no stale commands counted"
+stale_cmd = int(re.search(r"heli1 tandem/velocity_command key 1: (\d+) stale", heli_out).group(1))
 print(f"heli1: {stale_cmd} iterations with stale commands")
 assert stale_cmd > 1000, stale_cmd
 print("summary exit:", s["exit"])

@@ -39,6 +39,27 @@ const ProcessSpec& Deployment::run_owner() const {
   throw ConfigError(file + ": component '" + first + "' is in no process");
 }
 
+std::string async_hook_coupling_warning(const Deployment& d) {
+  const auto process_of = [&d](const std::string& component) -> std::string {
+    for (const auto& p : d.processes)
+      if (std::find(p.components.begin(), p.components.end(), component) != p.components.end()) return p.name;
+    return {};
+  };
+  std::string split;
+  for (const auto& cable : d.components) {
+    if (cable.kind != "cable") continue;
+    for (const auto& heli : d.components)
+      if (heli.kind == "helicopter" && process_of(heli.name) != process_of(cable.name))
+        split += (split.empty() ? "" : ", ") + heli.name + " (process " + process_of(heli.name) + ") and " +
+                 cable.name + " (process " + process_of(cable.name) + ")";
+  }
+  if (split.empty()) return {};
+  return d.file + ": an async run couples " + split + " across processes through the stiff hook spring at 1 kHz "
+         "in real time: a process that falls behind breaks the coupling (on a loaded machine, hook forces many "
+         "times the load's weight). Keep the helicopters and the cable in one process for async runs "
+         "(deploy/physics-process.json)";
+}
+
 transport::Vendor default_vendor() {
   const auto v = transport::available_vendors();
   if (std::find(v.begin(), v.end(), transport::Vendor::CycloneDds) != v.end()) return transport::Vendor::CycloneDds;

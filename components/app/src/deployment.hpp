@@ -58,6 +58,14 @@ struct Deployment {
   const ProcessSpec& run_owner() const;
 };
 
+/// Async runs: the stiff hook spring couples each helicopter and the cable both ways at every
+/// 1 ms step. In one process the executor steps them back to back; in two, each reads the
+/// other's latest sample over DDS in real time, and a process that falls behind (a loaded
+/// machine) breaks the coupling (hook forces many times the load's weight). A warning naming
+/// the split for a deployment that places a helicopter and the cable in different processes,
+/// else empty. (Lock-step runs exchange frames per step and may split them freely.)
+std::string async_hook_coupling_warning(const Deployment& d);
+
 /// Loads and checks a deployment: unknown keys, duplicate names, a component placed in no or
 /// two processes, an unknown vendor, a "local" vendor split over several processes; with hosts,
 /// a bad or duplicate interface address, a peer that is neither a host nor an address, two hosts

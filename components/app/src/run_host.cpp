@@ -197,6 +197,13 @@ int run_here(const RunArgs& a) {
     }
     const uint64_t run_id = a.run_id.value_or(config_run_id(scenario, domain));
     if (!proc->host.empty()) check_host_is_here(deploy, proc->host);
+    // Said once per run: by the process that hosts the cable.
+    const bool hosts_cable = std::any_of(proc->components.begin(), proc->components.end(),
+                                         [&](const std::string& c) { return deploy.component(c).kind == "cable"; });
+    if (mode == transport::RunMode::Async && hosts_cable) {
+      const std::string w = async_hook_coupling_warning(deploy);
+      if (!w.empty()) std::cerr << pfx << "warning: " << w << "\n";
+    }
 
     transport::ParticipantOptions popts;
     popts.vendor = vendor;

@@ -128,7 +128,8 @@ void Monitor::step(runtime::StepIO& io) {
   if (tm) {
     for (std::size_t c = 0; c < tracks_rejected_.size(); ++c) tracks_rejected_[c] = std::max(tracks_rejected_[c], tm->tracks_rejected[c]);
     last_tracks_used_ = tm->tracks_used;
-    ticks_inputs_missing_ = std::max(ticks_inputs_missing_, tm->ticks_inputs_missing);
+    inputs_missing_.observe(static_cast<double>(io.k()) * 1e-3, (tm->flags & kTelemetryFlagInputsMissing) != 0,
+                            tm->ticks_inputs_missing);
   }
   if (!(v1 && v2 && pl && f1 && f2 && ref)) return;  // async start-up, or before the first telemetry
   const double t = static_cast<double>(io.k()) * 1e-3;

@@ -56,6 +56,29 @@ class DetectionLog {
   std::vector<Detection> detections_;
 };
 
+/// The controller's ticks without fresh inputs (async failsafe: it stopped commanding), from its
+/// telemetry: consecutive flagged telemetry forms one episode, placed on the monitor's time
+/// axis, so a test or a reader can tell which stall made the controller stop. The total adds
+/// the increases of the controller's running count (a restarted controller counts from 0).
+class InputsMissingLog {
+ public:
+  struct Episode {
+    double t_s = 0;       // first flagged telemetry seen
+    double t_last_s = 0;  // last flagged telemetry seen
+    uint64_t ticks = 0;   // controller ticks without fresh inputs in the episode
+  };
+  /// One telemetry sample, in time order: its flag (bit 31) and the controller's running count.
+  void observe(double t_s, bool inputs_missing, uint64_t ticks_inputs_missing);
+  uint64_t total() const { return total_; }
+  const std::vector<Episode>& episodes() const { return episodes_; }
+  nlohmann::json to_json() const;
+
+ private:
+  std::vector<Episode> episodes_;
+  bool open_ = false;
+  uint64_t last_count_ = 0, total_ = 0;
+};
+
 class Monitor final : public runtime::Component {
  public:
   explicit Monitor(const runtime::ComponentContext& ctx);
@@ -109,7 +132,7 @@ class Monitor final : public runtime::Component {
   static constexpr auto& kTrackRejectCauses = controller::kTrackRejectNames;
   controller::TrackRejectCounts tracks_rejected_{};
   uint32_t last_tracks_used_ = 0;
-  uint64_t ticks_inputs_missing_ = 0;
+  InputsMissingLog inputs_missing_;
   runtime::InputHandle<msg::VelocityCommand> command_[2];
   runtime::InputHandle<msg::CableShape> cable_shape_;
 

@@ -12,7 +12,8 @@ void Monitor::add_deployment_summary(nlohmann::json& s, const runtime::RunResult
   nlohmann::json by_cause = nlohmann::json::object();
   for (std::size_t c = 0; c < kTrackRejectCauses.size(); ++c) by_cause[kTrackRejectCauses[c]] = tracks_rejected_[c];
   tracks["rejected_by_cause"] = by_cause;
-  tracks["controller_ticks_without_fresh_inputs"] = ticks_inputs_missing_;
+  tracks["controller_ticks_without_fresh_inputs"] = inputs_missing_.total();
+  tracks["controller_inputs_missing_episodes"] = inputs_missing_.to_json();
   nlohmann::json sources = nlohmann::json::array();
   for (const auto& src : scenario_.obstacles)
     sources.push_back({{"source_id", src.source_id}, {"name", src.name}, {"kind", "scripted"}});
@@ -33,6 +34,27 @@ void Monitor::add_deployment_summary(nlohmann::json& s, const runtime::RunResult
     // into "async_inputs" by whoever writes the final summary (components/app/src/async_counts.hpp).
     s["async_events"] = result.events;
   }
+}
+
+void InputsMissingLog::observe(double t_s, bool inputs_missing, uint64_t ticks_inputs_missing) {
+  // A count below the last one comes from a restarted controller, which counts from 0.
+  const uint64_t added = ticks_inputs_missing >= last_count_ ? ticks_inputs_missing - last_count_ : ticks_inputs_missing;
+  last_count_ = ticks_inputs_missing;
+  total_ += added;
+  if (!inputs_missing) {
+    open_ = false;
+    return;
+  }
+  if (!open_) episodes_.push_back({.t_s = t_s});
+  open_ = true;
+  episodes_.back().t_last_s = t_s;
+  episodes_.back().ticks += added;
+}
+
+nlohmann::json InputsMissingLog::to_json() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& e : episodes_) out.push_back({{"t_s", e.t_s}, {"t_last_s", e.t_last_s}, {"ticks", e.ticks}});
+  return out;
 }
 
 }  // namespace tandem::shells

@@ -112,7 +112,7 @@ class ControllerComponent final : public runtime::Component {
       // Async only (lock-step always hands every input): without a fresh vehicle, payload,
       // force or reference sample the controller stops commanding, and its telemetry says so;
       // the vehicles' own failsafe (stale commands: hold position) takes over.
-      tm.flags = kFlagInputsMissing;
+      tm.flags = kTelemetryFlagInputsMissing;
       ++ticks_inputs_missing_;
     }
     tm.sample = sample;
@@ -135,9 +135,6 @@ class ControllerComponent final : public runtime::Component {
 
   // The state changes only at a tick: the digest is taken there, not at every 1 ms step.
   uint64_t digest() const override { return digest_; }
-
-  /// Set in FormationTelemetry.flags when a tick had to run without all of its inputs (async).
-  static constexpr uint32_t kFlagInputsMissing = 1u << 31;
 
  private:
   uint64_t state_digest() const { return runtime::Digest().doubles(controller_.state_vector()).value(); }

@@ -17,6 +17,10 @@ void register_track_player_component(runtime::ComponentRegistry& reg);
 void register_wind_component(runtime::ComponentRegistry& reg);
 void register_monitor_component(runtime::ComponentRegistry& reg);
 
+/// tandem/formation_telemetry flags: set when a controller tick ran without a fresh vehicle,
+/// payload, load force or reference sample (async only), so the controller commanded nothing.
+constexpr uint32_t kTelemetryFlagInputsMissing = 1u << 31;
+
 /// World heading rate of a vehicle from its body rates: psi_dot = (w_y sin(phi) + w_z cos(phi)) /
 /// cos(theta) (3-2-1 Euler angles of q_world_body, body FLU).
 double heading_rate_world_rad_s(const msg::VehicleState& v);
