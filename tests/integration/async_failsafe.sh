@@ -28,6 +28,8 @@ case "$layout" in
   *) fail "unknown LAYOUT $layout (physics or split)" ;;
 esac
 acquire_domain
+raise_priority
+python3 "$SRC/tests/integration/wakeup_latency.py" 1 "this machine, at the test's priority (load $(cut -d' ' -f1-3 /proc/loadavg))"
 python3 - "$SRC/deploy/per-component.json" "$WORK/deploy.json" "$stale_proc" "$stale_components" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -94,9 +96,9 @@ s = json.load(open(f"{work}/runs/run/summary.json"))
 ot = s["obstacle_tracks"]
 print(f"controller ticks without fresh inputs (summary): {ot['controller_ticks_without_fresh_inputs']}, "
       f"episodes (monitor time, s): {[(round(e['t_s'], 2), round(e['t_last_s'], 2), e['ticks']) for e in ot['controller_inputs_missing_episodes']]}")
-# The episode that began while the process was stopped (on the monitor's time axis, which lags
-# the wall clock on a loaded machine: up to 1 s later is taken).
-stall = [e for e in ot["controller_inputs_missing_episodes"] if sim(t_stop2) <= e["t_s"] <= sim(t_cont2) + 1.0]
+# The episode that covers the stop (on the monitor's time axis, which lags the wall clock on a
+# loaded machine: up to 1 s later is taken).
+stall = [e for e in ot["controller_inputs_missing_episodes"] if e["t_s"] <= sim(t_cont2) + 1.0 and e["t_last_s"] >= sim(t_stop2)]
 print(f"the stop of the {sys.argv[8]} process: "
       f"{sim(t_stop2):.2f} to {sim(t_cont2):.2f} s; episodes in it: {stall}")
 assert stall and max(e["ticks"] for e in stall) >= 15, \

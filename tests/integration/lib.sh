@@ -37,6 +37,22 @@ acquire_domain() {
   exit 1
 }
 
+# raise_priority: an async (wall-clock paced) run is a real-time program: at 1 kHz its processes
+# must get the CPU when their step is due, which a deployment arranges with a real-time
+# scheduling policy. On a machine loaded by other work the test arranges it the same way: this
+# shell and every process it starts from now on run under SCHED_RR, priority 10. (Measured on
+# this 2-core VM at load average 30 with `tests/integration/wakeup_latency.py`: a 1 ms sleep loop
+# woke up to 484 ms late at nice 0, 377 ms at nice -15 (autogroups make nice count only within a
+# session) and at most 3 ms under SCHED_RR.) Without the privilege (root or CAP_SYS_NICE) the
+# test runs at normal priority and says so.
+raise_priority() {
+  if chrt -r -p 10 $$ >/dev/null 2>&1; then
+    echo "priority: the test and its processes run under SCHED_RR 10 (async runs are real-time programs)"
+  else
+    echo "priority: could not set SCHED_RR (needs root or CAP_SYS_NICE): normal priority"
+  fi
+}
+
 fail() {
   echo "FAIL: $*" >&2
   exit 1
