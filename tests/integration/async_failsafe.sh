@@ -108,9 +108,16 @@ assert "lost: no progress" in rest and "rejoined" in rest, "the rest process did
 ctrl2 = open(f"{work}/ctrl2.txt").read()
 assert "joined a run under way at step" in ctrl2, ctrl2
 assert s["exit"] == "done", s["exit"]
-# The restarted controller commanded again: telemetry without the inputs-missing flag after it.
-after_restart = [r for r in rows if r["t_s"] >= sim(t_kill) + 1.0 and r["ctrl_flags"] < 2**31]
-print(f"samples with a commanding controller after the restart: {len(after_restart)}")
+join_step = int(re.search(r"joined a run under way at step (\d+)", ctrl2).group(1))
+print(f"the restarted controller joined at step {join_step}, {join_step * 1e-3 - sim(t_kill):.2f} s after the kill "
+      f"(at {sim(t_kill):.2f} s on the rest process's time axis)")
+# The restarted controller commanded again: its commands reach the monitor, whose command
+# columns then change from row to row (they hold the last command while none comes; a row's
+# telemetry flags alone would not do: a row without fresh telemetry shows flags 0).
+cmd_cols = [f"v{i}_cmd_{c}" for i in (1, 2) for c in ("vx_m_s", "vy_m_s", "vz_m_s", "psi_dot_rad_s")]
+def commands_changed(j): return any(rows[j][c] != rows[j - 1][c] for c in cmd_cols)
+after_restart = [j for j in range(1, len(rows)) if rows[j]["t_s"] >= sim(t_kill) + 1.0 and commands_changed(j)]
+print(f"samples with a new command after the restart: {len(after_restart)}")
 assert len(after_restart) >= 30, "the restarted controller did not command"
 # 1. Stale commands: hover. From 0.2 s after the stop (deadline 50 ms, plus the reaction) to
 # the continue, each vehicle brakes to rest near where the hold engaged: within HOLD_M of it
@@ -122,10 +129,9 @@ assert len(after_restart) >= 30, "the restarted controller did not command"
 # clock alone misplaces it when a loaded machine lets the helicopters' process fall behind
 # real time.) It is the pause of 2 s or more nearest to where the wall clock puts the stop.
 HOLD_M, REST_M = 0.6, 0.1
-cmd_cols = [f"v{i}_cmd_{c}" for i in (1, 2) for c in ("vx_m_s", "vy_m_s", "vz_m_s", "psi_dot_rad_s")]
 pauses, start = [], 0
 for j in range(1, len(rows) + 1):
-    if j == len(rows) or any(rows[j][c] != rows[j - 1][c] for c in cmd_cols):
+    if j == len(rows) or commands_changed(j):
         if rows[j - 1]["t_s"] - rows[start]["t_s"] >= 2.0:
             pauses.append((rows[start]["t_s"], rows[j - 1]["t_s"]))
         start = j
