@@ -94,6 +94,9 @@ if(TANDEM_WITH_CYCLONEDDS)
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds split)
   # Malformed tracks played by a roster member change no digest and are counted by cause.
   tandem_add_it(tracks.flood_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/track_flood.sh cyclonedds)
+  # Live tracks are async-only: a lock-step run ignores live single updates (its digests equal
+  # the clean run's) and says so.
+  tandem_add_it(tracks.live_ignored_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/live_tracks_lockstep.sh cyclonedds)
 endif()
 
 # An outside application injects an obstacle into an async run on the other vendor (issue 11):

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -136,6 +137,60 @@ recorder::TopicKeyCounts written_counts(const runtime::Executor& exec, const Dep
   return c;
 }
 
+/// Live tracks are async-only by design: a lock-step run takes outside tracks only from a track
+/// file played at its steps (a track_player: `tandem inject --lockstep FILE`), because a live
+/// sample has no step, and reading it would make the run's digests depend on when it arrived.
+/// The controller's process of a lock-step run reads the live single updates
+/// (tandem/obstacle_track, which only outside sources write) to count them, never to use them,
+/// so that the run says it ignored them instead of dropping them silently. A thread of its own
+/// takes them every 10 ms while the run lasts: their lifespan (0.5 s) would expire samples
+/// between the executor's progress reports.
+class IgnoredLiveTracks {
+ public:
+  IgnoredLiveTracks(transport::Participant& participant, const transport::QosProfiles& profiles)
+      : reader_(participant.create_reader<msg::ObstacleTrack>("tandem/obstacle_track", reader_qos(profiles))),
+        poller_([this](std::stop_token stop) {
+          while (!stop.stop_requested()) {
+            poll();
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+          }
+          poll();
+        }) {}
+  /// Stops counting; empty when none came.
+  std::string finish() {
+    poller_.request_stop();
+    poller_.join();
+    if (samples_ == 0) return {};
+    std::string ids;
+    for (uint32_t id : sources_) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+    return "ignored " + std::to_string(samples_) + " live single track updates on tandem/obstacle_track (sources " + ids +
+           "): a lock-step run does not read live tracks (they would make it irreproducible); play them from a "
+           "file at the run's steps with `tandem inject --lockstep FILE`, or run async";
+  }
+
+ private:
+  static transport::QosProfile reader_qos(const transport::QosProfiles& profiles) {
+    // The QoS the live writers use (tandem inject, outside clients), with room for every
+    // update between two takes.
+    transport::QosProfile q =
+        transport::default_topic_table().qos("tandem/obstacle_track", transport::RunMode::Async, profiles);
+    q.history_depth = 1000;
+    q.durability_service_depth = 1000;
+    q.max_samples_per_instance = 1000;
+    return q;
+  }
+  void poll() {
+    reader_.take_each([this](const msg::ObstacleTrack& t) {
+      ++samples_;
+      sources_.insert(t.source_id);
+    });
+  }
+  transport::Reader<msg::ObstacleTrack> reader_;
+  uint64_t samples_ = 0;  // the poller's until finish() has joined it
+  std::set<uint32_t> sources_;
+  std::jthread poller_;
+};
+
 fs::path recording_file(const RunArgs& a, const fs::path& run_dir) {
   return a.record->empty() ? run_dir / "run.mcap" : fs::path(*a.record);
 }
@@ -236,6 +291,10 @@ int run_here(const RunArgs& a) {
     }
     ProgressDisplay display(pfx + scenario.name, a.progress);
     ro.on_progress = [&display](runtime::Step done, uint64_t total, double wall_s) { display.update(done, total, wall_s); };
+    std::optional<IgnoredLiveTracks> ignored_live_tracks;
+    const bool hosts_controller = std::any_of(proc->components.begin(), proc->components.end(),
+                                              [&](const std::string& c) { return deploy.component(c).kind == "controller"; });
+    if (mode == transport::RunMode::Lockstep && hosts_controller) ignored_live_tracks.emplace(*participant, qos_profiles);
 
     runtime::Executor exec(*participant, qos, deploy.roster(), ro);
     Monitor* monitor = nullptr;
@@ -278,6 +337,8 @@ int run_here(const RunArgs& a) {
 
     const runtime::RunResult result = exec.run();
     display.finish();
+    if (ignored_live_tracks)
+      if (const std::string w = ignored_live_tracks->finish(); !w.empty()) std::cerr << pfx << "warning: " << w << "\n";
     if (mode == transport::RunMode::Async) {
       auto name_of = [&deploy](uint32_t id) {
         for (const auto& m : deploy.roster())

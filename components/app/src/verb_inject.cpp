@@ -1,6 +1,6 @@
 // `tandem inject`: publish obstacle tracks into a run, as any outside application could.
 //
-// Live (async runs): rows from a file, from stdin ("-") or from a constant-velocity pattern go
+// Live (async runs only; a lock-step run ignores live tracks and says so): rows from a file, from stdin ("-") or from a constant-velocity pattern go
 // out at their times on the wall clock, on tandem/obstacle_track (single updates, the
 // default) or tandem/obstacle_tracks (--sets: the rows of one time and source as one set),
 // with the header's run id, step and producer 0: an outside application knows none of them.
@@ -31,7 +31,11 @@ namespace tandem::app {
 
 namespace {
 
-constexpr const char* kColumnsHelp = R"(Track files: one observation per line, CSV or JSON lines (a line starting with '{' is JSON);
+constexpr const char* kColumnsHelp = R"(Live tracks are for async runs only: a lock-step run does not read them (a live sample has no
+step, so its digests would depend on when it arrived) and says so ("ignored N live single track
+updates"). For outside tracks in a lock-step run, play a file at the run's steps: --lockstep FILE.
+
+Track files: one observation per line, CSV or JSON lines (a line starting with '{' is JSON);
 blank lines and '#' comments are skipped; an optional CSV header line must name the columns:
   t_s,source_id,track_id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,ex_m,ey_m,ez_m[,stamp_s[,valid_s]]
   {"t_s": 0.5, "source_id": 7, "track_id": 1, "p_world_m": [0, 0, 5], "v_world_m_s": [1, 0, 0],
