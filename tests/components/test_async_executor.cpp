@@ -3,6 +3,8 @@
 // external input takes samples without the run id and without lock-step headers.
 #include <gtest/gtest.h>
 
+#include <time.h>
+
 #include <atomic>
 #include <thread>
 
@@ -129,4 +131,68 @@ TEST(AsyncExecutor, ExternalSourceIsAcceptedWithoutRunIdOrLockstepHeaders) {
   ASSERT_EQ(r.exit_code, 0) << r.message;
   EXPECT_TRUE(n->external_seen);
   EXPECT_FALSE(n->own_seen);  // tandem's own streams still need the run id
+}
+
+namespace {
+
+/// Counts its steps.
+class Stepper : public rt::Component {
+ public:
+  void declare_ports(rt::PortSet&) override {}
+  void initialize(rt::StepIO&) override {}
+  void step(rt::StepIO& io) override {
+    if (first_k < 0) first_k = static_cast<int64_t>(io.k());
+  }
+  uint64_t digest() const override { return 0; }
+  std::atomic<int64_t> first_k{-1};
+};
+
+}  // namespace
+
+TEST(AsyncExecutor, ALateJoinerStartsAtTheRunsCurrentStepNotAtTheLastProgress) {
+  // A restarted member joins a run whose other member said, in a Progress stamped 300 ms ago,
+  // that it had completed step 1000 (async Progress goes out every 100 steps). The run is at
+  // step 1300 or later now: the joiner must start there, not at 1001, or it would run
+  // behind the others for the rest of the run.
+  auto pa = tr::make_participant({tr::Vendor::Local, 80}), pb = tr::make_participant({tr::Vendor::Local, 80});
+  const std::vector<rt::RosterMember> roster = {{1, "running", "test"}, {2, "restarted", "test"}};
+  rt::RunOptions o;
+  o.mode = rt::RunMode::Async;
+  o.steps = 2000;
+  o.run_id = 46;
+  o.realtime_factor = 1.0;
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  msg::Progress p;
+  p.component_id = 1;
+  p.header.producer_id = 1;
+  p.header.run_id = 46;
+  p.header.step = 1000;
+  p.header.stamp_ns = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec - 300'000'000;
+  p.last_completed_step = 1000;
+  p.state = msg::ProgressState::PROGRESS_RUNNING;
+  rt::Executor b(*pb, async_qos(), roster, o);
+  auto stepper = std::make_unique<Stepper>();
+  Stepper* st = stepper.get();
+  b.add(roster[1], std::move(stepper));
+  // The running member's Progress, until the joiner steps; then it falls silent and is
+  // reported lost after its lease, so the joiner's run ends without it.
+  std::atomic<bool> stop{false};
+  std::thread running([&] {
+    auto w = pa->create_writer<msg::Progress>("tandem/progress", async_qos()("tandem/progress"));
+    while (!stop && st->first_k < 0) {
+      w.write(p);
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  const rt::RunResult r = b.run();
+  stop = true;
+  running.join();
+  ASSERT_EQ(r.exit_code, 0) << r.message;
+  int64_t k_join = -1;
+  for (const auto& e : r.events)
+    if (e.rfind("joined a run under way at step ", 0) == 0) k_join = std::stoll(e.substr(31));
+  ASSERT_GE(k_join, 1301) << "joined at " << k_join << " (the last Progress said 1000, 300 ms ago)";
+  EXPECT_LT(k_join, 1301 + 1000);  // only the joiner's own start-up on top (well under 1 s)
+  EXPECT_EQ(st->first_k, k_join);
 }

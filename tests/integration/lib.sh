@@ -45,8 +45,11 @@ acquire_domain() {
 # woke up to 484 ms late at nice 0, 377 ms at nice -15 (autogroups make nice count only within a
 # session) and at most 3 ms under SCHED_RR.) Without the privilege (root or CAP_SYS_NICE) the
 # test runs at normal priority and says so.
+# TANDEM_IT_NORMAL_PRIORITY=1 skips it (to measure what the priority changes).
 raise_priority() {
-  if chrt -r -p 10 $$ >/dev/null 2>&1; then
+  if [ -n "${TANDEM_IT_NORMAL_PRIORITY:-}" ]; then
+    echo "priority: normal (TANDEM_IT_NORMAL_PRIORITY is set)"
+  elif chrt -r -p 10 $$ >/dev/null 2>&1; then
     echo "priority: the test and its processes run under SCHED_RR 10 (async runs are real-time programs)"
   else
     echo "priority: could not set SCHED_RR (needs root or CAP_SYS_NICE): normal priority"

@@ -67,6 +67,7 @@ struct Executor::Impl {
   std::map<uint32_t, double> held_s;  // local members: how long each held its initial state
   std::map<uint32_t, bool> lost;      // async: members reported lost (the run goes on)
   std::vector<std::string> events;    // async: losses and rejoins, in order
+  std::map<uint32_t, int64_t> progress_stamp_ns;  // async: the header stamp of each member's last Progress
   int64_t t0_realtime_ns = 0;
 
   Impl(transport::Participant& p, QosResolver q, std::vector<RosterMember> r, RunOptions o)
@@ -163,6 +164,7 @@ struct Executor::Impl {
       }
       m.digest = p.digest;
       m.reason = p.reason;
+      progress_stamp_ns[p.component_id] = p.header.stamp_ns;
       last_heard[p.component_id] = Clock::now();
       if (p.state == msg::ProgressState::PROGRESS_ABORT) {
         // What this process was waiting for goes with it: in a stall, the member that notices
@@ -561,14 +563,21 @@ struct Executor::Impl {
     wait_all_ready(t0);
     if (!abort_reason.empty()) return finish(t0, 0);
     poll_progress();
-    // A process that joins a run already under way (a restarted component) starts at the
-    // run's current step, not at 0: the others' Progress says where the run is.
-    Step k_join = 0;
-    for (const auto& [id, m] : members)
-      if (!is_local(id) && m.state == msg::ProgressState::PROGRESS_RUNNING && m.last_completed_step >= 0)
-        k_join = std::max<Step>(k_join, static_cast<Step>(m.last_completed_step + 1));
-    if (k_join > 0) events.push_back("joined a run under way at step " + std::to_string(k_join));
     const double rtf = std::max(1e-6, opt.realtime_factor);
+    // A process that joins a run already under way (a restarted component) starts at the
+    // run's current step, not at 0: the others' Progress says where the run was when they
+    // published it (every 100 steps), and its stamp how long ago that was. (Without the stamp
+    // a restarted member ran up to 100 steps behind the others for the rest of the run.)
+    Step k_join = 0;
+    const int64_t now_ns = realtime_ns();
+    for (const auto& [id, m] : members) {
+      if (is_local(id) || m.state != msg::ProgressState::PROGRESS_RUNNING || m.last_completed_step < 0) continue;
+      const int64_t since_ns = std::max<int64_t>(0, now_ns - progress_stamp_ns[id]);
+      k_join = std::max<Step>(k_join, static_cast<Step>(m.last_completed_step + 1) +
+                                          static_cast<Step>(static_cast<double>(since_ns) * rtf / kStepNs));
+    }
+    k_join = std::min<Step>(k_join, opt.steps);
+    if (k_join > 0) events.push_back("joined a run under way at step " + std::to_string(k_join));
     const auto t_steps_now = Clock::now();
     t_steps = t_steps_now;
     const auto t_steps_origin = t_steps_now - std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(k_join) * kStepNs / rtf));
