@@ -85,11 +85,16 @@ if(TANDEM_WITH_CYCLONEDDS)
   # keep it (deploy/physics-process.json, README "Asynchronous runs").
   tandem_add_it(async.failsafe_physics_process_cyclonedds TIMEOUT 180
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds physics)
+  # Both run under SCHED_RR (raise_priority, tests/integration/lib.sh): an async run is a
+  # real-time program, and on this shared 2-core VM nice does not help (autogroups).
   # The same with the helicopters and the cable in two processes: the stiff hook spring then
-  # couples two processes across DDS at 1 kHz in real time. Soak: on 2026-12-17, at load
-  # averages of 11-46 from other stress runs, it passed 17 of 35 runs: the two processes fell
-  # behind real time and their hook coupling broke down (hook forces up to 85 N before the
-  # stop). That is the nature of such a split, not of the failsafes.
+  # couples two processes across DDS at 1 kHz in real time, which only holds while both keep
+  # real time. Soak: at normal priority it passed 17 of 35 runs at load averages 11-46
+  # (session 5: the two processes fell behind real time and their hook coupling broke down,
+  # hook forces up to 85 N before the stop). Under SCHED_RR it passed 12 of 12 at load averages
+  # 23-26 (2026-12-17), but with hook forces of 2.6-10.2 N before the stop where the one-process
+  # layout had 2.2-2.5 N in every run: the coupling still depends on the scheduler. An async
+  # deployment should not split them (README, deploy/README.md); the warning says so.
   tandem_add_it(async.failsafe_split_physics_cyclonedds TIMEOUT 180 LABELS soak
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds split)
   # Malformed tracks played by a roster member change no digest and are counted by cause.
