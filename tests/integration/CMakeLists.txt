@@ -80,18 +80,29 @@ endif()
 # Asynchronous runs that fail safe (issue 11): one process per component starts calmly.
 if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
-  # Failsafes: stale commands -> hover and resume; stale payload -> the controller stops
-  # commanding and says so; a restarted controller rejoins and the run goes on.
-  # Still labelled soak: with the new helicopter::PositionHold it passed every run on a machine
-  # that kept real time (0.008-0.058 m in the last 0.5 s of the hold, bound 0.1 m), but on
-  # 2026-12-17, at load averages of 11-46 from other stress runs, it failed in more than half
-  # of the runs: the helicopters' and the cable's processes fall behind real time and their
-  # hook coupling breaks down (hook forces up to 85 N before the stop). Not reliable enough
-  # for the default set until the async physics coupling copes with starvation (issue 11).
-  tandem_add_it(async.failsafe_three_processes_cyclonedds TIMEOUT 180 LABELS soak
-                COMMAND ${it_dir}/async_failsafe.sh cyclonedds)
+  # Failsafes: stale commands -> hover and resume; stale vehicle and payload states -> the
+  # controller stops commanding and says so; a restarted controller rejoins and the run goes on.
+  # The physics (both helicopters and the cable) in one process, as an async deployment should
+  # keep it (deploy/physics-process.json, README "Asynchronous runs").
+  tandem_add_it(async.failsafe_physics_process_cyclonedds TIMEOUT 180
+                COMMAND ${it_dir}/async_failsafe.sh cyclonedds physics)
+  # Both run under SCHED_RR (raise_priority, tests/integration/lib.sh): an async run is a
+  # real-time program, and on this shared 2-core VM nice does not help (autogroups).
+  # The same with the helicopters and the cable in two processes: the stiff hook spring then
+  # couples two processes across DDS at 1 kHz in real time, which only holds while both keep
+  # real time. Soak: at normal priority it passed 17 of 35 runs at load averages 11-46
+  # (session 5: the two processes fell behind real time and their hook coupling broke down,
+  # hook forces up to 85 N before the stop). Under SCHED_RR it passed 12 of 12 at load averages
+  # 23-26 (2026-12-17), but with hook forces of 2.6-10.2 N before the stop where the one-process
+  # layout had 2.2-2.5 N in every run: the coupling still depends on the scheduler. An async
+  # deployment should not split them (README, deploy/README.md); the warning says so.
+  tandem_add_it(async.failsafe_split_physics_cyclonedds TIMEOUT 180 LABELS soak
+                COMMAND ${it_dir}/async_failsafe.sh cyclonedds split)
   # Malformed tracks played by a roster member change no digest and are counted by cause.
   tandem_add_it(tracks.flood_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/track_flood.sh cyclonedds)
+  # Live tracks are async-only: a lock-step run ignores live single updates (its digests equal
+  # the clean run's) and says so.
+  tandem_add_it(tracks.live_ignored_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/live_tracks_lockstep.sh cyclonedds)
 endif()
 
 # An outside application injects an obstacle into an async run on the other vendor (issue 11):
