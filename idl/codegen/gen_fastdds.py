@@ -58,6 +58,8 @@ KNOB_SPEC = {
     "reliable_writer_heartbeat_period_ns": (int, (1_000_000, 10_000_000_000), "reliable_writer_qos().times.heartbeatPeriod"),
     "data_sharing": (str, {"off", "automatic"}, "DataWriter/DataReader data_sharing()"),
     "intraprocess_delivery": (str, {"off", "user_data_only", "full"}, "library_settings().intraprocess_delivery"),
+    "secured_intraprocess_delivery": (str, {"off", "user_data_only", "full"},
+                                      "library_settings().intraprocess_delivery once the process has a secured participant"),
     "initial_peer_participant_ids": (int, (1, 120), "UDPv4 maxInitialPeersRange: ports of participant ids 0..N-1 per peer"),
     "udp_send_buffer_bytes": (int, (0, 64 << 20), "UDPv4 sendBufferSize (0 = system default)"),
     "udp_receive_buffer_bytes": (int, (0, 64 << 20), "UDPv4 receiveBufferSize (0 = system default)"),
@@ -105,6 +107,9 @@ def load_knobs(path: str) -> dict:
     return knobs
 
 
+INTRAPROCESS = {"off": "Off", "user_data_only": "UserDataOnly", "full": "Full"}
+
+
 def emit_knobs(knobs: dict, knobs_path: str) -> str:
     rel = knobs_path
     marker = os.sep + "qos" + os.sep
@@ -127,6 +132,7 @@ def emit_knobs(knobs: dict, knobs_path: str) -> str:
         "  int64_t reliable_writer_heartbeat_period_ns;",
         "  DataSharing data_sharing;",
         "  Intraprocess intraprocess_delivery;",
+        "  Intraprocess secured_intraprocess_delivery;",
         "  uint32_t initial_peer_participant_ids;",
         "  uint32_t udp_send_buffer_bytes;",
         "  uint32_t udp_receive_buffer_bytes;",
@@ -140,7 +146,8 @@ def emit_knobs(knobs: dict, knobs_path: str) -> str:
         "    PublishMode::" + {"synchronous": "Synchronous", "asynchronous": "Asynchronous"}[knobs["publish_mode"]] + ",",
         f"    {knobs['reliable_writer_heartbeat_period_ns']},",
         "    DataSharing::" + {"off": "Off", "automatic": "Automatic"}[knobs["data_sharing"]] + ",",
-        "    Intraprocess::" + {"off": "Off", "user_data_only": "UserDataOnly", "full": "Full"}[knobs["intraprocess_delivery"]] + ",",
+        "    Intraprocess::" + INTRAPROCESS[knobs["intraprocess_delivery"]] + ",",
+        "    Intraprocess::" + INTRAPROCESS[knobs["secured_intraprocess_delivery"]] + ",",
         f"    {knobs['initial_peer_participant_ids']}u,",
         f"    {knobs['udp_send_buffer_bytes']}u,",
         f"    {knobs['udp_receive_buffer_bytes']}u,",

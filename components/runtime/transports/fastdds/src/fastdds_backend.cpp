@@ -85,6 +85,19 @@ eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string& address, uint
   return loc;
 }
 
+// Fast DDS's intraprocess delivery is a library setting: one value for the whole process.
+void set_intraprocess_delivery(fastdds_gen::Intraprocess mode) {
+  eprosima::fastrtps::LibrarySettingsAttributes settings;
+  switch (mode) {
+    case fastdds_gen::Intraprocess::Off: settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF; break;
+    case fastdds_gen::Intraprocess::UserDataOnly:
+      settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_USER_DATA_ONLY;
+      break;
+    case fastdds_gen::Intraprocess::Full: settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_FULL; break;
+  }
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+}
+
 }  // namespace
 
 void init_fastdds_once() {
@@ -103,15 +116,7 @@ void init_fastdds_once() {
     // Fast DDS reads its XML lazily; with the environment cleaned this loads nothing and marks
     // the profiles as loaded, so no later call can pick a file up.
     factory->load_profiles();
-    eprosima::fastrtps::LibrarySettingsAttributes settings;
-    switch (kFastKnobs.intraprocess_delivery) {
-      case fastdds_gen::Intraprocess::Off: settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF; break;
-      case fastdds_gen::Intraprocess::UserDataOnly:
-        settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_USER_DATA_ONLY;
-        break;
-      case fastdds_gen::Intraprocess::Full: settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_FULL; break;
-    }
-    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+    set_intraprocess_delivery(kFastKnobs.intraprocess_delivery);
     dds::Log::SetVerbosity(dds::Log::Error);
   });
 }
@@ -442,7 +447,14 @@ class FastParticipant final : public Participant {
     pq.transport().use_builtin_transports = false;  // no SHM, no unpinned default UDPv4
     pq.transport().user_transports.clear();
     pq.transport().user_transports.push_back(udp);
-    if (o.security) fastdds_detail::add_security_properties(pq, *o.security);
+    if (o.security) {
+      fastdds_detail::add_security_properties(pq, *o.security);
+      // Secured, the process's own endpoints talk in-process (knob secured_intraprocess_delivery,
+      // qos/vendor/fastdds.json: Fast DDS 2.9.1's receive path is too costly for a one-process
+      // run's own traffic). Library-wide, and read when endpoints match, so it is set before
+      // the first secured participant exists; tandem's processes are all secured or not at all.
+      set_intraprocess_delivery(kFastKnobs.secured_intraprocess_delivery);
+    }
 
     participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(o.domain_id, pq, nullptr,
                                                                                     dds::StatusMask::none());
