@@ -97,14 +97,8 @@ foreach(v cyclonedds fastdds)
     set_tests_properties(security.partition_attack_${v} PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
                          LABELS "security;integration" RUN_SERIAL TRUE)
     # tandem inject --secure and tandem record --secure in a secured async run (secure_tools.sh).
-    # Fast DDS 2.9.1 secured async in one process delivers next to nothing after start-up (every
-    # input stale; also with the binary before partitions), so its variant is kept under soak.
-    set(tools_label "")
-    if(v STREQUAL "fastdds")
-      set(tools_label "soak")
-    endif()
     add_test(NAME security.secure_tools_${v} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_tools.sh ${v})
     set_tests_properties(security.secure_tools_${v} PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
-                         LABELS "security;integration;recorder;${tools_label}" RUN_SERIAL TRUE)
+                         LABELS "security;integration;recorder" RUN_SERIAL TRUE)
   endif()
 endforeach()
