@@ -5,6 +5,8 @@
 # that both computed the same numbers. "RTF" is the run's own real-time factor (stepping only);
 # "total s" is the wall time of the whole command, start-up (handshakes) included.
 # Not a test: speed is measured here, never asserted. Prints the machine and its load.
+# One process on Fast DDS compares two delivery paths: unsecured through loopback, secured
+# in-process (knob secured_intraprocess_delivery, qos/vendor/fastdds.json).
 #   SECONDS: simulated seconds per run (default 10). DOMAIN: the DDS domain (default 91).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -23,6 +25,7 @@ echo
 # name | how (run/launch) | deployment (relative to the repository) | vendor
 rows=(
   "one process, Cyclone DDS|run|deploy/single-process.json|cyclonedds"
+  "one process, Fast DDS|run|deploy/single-process.json|fastdds"
   "per component, Cyclone DDS|launch|deploy/per-component.json|cyclonedds"
   "two processes, Fast DDS|launch|tests/security/two-process-fastdds.json|fastdds"
   "two processes, mixed vendors|launch|tests/security/two-process-mixed.json|cyclonedds"
