@@ -33,7 +33,9 @@ endforeach()
 # on Cyclone; on Fast DDS and mixed vendors two processes (physics | control) in the default set.
 # Fast DDS 2.9.1 secured one process per component now gets past start-up (SPDP by unicast only),
 # but still stalled mid-run once in 4 and delivered Progress out of order in 3 of ~27 runs
-# (README, "Security"): those two runs stay under soak.
+# (session 5), and in session 6, before the same-host lease change, passed 0 of 11 runs at load
+# 29-42, every one ended by "member lost" (the 2 s lease), while the unsecured run passed 3 of 4
+# beside it (README, "Security"): those two runs stay under soak.
 set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
 set(here ../tests/security)  # digest_run.sh takes deployments relative to deploy/
 set(secured_runs "")
