@@ -30,12 +30,13 @@ endforeach()
 
 # Secured lock-step runs: every component's per-step digests equal the unsecured in-process
 # reference (the integration tests' digest5s.reference_local fixture). One process per component
-# on Cyclone; on Fast DDS and mixed vendors two processes (physics | control) in the default set.
-# Fast DDS 2.9.1 secured one process per component now gets past start-up (SPDP by unicast only),
-# but still stalled mid-run once in 4 and delivered Progress out of order in 3 of ~27 runs
-# (session 5), and in session 6, before the same-host lease change, passed 0 of 11 runs at load
-# 29-42, every one ended by "member lost" (the 2 s lease), while the unsecured run passed 3 of 4
-# beside it (README, "Security"): those two runs stay under soak.
+# on every vendor and mixed, and two processes (physics | control) on Fast DDS and mixed.
+# Fast DDS 2.9.1 secured one process per component gets past start-up since SPDP goes by unicast
+# only. Session 5 saw one mid-run stall in 5 runs and a regressed Progress in 3 of ~27 (README,
+# "Security"); session 6 saw 0 of 11 at load 29-42 under the old lease rule (every run "member
+# lost"), then, with the same-host lease rule (process probe), 8 of 8 runs of each of
+# security.digest5s_per_component_fastdds and security.digest5s_mixed_vendor passed at load 5-15,
+# without a stall or a regression; so they are in the default set.
 set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
 set(here ../tests/security)  # digest_run.sh takes deployments relative to deploy/
 set(secured_runs "")
@@ -44,11 +45,11 @@ if(TANDEM_WITH_CYCLONEDDS)
 endif()
 if(TANDEM_WITH_FASTDDS)
   list(APPEND secured_runs "two_process_fastdds:launch:${here}/two-process-fastdds.json:fastdds:"
-                           "per_component_fastdds:launch:per-component.json:fastdds:soak")
+                           "per_component_fastdds:launch:per-component.json:fastdds:")
 endif()
 if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
   list(APPEND secured_runs "two_process_mixed:launch:${here}/two-process-mixed.json:cyclonedds:"
-                           "mixed_vendor:launch:mixed-vendor.json:cyclonedds:soak")
+                           "mixed_vendor:launch:mixed-vendor.json:cyclonedds:")
 endif()
 foreach(r IN LISTS secured_runs)
   string(REPLACE ":" ";" parts "${r}")
