@@ -34,7 +34,7 @@ endforeach()
 # Fast DDS 2.9.1 secured one process per component gets past start-up since SPDP goes by unicast
 # only. Session 5 saw one mid-run stall in 5 runs and a regressed Progress in 3 of ~27 (README,
 # "Security"); session 6 saw 0 of 11 at load 29-42 under the old lease rule (every run "member
-# lost"), then, with the same-host lease rule (process probe), 8 of 8 runs of each of
+# lost"), then, with the same-host lease rule (process probe), 9 of 9 runs of each of
 # security.digest5s_per_component_fastdds and security.digest5s_mixed_vendor passed at load 5-15,
 # without a stall or a regression; so they are in the default set.
 set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
