@@ -30,10 +30,13 @@ endforeach()
 
 # Secured lock-step runs: every component's per-step digests equal the unsecured in-process
 # reference (the integration tests' digest5s.reference_local fixture). One process per component
-# on Cyclone; on Fast DDS and mixed vendors two processes (physics | control) in the default set.
-# Fast DDS 2.9.1 secured one process per component now gets past start-up (SPDP by unicast only),
-# but still stalled mid-run once in 4 and delivered Progress out of order in 3 of ~27 runs
-# (README, "Security"): those two runs stay under soak.
+# on every vendor and mixed, and two processes (physics | control) on Fast DDS and mixed.
+# Fast DDS 2.9.1 secured one process per component gets past start-up since SPDP goes by unicast
+# only. Session 5 saw one mid-run stall in 5 runs and a regressed Progress in 3 of ~27 (README,
+# "Security"); session 6 saw 0 of 11 at load 29-42 under the old lease rule (every run "member
+# lost"), then, with the same-host lease rule (process probe), 9 of 9 runs of each of
+# security.digest5s_per_component_fastdds and security.digest5s_mixed_vendor passed at load 5-15,
+# without a stall or a regression; so they are in the default set.
 set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
 set(here ../tests/security)  # digest_run.sh takes deployments relative to deploy/
 set(secured_runs "")
@@ -42,11 +45,11 @@ if(TANDEM_WITH_CYCLONEDDS)
 endif()
 if(TANDEM_WITH_FASTDDS)
   list(APPEND secured_runs "two_process_fastdds:launch:${here}/two-process-fastdds.json:fastdds:"
-                           "per_component_fastdds:launch:per-component.json:fastdds:soak")
+                           "per_component_fastdds:launch:per-component.json:fastdds:")
 endif()
 if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
   list(APPEND secured_runs "two_process_mixed:launch:${here}/two-process-mixed.json:cyclonedds:"
-                           "mixed_vendor:launch:mixed-vendor.json:cyclonedds:soak")
+                           "mixed_vendor:launch:mixed-vendor.json:cyclonedds:")
 endif()
 foreach(r IN LISTS secured_runs)
   string(REPLACE ":" ";" parts "${r}")
@@ -97,8 +100,10 @@ foreach(v cyclonedds fastdds)
     set_tests_properties(security.partition_attack_${v} PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
                          LABELS "security;integration" RUN_SERIAL TRUE)
     # tandem inject --secure and tandem record --secure in a secured async run (secure_tools.sh).
-    # Fast DDS 2.9.1 secured async in one process delivers next to nothing after start-up (every
-    # input stale; also with the binary before partitions), so its variant is kept under soak.
+    # Fast DDS: since the secured process delivers in-process (secured_intraprocess_delivery) the
+    # run detects the injected obstacle (10 of 10 runs, load 5-36), but the separate recorder,
+    # which decodes every sample, kept 85 to 25,080 vehicle states of about 32,000 (7 of 10 runs
+    # reached the test's 1,000; 188 and 25,080 at the same load 8), so its variant stays under soak.
     set(tools_label "")
     if(v STREQUAL "fastdds")
       set(tools_label "soak")
