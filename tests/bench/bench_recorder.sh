@@ -10,12 +10,9 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 tandem="${TANDEM:-${TANDEM_BUILD_DIR:-$repo/build}/components/app/tandem}"
 work="$(mktemp -d /tmp/tandem-bench-rec.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
-# A domain no concurrent test uses (the lock files of tests/support/test_domain.cpp).
-for d in $(seq 10 209); do
-  exec {lockfd}>"/tmp/tandem-test-domain-$d.lock"
-  if flock -n "$lockfd"; then domain=$d; break; fi
-  exec {lockfd}>&-
-done
+source "$repo/tests/support/test_domain.sh"  # a domain no concurrent test or benchmark uses
+acquire_domain
+domain="$DOMAIN"
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cpus; load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 run() {
   local name="$1"; shift

@@ -7,12 +7,19 @@
 # Not a test: speed is measured here, never asserted. Prints the machine and its load.
 # One process on Fast DDS compares two delivery paths: unsecured through loopback, secured
 # in-process (knob secured_intraprocess_delivery, qos/vendor/fastdds.json).
-#   SECONDS: simulated seconds per run (default 10). DOMAIN: the DDS domain (default 91).
+#   SECONDS: simulated seconds per run (default 10). DOMAIN: the DDS domain (default: the
+#   first free one, by the tests' domain locks).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 seconds="${1:-10}"
 tandem="${2:-$repo/build/components/app/tandem}"
-domain="${DOMAIN:-91}"
+if [ -n "${DOMAIN:-}" ]; then
+  domain="$DOMAIN"
+else
+  source "$repo/tests/support/test_domain.sh"  # a domain no concurrent test or benchmark uses
+  acquire_domain
+  domain="$DOMAIN"
+fi
 [ -x "$tandem" ] || { echo "bench_security: no executable at $tandem (build first: ./deploy/build.sh)" >&2; exit 2; }
 work="$(mktemp -d /tmp/tandem-bench-sec.XXXXXX)"
 trap 'rm -rf "$work"' EXIT

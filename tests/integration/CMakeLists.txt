@@ -75,6 +75,9 @@ if(TANDEM_WITH_CYCLONEDDS)
 endif()
 if(TANDEM_WITH_FASTDDS)
   tandem_add_it(abort.kill_member_fastdds TIMEOUT 120 COMMAND ${it_dir}/kill_member.sh fastdds)
+  # The same on Fast DDS, whose resource-limit rules differ (the reader that counts the ignored
+  # tracks once asked for more than Fast DDS accepts, and every lock-step controller failed).
+  tandem_add_it(tracks.live_ignored_lockstep_fastdds TIMEOUT 180 COMMAND ${it_dir}/live_tracks_lockstep.sh fastdds)
 endif()
 
 # Asynchronous runs that fail safe (issue 11): one process per component starts calmly.

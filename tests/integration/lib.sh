@@ -22,20 +22,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# The same lock files as tests/support/test_domain.cpp, so C++ and shell tests never share a
-# domain; the lock is held until this shell exits.
-acquire_domain() {
-  for d in $(seq 10 209); do
-    exec {lockfd}>"/tmp/tandem-test-domain-$d.lock"
-    if flock -n "$lockfd"; then
-      DOMAIN=$d
-      return 0
-    fi
-    exec {lockfd}>&-
-  done
-  echo "no free test domain" >&2
-  exit 1
-}
+source "$(dirname "${BASH_SOURCE[0]}")/../support/test_domain.sh"
 
 # raise_priority: an async (wall-clock paced) run is a real-time program: at 1 kHz its processes
 # must get the CPU when their step is due, which a deployment arranges with a real-time

@@ -18,7 +18,7 @@ run() {  # run NAME
     >"$WORK/$1.txt" 2>&1 || { cat "$WORK/$1.txt"; fail "$1 run failed"; }
 }
 run clean
-grep -q "ignored .* live single track updates" "$WORK/clean.txt" && fail "the clean run reports live updates: $(cat "$WORK/clean.txt")"
+grep -q "ignored .* live tracks" "$WORK/clean.txt" && fail "the clean run reports live updates: $(cat "$WORK/clean.txt")"
 "$TANDEM" inject --pattern --source-id 7 --position 6,0.5,1.5 --velocity 0,0,0 --extent 0.2,0.2,0.2 --rate-hz 50 \
   --for-s 120 --valid-s 0.5 --dds "$dds" --domain "$DOMAIN" >"$WORK/inject.txt" 2>&1 &
 inj=$!; PIDS+=("$inj")
@@ -26,9 +26,9 @@ sleep 1  # the injector is up and publishing before the run starts
 run live
 kill "$inj" 2>/dev/null || true
 compare_digests "$WORK/runs/clean" "$WORK/runs/live"
-line=$(grep "ignored .* live single track updates" "$WORK/live.txt") || { cat "$WORK/live.txt" "$WORK/inject.txt"; fail "the run did not say it ignored the live updates"; }
+line=$(grep "ignored .* live tracks" "$WORK/live.txt") || { cat "$WORK/live.txt" "$WORK/inject.txt"; fail "the run did not say it ignored the live updates"; }
 echo "$line"
-[[ "$line" =~ ignored\ ([0-9]+)\ live.*\(sources\ 7\) ]] && [ "${BASH_REMATCH[1]}" -gt 0 ] || fail "unexpected report: $line"
+[[ "$line" =~ ignored\ ([0-9]+)\ live\ tracks.*\(sources\ 7\) ]] && [ "${BASH_REMATCH[1]}" -gt 0 ] || fail "unexpected report: $line"
 python3 - "$WORK/runs/live/summary.json" <<'PY' || fail "summary check"
 import json, sys
 s = json.load(open(sys.argv[1]))

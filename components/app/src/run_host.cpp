@@ -141,54 +141,34 @@ recorder::TopicKeyCounts written_counts(const runtime::Executor& exec, const Dep
 /// file played at its steps (a track_player: `tandem inject --lockstep FILE`), because a live
 /// sample has no step, and reading it would make the run's digests depend on when it arrived.
 /// The controller's process of a lock-step run reads the live single updates
-/// (tandem/obstacle_track, which only outside sources write) to count them, never to use them,
-/// so that the run says it ignored them instead of dropping them silently. A thread of its own
-/// takes them every 10 ms while the run lasts: their lifespan (0.5 s) would expire samples
-/// between the executor's progress reports.
+/// (tandem/obstacle_track, which only outside sources write) once the run has ended, never to
+/// use them, so that the run says it ignored them instead of dropping them silently. The
+/// topic's QoS keeps the latest update of every (source, track) and is transient-local, so the
+/// tracks of the whole run are still there at the end.
 class IgnoredLiveTracks {
  public:
   IgnoredLiveTracks(transport::Participant& participant, const transport::QosProfiles& profiles)
-      : reader_(participant.create_reader<msg::ObstacleTrack>("tandem/obstacle_track", reader_qos(profiles))),
-        poller_([this](std::stop_token stop) {
-          while (!stop.stop_requested()) {
-            poll();
-            std::this_thread::sleep_for(std::chrono::milliseconds(10));
-          }
-          poll();
-        }) {}
-  /// Stops counting; empty when none came.
+      : reader_(participant.create_reader<msg::ObstacleTrack>(
+            "tandem/obstacle_track",
+            transport::default_topic_table().qos("tandem/obstacle_track", transport::RunMode::Async, profiles))) {}
+  /// What was ignored; empty when no live track came.
   std::string finish() {
-    poller_.request_stop();
-    poller_.join();
-    if (samples_ == 0) return {};
+    std::set<std::pair<uint32_t, uint32_t>> tracks;
+    std::set<uint32_t> sources;
+    reader_.take_each([&](const msg::ObstacleTrack& t) {
+      tracks.insert({t.source_id, t.track_id});
+      sources.insert(t.source_id);
+    });
+    if (tracks.empty()) return {};
     std::string ids;
-    for (uint32_t id : sources_) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
-    return "ignored " + std::to_string(samples_) + " live single track updates on tandem/obstacle_track (sources " + ids +
+    for (uint32_t id : sources) ids += (ids.empty() ? "" : ", ") + std::to_string(id);
+    return "ignored " + std::to_string(tracks.size()) + " live tracks on tandem/obstacle_track (sources " + ids +
            "): a lock-step run does not read live tracks (they would make it irreproducible); play them from a "
            "file at the run's steps with `tandem inject --lockstep FILE`, or run async";
   }
 
  private:
-  static transport::QosProfile reader_qos(const transport::QosProfiles& profiles) {
-    // The QoS the live writers use (tandem inject, outside clients), with room for every
-    // update between two takes.
-    transport::QosProfile q =
-        transport::default_topic_table().qos("tandem/obstacle_track", transport::RunMode::Async, profiles);
-    q.history_depth = 1000;
-    q.durability_service_depth = 1000;
-    q.max_samples_per_instance = 1000;
-    return q;
-  }
-  void poll() {
-    reader_.take_each([this](const msg::ObstacleTrack& t) {
-      ++samples_;
-      sources_.insert(t.source_id);
-    });
-  }
   transport::Reader<msg::ObstacleTrack> reader_;
-  uint64_t samples_ = 0;  // the poller's until finish() has joined it
-  std::set<uint32_t> sources_;
-  std::jthread poller_;
 };
 
 fs::path recording_file(const RunArgs& a, const fs::path& run_dir) {

@@ -32,8 +32,8 @@ namespace tandem::app {
 namespace {
 
 constexpr const char* kColumnsHelp = R"(Live tracks are for async runs only: a lock-step run does not read them (a live sample has no
-step, so its digests would depend on when it arrived) and says so ("ignored N live single track
-updates"). For outside tracks in a lock-step run, play a file at the run's steps: --lockstep FILE.
+step, so its digests would depend on when it arrived) and says so at its end ("ignored N live
+tracks"). For outside tracks in a lock-step run, play a file at the run's steps: --lockstep FILE.
 
 Track files: one observation per line, CSV or JSON lines (a line starting with '{' is JSON);
 blank lines and '#' comments are skipped; an optional CSV header line must name the columns:
