@@ -16,8 +16,8 @@ set(sec_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR
 foreach(vendor cyclonedds fastdds)
   if((vendor STREQUAL "cyclonedds" AND TANDEM_WITH_CYCLONEDDS) OR (vendor STREQUAL "fastdds" AND TANDEM_WITH_FASTDDS))
     # On Cyclone a secured 2 s lock-step run (one process per component) shares the domain
-    # (RUN=1); Fast DDS 2.9.1 secured does not complete that deployment (README, "Security"), so
-    # its attack test uses the probes alone.
+    # (RUN=1); on Fast DDS the attack test uses the probes alone: with RUN=1 it passed 1 of 2 on
+    # 2026-12-17 (load 3-5; the other run hung for more than 9 minutes, not analysed).
     set(run 0)
     if(vendor STREQUAL "cyclonedds")
       set(run 1)
