@@ -32,19 +32,16 @@ std::vector<runtime::RosterMember> Deployment::roster() const {
   return r;
 }
 
-const ProcessSpec& Deployment::run_owner() const {
-  const std::string& first = components.front().name;
+const ProcessSpec& Deployment::process_of(const std::string& component) const {
   for (const auto& p : processes)
-    if (std::find(p.components.begin(), p.components.end(), first) != p.components.end()) return p;
-  throw ConfigError(file + ": component '" + first + "' is in no process");
+    if (std::find(p.components.begin(), p.components.end(), component) != p.components.end()) return p;
+  throw ConfigError(file + ": component '" + component + "' is in no process");
 }
 
+const ProcessSpec& Deployment::run_owner() const { return process_of(components.front().name); }
+
 std::string async_hook_coupling_warning(const Deployment& d) {
-  const auto process_of = [&d](const std::string& component) -> std::string {
-    for (const auto& p : d.processes)
-      if (std::find(p.components.begin(), p.components.end(), component) != p.components.end()) return p.name;
-    return {};
-  };
+  const auto process_of = [&d](const std::string& component) { return d.process_of(component).name; };
   std::string split;
   for (const auto& cable : d.components) {
     if (cable.kind != "cable") continue;

@@ -54,6 +54,9 @@ struct Deployment {
   /// The processes placed on `host` (every process when `host` is empty).
   std::vector<const ProcessSpec*> processes_on(const std::string& host) const;
   std::vector<runtime::RosterMember> roster() const;
+  /// The process that hosts `component` (error naming the file if none: a loaded deployment
+  /// places every component in exactly one).
+  const ProcessSpec& process_of(const std::string& component) const;
   /// The process that publishes RunConfig: the one hosting the first component (id 1).
   const ProcessSpec& run_owner() const;
 };

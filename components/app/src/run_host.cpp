@@ -232,10 +232,12 @@ int run_here(const RunArgs& a) {
     }
     const uint64_t run_id = a.run_id.value_or(config_run_id(scenario, domain));
     if (!proc->host.empty()) check_host_is_here(deploy, proc->host);
+    const auto hosts_kind = [&](const std::string& kind) {
+      return std::any_of(proc->components.begin(), proc->components.end(),
+                         [&](const std::string& c) { return deploy.component(c).kind == kind; });
+    };
     // Said once per run: by the process that hosts the cable.
-    const bool hosts_cable = std::any_of(proc->components.begin(), proc->components.end(),
-                                         [&](const std::string& c) { return deploy.component(c).kind == "cable"; });
-    if (mode == transport::RunMode::Async && hosts_cable) {
+    if (mode == transport::RunMode::Async && hosts_kind("cable")) {
       const std::string w = async_hook_coupling_warning(deploy);
       if (!w.empty()) std::cerr << pfx << "warning: " << w << "\n";
     }
@@ -272,9 +274,7 @@ int run_here(const RunArgs& a) {
     ProgressDisplay display(pfx + scenario.name, a.progress);
     ro.on_progress = [&display](runtime::Step done, uint64_t total, double wall_s) { display.update(done, total, wall_s); };
     std::optional<IgnoredLiveTracks> ignored_live_tracks;
-    const bool hosts_controller = std::any_of(proc->components.begin(), proc->components.end(),
-                                              [&](const std::string& c) { return deploy.component(c).kind == "controller"; });
-    if (mode == transport::RunMode::Lockstep && hosts_controller) ignored_live_tracks.emplace(*participant, qos_profiles);
+    if (mode == transport::RunMode::Lockstep && hosts_kind("controller")) ignored_live_tracks.emplace(*participant, qos_profiles);
 
     runtime::Executor exec(*participant, qos, deploy.roster(), ro);
     Monitor* monitor = nullptr;
