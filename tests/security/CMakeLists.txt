@@ -15,15 +15,11 @@ target_link_libraries(security_probe PRIVATE tandem_app CLI11::CLI11)
 set(sec_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};SECURITY_PROBE=$<TARGET_FILE:security_probe>")
 foreach(vendor cyclonedds fastdds)
   if((vendor STREQUAL "cyclonedds" AND TANDEM_WITH_CYCLONEDDS) OR (vendor STREQUAL "fastdds" AND TANDEM_WITH_FASTDDS))
-    # On Cyclone a secured 2 s lock-step run (one process per component) shares the domain
-    # (RUN=1); on Fast DDS the attack test uses the probes alone: with RUN=1 it passed 1 of 2 on
-    # 2026-12-17 (load 3-5; the other run hung for more than 9 minutes, not analysed).
-    set(run 0)
-    if(vendor STREQUAL "cyclonedds")
-      set(run 1)
-    endif()
+    # A secured 2 s lock-step run (one process per component) shares the domain (RUN=1). On Fast
+    # DDS one of two such runs hung past 9 minutes in session 6 (not reproduced since: 28 of 28
+    # passed at load 7-11, 2026-12-17); every wait of the test is now bounded and names its party.
     add_test(NAME security.attacks_${vendor} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/attacks.sh ${vendor})
-    set_tests_properties(security.attacks_${vendor} PROPERTIES ENVIRONMENT "${sec_env};RUN=${run}" TIMEOUT 600
+    set_tests_properties(security.attacks_${vendor} PROPERTIES ENVIRONMENT "${sec_env};RUN=1" TIMEOUT 600
                          LABELS "security;integration" RUN_SERIAL TRUE)
   endif()
 endforeach()
@@ -100,16 +96,8 @@ foreach(v cyclonedds fastdds)
     set_tests_properties(security.partition_attack_${v} PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
                          LABELS "security;integration" RUN_SERIAL TRUE)
     # tandem inject --secure and tandem record --secure in a secured async run (secure_tools.sh).
-    # Fast DDS: since the secured process delivers in-process (secured_intraprocess_delivery) the
-    # run detects the injected obstacle (10 of 10 runs, load 5-36), but the separate recorder,
-    # which decodes every sample, kept 85 to 25,080 vehicle states of about 32,000 (7 of 10 runs
-    # reached the test's 1,000; 188 and 25,080 at the same load 8), so its variant stays under soak.
-    set(tools_label "")
-    if(v STREQUAL "fastdds")
-      set(tools_label "soak")
-    endif()
     add_test(NAME security.secure_tools_${v} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secure_tools.sh ${v})
     set_tests_properties(security.secure_tools_${v} PROPERTIES ENVIRONMENT "${sec_env}" TIMEOUT 600
-                         LABELS "security;integration;recorder;${tools_label}" RUN_SERIAL TRUE)
+                         LABELS "security;integration;recorder" RUN_SERIAL TRUE)
   endif()
 endforeach()

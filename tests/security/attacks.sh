@@ -33,7 +33,7 @@ start recorder sub $(sec tandem-recorder) --report 20
 start plain sub
 
 if [ "${RUN:-0}" = 1 ]; then
-  "$TANDEM" launch "$SRC/deploy/per-component.json" --scenario "$SRC/scenarios/figure-eight.json" --dds "$vendor" \
+  timeout 300 "$TANDEM" launch "$SRC/deploy/per-component.json" --scenario "$SRC/scenarios/figure-eight.json" --dds "$vendor" \
     --domain "$DOMAIN" --duration-s 2 --runs-dir "$WORK/runs" --name run --no-progress --secure "$WORK/pki" \
     >"$WORK/launch.log" 2>&1 || { cat "$WORK/launch.log"; fail "secured lock-step run failed"; }
   echo "secured lock-step run: $(grep -m1 'done:' "$WORK/launch.log")"
@@ -60,7 +60,7 @@ grep -q "RESULT writer=refused" "$WORK/noperm2.out" || { cat "$WORK/noperm2.out"
 echo "4. refused: $(grep -m1 -o 'writer=refused.*' "$WORK/noperm1.out" | cut -c1-160)"
 
 for n in x_cmd x_trk rogue ctl ext1 recorder plain; do stop $n; done
-wait
+for n in x_cmd x_trk rogue ctl ext1 recorder plain; do finish $n 60; done
 for n in x_cmd x_trk rogue ctl ext1; do grep -q '^RESULT writer=created' "$WORK/$n.out" || { cat "$WORK/$n.out" "$WORK/$n.err"; fail "$n"; }; done
 
 # 1. the unauthenticated reader: no sample of the secured side on any topic (it does hear the

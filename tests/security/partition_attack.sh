@@ -59,7 +59,11 @@ for a in "${attacks[@]}"; do
   read -r name _ <<<"$a"
   stop "$name"
 done
-wait
+for n in heli1 heli2 reader; do finish "$n" 60; done
+for a in "${attacks[@]}"; do
+  read -r name _ <<<"$a"
+  finish "$name" 60
+done
 
 [ "$(delivered 1)" = 20 ] && [ "$(delivered 2)" = 20 ] ||
   fail "the owners' states did not all arrive: heli1 $(delivered 1) of 20, heli2 $(delivered 2) of 20"
@@ -81,3 +85,9 @@ for a in "${attacks[@]}"; do
 done
 # heli1's identity must be refused locally in every partition but its own (its permissions).
 [ "$refused" -ge 4 ] || fail "only $refused of the 4 attacks with heli1's identity were refused at writer creation"
+# The vendor's own log of a refusal goes to stderr: stdout holds the probe's lines alone.
+for a in "${attacks[@]}"; do
+  read -r name _ <<<"$a"
+  bad=$(grep -cvE '^(WRITING|RESULT )' "$WORK/$name.out" || true)
+  [ "$bad" = 0 ] || { cat "$WORK/$name.out"; fail "$name: $bad lines on stdout that are not the probe's (vendor log?)"; }
+done

@@ -75,7 +75,10 @@ def n(topic):
     m = re.search(r"^\s*" + re.escape(topic) + r"\s+(\d+)", text, re.M)
     return int(m.group(1)) if m else 0
 vs, tr = n("tandem/vehicle_state"), n("tandem/obstacle_tracks")
-print(f"secured recording: {vs} vehicle states, {tr} obstacle track sets")
-assert vs > 1000, f"{vs} vehicle states"
+written = 2 * 16 * 1000  # two vehicles, 16 s at 1 kHz
+print(f"secured recording: {vs} vehicle states ({100 * vs / written:.1f} % of {written}), {tr} obstacle track sets")
+# Best effort: a loaded machine may lose some, but the recorder must not fall behind for good
+# (before its readers ran deep and without lifespan it kept 85 to 25,080 on Fast DDS).
+assert vs >= written // 2, f"{vs} vehicle states, fewer than half of {written}"
 assert tr > 0, "no obstacle track set"
 PY

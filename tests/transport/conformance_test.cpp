@@ -18,6 +18,7 @@
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/qos_rules.hpp"
+#include "tandem/transport/topics.hpp"
 #include "transport_test_util.hpp"
 
 namespace tandem::test {
@@ -439,6 +440,61 @@ TEST_P(Conformance, LifespanExpiresUntakenSamples) {
   for (uint64_t i = 1; i <= 3; ++i) w.write(vehicle_sample(21, i, 1));
   std::this_thread::sleep_for(700ms);
   EXPECT_TRUE(r.take().empty()) << "samples older than their lifespan were delivered";
+}
+
+// The async State profile keeps one sample per instance; a recorder's reader of it
+// (transport::recording_reader_qos) keeps every sample that arrived while it did not take. The
+// writer's lifespan is lifted here so that only the history decides (the next test is lifespan).
+QosProfile async_state_qos() {
+  return transport::default_topic_table().qos("tandem/vehicle_state", transport::RunMode::Async,
+                                              transport::default_qos_profiles());
+}
+
+TEST_P(Conformance, RecordingReaderKeepsTheBurstADepthOneReaderOverwrites) {
+  QosProfile q = async_state_qos();
+  ASSERT_EQ(q.history_depth, 1) << "the async State profile changed: this test needs a depth-1 stream";
+  q.lifespan_ns = transport::kInfiniteNs;
+  auto pw = participant("burst_writer");
+  auto pr = participant("burst_readers");
+  const std::string topic = unique_topic("s");
+  auto plain = pr->create_reader<VehicleState>(topic, q);
+  auto deep = pr->create_reader<VehicleState>(topic, transport::recording_reader_qos(q, 1000));
+  auto w = pw->create_writer<VehicleState>(topic, q);
+  ASSERT_TRUE(wait_until([&] { return w.status().matched_readers >= 2 && deep.status().matched_writers >= 1; }, 10s))
+      << "the recording reader's QoS must still match the profile's writer";
+  constexpr uint64_t kBurst = 200;
+  for (uint64_t i = 0; i < kBurst; ++i) w.write(vehicle_sample(31, i, 1));
+  std::this_thread::sleep_for(100ms);  // neither reader takes while the burst arrives
+  const std::vector<VehicleState> got = take_until(deep, kBurst, 5s);
+  ASSERT_EQ(got.size(), kBurst) << "the recording reader lost samples of an untaken burst";
+  for (uint64_t i = 0; i < kBurst; ++i) ASSERT_EQ(got[i].header.step, i) << "out of order at " << i;
+  const std::vector<VehicleState> newest = take_until(plain, 1, 5s);
+  ASSERT_EQ(newest.size(), 1u) << "the control: a depth-1 reader keeps the newest sample only";
+  EXPECT_EQ(newest[0].header.step, kBurst - 1);
+}
+
+// Who applies a lifespan differs: Fast DDS 2.9 (on arrival) and the local backend (at take)
+// expire a sample by the reader's own lifespan, so a recorder's reader keeps what the writer's
+// 100 ms lifespan would drop; Cyclone 0.10 by the writer's, so there a recorder more than a
+// lifespan behind loses the sample whatever its reader says.
+TEST_P(Conformance, RecordingReaderLifespanIsTheReadersExceptOnCyclone) {
+  const QosProfile q = async_state_qos();
+  ASSERT_LT(q.lifespan_ns, 200'000'000) << "the async State profile's lifespan changed";
+  auto pw = participant("late_writer");
+  auto pr = participant("late_readers");
+  const std::string topic = unique_topic("s");
+  auto plain = pr->create_reader<VehicleState>(topic, q);
+  auto deep = pr->create_reader<VehicleState>(topic, transport::recording_reader_qos(q, 1000));
+  auto w = pw->create_writer<VehicleState>(topic, q);
+  ASSERT_TRUE(wait_until([&] { return w.status().matched_readers >= 2 && deep.status().matched_writers >= 1; }, 10s));
+  for (uint64_t i = 0; i < 20; ++i) w.write(vehicle_sample(32, i, 1));
+  std::this_thread::sleep_for(std::chrono::nanoseconds(q.lifespan_ns) + 300ms);
+  EXPECT_TRUE(plain.take().empty()) << "a sample older than the profile's lifespan was delivered";
+  const std::size_t kept = deep.take().size();
+  if (GetParam() == Vendor::CycloneDds)
+    EXPECT_EQ(kept, 0u) << "Cyclone: the writer's lifespan should expire the samples in every reader";
+  else
+    EXPECT_EQ(kept, 20u) << "the recording reader (infinite lifespan) should keep every sample";
 }
 
 TEST_P(Conformance, InconsistentQosIsRefusedAtCreation) {

@@ -20,6 +20,10 @@ namespace tandem::app {
 
 namespace {
 
+/// [samples per instance] ~1 s of a 1 kHz stream: how far the recorder may fall behind (a
+/// loaded machine, a secured participant decrypting every sample) before the oldest is lost.
+constexpr int32_t kRecordDepthPerInstance = 1000;
+
 volatile sig_atomic_t g_record_stop = 0;
 void on_record_signal(int sig) { g_record_stop = sig; }
 
@@ -64,13 +68,11 @@ int record(const RecordArgs& a) {
   recorder::RawRecorder rec(cfg, table, profiles);
   std::vector<std::unique_ptr<transport::ErasedReader>> readers;
   for (const auto& t : rec.topics()) {
-    transport::QosProfile q = table.qos(t.info->name, cfg.mode, profiles);
-    // Progress keeps only the latest sample per member; the file should hold every batch.
-    if (t.info->name == "tandem/progress" && q.history == transport::HistoryKind::KeepLast) {
-      q.history_depth = std::max(q.history_depth, 4096);
-      q.durability_service_depth = q.history_depth;  // Fast DDS requires them equal
-      q.max_samples = q.max_samples_per_instance = transport::kUnlimited;
-    }
+    // The file should hold every sample, also of the topics whose profile keeps only the latest
+    // (async State, Progress): the readers run deep and without lifespan. Progress batches come
+    // in bursts (a window of members at once), so it gets the deepest history.
+    const int32_t depth = t.info->name == "tandem/progress" ? 4096 : kRecordDepthPerInstance;
+    transport::QosProfile q = transport::recording_reader_qos(table.qos(t.info->name, cfg.mode, profiles), depth);
     q.partitions = t.info->reader_partitions();  // every vehicle's partition (idl/topics.json)
     readers.push_back(participant->create_reader_erased(t.info->spec(), t.ops, q));
   }

@@ -2,6 +2,7 @@
 // struct onto its own API and reads its created entities back into it (for tests). A policy a
 // vendor cannot honour is an error at mapping time, never a silent default.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -54,5 +55,21 @@ struct QosProfile {
            representation == o.representation && partitions == o.partitions;
   }
 };
+
+/// A recorder's reader of a topic whose profile is `q`: it should keep every sample it receives,
+/// even while it runs behind the writers. So a KEEP_LAST history holds at least `min_depth`
+/// samples per instance (any number in all), and the lifespan is infinite: Fast DDS 2.9 applies
+/// a reader's own lifespan on arrival, so a recorder 100 ms behind an async State stream (lifespan
+/// 100 ms) would drop every sample. Neither history, resource limits nor lifespan is
+/// request-offered, so the reader still matches every writer of the profile.
+inline QosProfile recording_reader_qos(QosProfile q, int32_t min_depth) {
+  q.lifespan_ns = kInfiniteNs;
+  if (q.history == HistoryKind::KeepLast) {
+    q.history_depth = std::max(q.history_depth, min_depth);
+    q.durability_service_depth = q.history_depth;  // Fast DDS requires them equal
+    q.max_samples = q.max_samples_per_instance = kUnlimited;
+  }
+  return q;
+}
 
 }  // namespace tandem::transport

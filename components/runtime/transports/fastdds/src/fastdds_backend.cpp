@@ -21,6 +21,7 @@
 #include <fastrtps/config.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -118,6 +119,11 @@ void init_fastdds_once() {
     factory->load_profiles();
     set_intraprocess_delivery(kFastKnobs.intraprocess_delivery);
     dds::Log::SetVerbosity(dds::Log::Error);
+    // Fast DDS's default consumer prints its errors on stdout, where they interleave with what
+    // a tool prints for its caller (a probe's RESULT line was split by a security error in
+    // mid-line, and the test waiting for it timed out). Errors and warnings go to stderr.
+    dds::Log::ClearConsumers();
+    dds::Log::RegisterConsumer(std::make_unique<dds::StdoutErrConsumer>());
   });
 }
 

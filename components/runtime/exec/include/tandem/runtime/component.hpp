@@ -349,13 +349,7 @@ class PortSet {
       return;
     }
     transport::QosProfile profile = qos_(topic);
-    if (history_depth > 0 && profile.history == transport::HistoryKind::KeepLast) {
-      profile.history_depth = std::max(profile.history_depth, history_depth);
-      profile.durability_service_depth = profile.history_depth;  // Fast DDS requires them equal
-      if (profile.max_samples_per_instance != transport::kUnlimited)
-        profile.max_samples_per_instance = std::max(profile.max_samples_per_instance, history_depth);
-      if (profile.max_samples != transport::kUnlimited) profile.max_samples = transport::kUnlimited;
-    }
+    if (history_depth > 0) profile = transport::recording_reader_qos(profile, history_depth);
     auto reader = participant_.create_reader_erased(transport::TopicSpec{topic, ops.type_name}, ops,
                                                     reader_qos(topic, profile));
     auto in = topic_inputs_.emplace(topic, std::make_unique<RawTopicInput>(std::move(reader), std::move(tap))).first;
