@@ -44,3 +44,24 @@ function(tandem_dir_selected dir out)
     set(${out} FALSE PARENT_SCOPE)
   endif()
 endfunction()
+
+# tandem_fastddsgen(IDL OUT_DIR OUTPUTS_VAR COMMENT): runs Fast DDS's fastddsgen on IDL into
+# OUT_DIR and sets OUTPUTS_VAR to the four files it writes (<name>.h/.cxx and
+# <name>PubSubTypes.h/.cxx). Used by the Fast DDS backend (on its wrapped copy of the IDL) and
+# by the independent external client (on the IDL as it is).
+function(tandem_fastddsgen idl out_dir outputs_var comment)
+  find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+  get_filename_component(stem ${idl} NAME_WE)
+  set(outputs ${out_dir}/${stem}.h ${out_dir}/${stem}.cxx ${out_dir}/${stem}PubSubTypes.h ${out_dir}/${stem}PubSubTypes.cxx)
+  add_custom_command(
+    OUTPUT ${outputs}
+    # fastddsgen fails (rc 255) when the -d directory does not exist (dds-runtime.md A.1).
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
+    # No -typeobject: Cyclone rejects Fast DDS endpoints that carry one (dds-runtime.md A.2.6);
+    # no -typeros2: it changes the type names.
+    COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -d ${out_dir} ${idl}
+    DEPENDS ${idl}
+    COMMENT "${comment}"
+    VERBATIM)
+  set(${outputs_var} ${outputs} PARENT_SCOPE)
+endfunction()

@@ -12,18 +12,9 @@ if(TANDEM_WITH_FASTDDS)
   # IDL's own, as on the wire), linked to libfastrtps and libfastcdr only.
   find_package(fastcdr REQUIRED)
   find_package(fastrtps 2.9 REQUIRED)
-  find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
   set(ext_fdds_dir ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen)
-  set(ext_fdds_outputs ${ext_fdds_dir}/tandem_msgs.h ${ext_fdds_dir}/tandem_msgs.cxx
-                       ${ext_fdds_dir}/tandem_msgsPubSubTypes.h ${ext_fdds_dir}/tandem_msgsPubSubTypes.cxx)
-  add_custom_command(
-    OUTPUT ${ext_fdds_outputs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${ext_fdds_dir}
-    # No -typeobject: Cyclone rejects Fast DDS endpoints that carry one (dds-runtime.md A.2.6).
-    COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -d ${ext_fdds_dir} ${TANDEM_IDL}
-    DEPENDS ${TANDEM_IDL}
-    COMMENT "Running fastddsgen on idl/tandem_msgs.idl for the external Fast DDS client"
-    VERBATIM)
+  tandem_fastddsgen(${TANDEM_IDL} ${ext_fdds_dir} ext_fdds_outputs
+                    "Running fastddsgen on idl/tandem_msgs.idl for the external Fast DDS client")
   add_executable(fastdds_obstacle_client fastdds_obstacle_client.cpp ${ext_fdds_dir}/tandem_msgs.cxx
                  ${ext_fdds_dir}/tandem_msgsPubSubTypes.cxx)
   target_include_directories(fastdds_obstacle_client PRIVATE ${ext_fdds_dir})

@@ -8,7 +8,6 @@
 #      name ("tandem::msg::X"), and the knobs of qos/vendor/fastdds.json.
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
-find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
 # The repository root, independent of which project includes this directory.
 get_filename_component(fdds_repo_root ${CMAKE_CURRENT_SOURCE_DIR}/../../../.. ABSOLUTE)
@@ -28,20 +27,7 @@ add_custom_command(
   COMMENT "Wrapping tandem_msgs.idl in module tandem_fastdds for fastddsgen"
   VERBATIM)
 
-set(fdds_fastddsgen_outputs
-  ${fdds_fastddsgen_dir}/tandem_msgs_fastdds.h
-  ${fdds_fastddsgen_dir}/tandem_msgs_fastdds.cxx
-  ${fdds_fastddsgen_dir}/tandem_msgs_fastddsPubSubTypes.h
-  ${fdds_fastddsgen_dir}/tandem_msgs_fastddsPubSubTypes.cxx)
-add_custom_command(
-  OUTPUT ${fdds_fastddsgen_outputs}
-  # fastddsgen fails (rc 255) when the -d directory does not exist (dds-runtime.md A.1).
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${fdds_fastddsgen_dir}
-  # No -typeobject (Cyclone rejects Fast readers with it) and no -typeros2 (changes type names).
-  COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -d ${fdds_fastddsgen_dir} ${fdds_wrapped_idl}
-  DEPENDS ${fdds_wrapped_idl}
-  COMMENT "Running fastddsgen on the wrapped IDL"
-  VERBATIM)
+tandem_fastddsgen(${fdds_wrapped_idl} ${fdds_fastddsgen_dir} fdds_fastddsgen_outputs "Running fastddsgen on the wrapped IDL")
 
 set(fdds_glue_outputs
   ${fdds_glue_dir}/tandem_fastdds_convert.hpp
