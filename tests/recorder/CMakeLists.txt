@@ -26,11 +26,13 @@ if(TANDEM_NODE)
                              COMMAND ${d}/record_validate.sh launch per-component.json cyclonedds 3)
     tandem_add_recorder_test(recorder.kill_recover_cyclonedds TIMEOUT 300 COMMAND ${d}/record_kill_recover.sh cyclonedds)
     tandem_add_recorder_test(recorder.standalone_async_sigterm_cyclonedds TIMEOUT 300 COMMAND ${d}/record_signal.sh cyclonedds TERM)
+    tandem_add_recorder_test(recorder.async_per_component_cyclonedds TIMEOUT 300 COMMAND ${d}/record_async.sh cyclonedds)
   endif()
   if(TANDEM_WITH_FASTDDS)
     tandem_add_recorder_test(recorder.validate_fastdds_single_process TIMEOUT 300
                              COMMAND ${d}/record_validate.sh run single-process.json fastdds 3)
     tandem_add_recorder_test(recorder.standalone_async_sigint_fastdds TIMEOUT 300 COMMAND ${d}/record_signal.sh fastdds INT)
+    tandem_add_recorder_test(recorder.async_per_component_fastdds TIMEOUT 300 COMMAND ${d}/record_async.sh fastdds)
   endif()
   if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
     tandem_add_recorder_test(recorder.validate_mixed_vendor TIMEOUT 300

@@ -137,6 +137,37 @@ recorder::TopicKeyCounts written_counts(const runtime::Executor& exec, const Dep
   return c;
 }
 
+/// The recording's counts against the producers' (topics: those the recorder records); prints
+/// each difference and returns the exit code it asks for. Lock-step: the flow-control window
+/// holds every writer for the recorder, so the file must hold every sample, and a difference
+/// fails the run (2). Async: nothing holds a writer for the recorder, and the streams are
+/// volatile and mostly best effort, so what was sent before its readers matched, or lost on the
+/// way, is missing: the differences and the share recorded are reported, and the run stands (0).
+int check_recording_counts(const recorder::TopicKeyCounts& written, const recorder::TopicKeyCounts& recorded,
+                           const std::vector<std::string>& topics, transport::RunMode mode, const std::string& pfx) {
+  const std::vector<std::string> diffs = recorder::compare_counts(written, recorded, topics);
+  if (diffs.empty()) {
+    std::cerr << pfx << "recording complete: every producer's count per topic and key recorded\n";
+    return 0;
+  }
+  if (mode == transport::RunMode::Lockstep) {
+    for (const auto& d : diffs) std::cerr << pfx << "RECORDING INCOMPLETE: " << d << "\n";
+    return 2;
+  }
+  uint64_t wrote = 0, got = 0;
+  for (const auto& [tk, n] : written)
+    if (std::find(topics.begin(), topics.end(), tk.first) != topics.end()) {
+      wrote += n;
+      const auto it = recorded.find(tk);
+      got += it == recorded.end() ? 0 : std::min(it->second, n);
+    }
+  for (const auto& d : diffs) std::cerr << pfx << "async recording: " << d << "\n";
+  std::cerr << pfx << "async recording: " << got << " of the " << wrote << " samples the producers wrote ("
+            << (wrote ? 100.0 * static_cast<double>(got) / static_cast<double>(wrote) : 100.0)
+            << " %); an async run does not hold its writers for the recorder\n";
+  return 0;
+}
+
 /// Live tracks are async-only by design: a lock-step run takes outside tracks only from a track
 /// file played at its steps (a track_player: `tandem inject --lockstep FILE`), because a live
 /// sample has no step, and reading it would make the run's digests depend on when it arrived.
@@ -374,12 +405,12 @@ int run_here(const RunArgs& a) {
         auto* rec = dynamic_cast<recorder::RecorderComponent*>(exec.component(deploy.component(cname).component_id));
         if (!rec) continue;
         const bool all_here = deploy.processes.size() == 1;
-        const std::vector<std::string> diffs = rec->finish(all_here ? &written : nullptr);
+        // Lock-step: drain until the counts are equal; async: until nothing new arrives.
+        rec->finish(all_here && mode == transport::RunMode::Lockstep ? &written : nullptr);
         recorder::write_counts((run_dir / "counts" / "recorded.json").string(), rec->recording().counts());
         std::cerr << pfx << "recorded " << rec->recording().messages() << " messages, "
                   << fs::file_size(rec->path()) << " bytes: " << rec->path() << "\n";
-        for (const auto& d : diffs) std::cerr << pfx << "RECORDING INCOMPLETE: " << d << "\n";
-        if (!diffs.empty()) record_failure = 2;
+        if (all_here) record_failure = check_recording_counts(written, rec->recording().counts(), rec->topic_names(), mode, pfx);
       }
     }
     if (monitor) {
@@ -561,16 +592,13 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       const recorder::TopicKeyCounts recorded = recorder::read_counts((counts / "recorded.json").string());
       std::vector<std::string> topics;
       for (const auto& t : transport::default_topic_table().topics()) topics.push_back(t.name);
-      const auto diffs = recorder::compare_counts(written, recorded, topics);
-      for (const auto& d : diffs) std::cerr << "launch: RECORDING INCOMPLETE: " << d << "\n";
-      if (!diffs.empty()) return 2;
+      if (check_recording_counts(written, recorded, topics, a.mode, "launch: ") != 0) return 2;
       uint64_t total = 0;
       for (const auto& [tk, n] : recorded) total += n;
       const fs::path file = !a.record || a.record->empty() ? fs::path(a.runs_dir) / name / "run.mcap" : fs::path(*a.record);
       std::error_code ec;
       const auto bytes = fs::file_size(file, ec);
-      std::cerr << "launch: recording complete: every producer's count per topic and key recorded\n"
-                << "launch: recorded " << file.string() << ": " << (ec ? 0 : bytes) << " bytes, " << total << " messages\n";
+      std::cerr << "launch: recorded " << file.string() << ": " << (ec ? 0 : bytes) << " bytes, " << total << " messages\n";
     }
     return 0;
   } catch (const std::exception& e) {

@@ -11,6 +11,10 @@ namespace {
 constexpr uint32_t kVehicles = 2;
 /// Deep enough for every Progress batch a member can publish while the recorder is a window behind.
 constexpr int32_t kProgressDepth = 4096;
+/// [samples per instance] Async: ~1 s of a 1 kHz stream. Nothing holds an async writer back for
+/// the recorder, so its readers must hold what arrives between two of its iterations, however
+/// late one is (the profiles' depth 1 lost 2-4 % of every state stream at load 1).
+constexpr int32_t kAsyncDepth = 1000;
 }  // namespace
 
 RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
@@ -46,23 +50,25 @@ RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
 
 void RecorderComponent::declare_ports(runtime::PortSet& ports) {
   ports_ = &ports;
-  // The gate: the every-step frames of step k (see the header comment). Declared before the
-  // taps, so each topic keeps one reader.
-  for (uint32_t id = 1; id <= kVehicles; ++id) {
+  // The gate (lock-step): the every-step frames of step k (see the header comment). Declared
+  // before the taps, so each topic keeps one reader. Async runs have no gate: every topic gets
+  // a deep reader of its own.
+  const bool gated = config_.mode == transport::RunMode::Lockstep;
+  for (uint32_t id = 1; gated && id <= kVehicles; ++id) {
     if (has_vehicles_) vehicles_.push_back(ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id}));
     if (has_cable_) {
       hooks_.push_back(ports.input<msg::HookState>("tandem/hook_state", {.key = id}));
       forces_.push_back(ports.input<msg::LoadForce>("tandem/load_force", {.key = id}));
     }
   }
-  if (has_cable_) payload_ = ports.input<msg::PayloadState>("tandem/payload_state", {});
+  if (gated && has_cable_) payload_ = ports.input<msg::PayloadState>("tandem/payload_state", {});
   const auto& topics = recorder_->topics();
   for (std::size_t i = 0; i < topics.size(); ++i) {
     const bool progress = topics[i].info->name == "tandem/progress";
     ports.tap(
         topics[i].info->name, topics[i].ops,
         [this, i](const transport::RawSample& raw) { recorder_->on_sample(i, raw, mono_now_ns()); },
-        progress ? kProgressDepth : 0);
+        progress ? kProgressDepth : (gated ? 0 : kAsyncDepth));
   }
 }
 

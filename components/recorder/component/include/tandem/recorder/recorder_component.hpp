@@ -13,6 +13,10 @@
 // digest covers the steps of those frames (deterministic). After the run, finish() takes what
 // is still in flight (the last step's frames, the DONE Progress) until the recorded counts equal
 // the producers' (single process) or nothing new arrived for 0.5 s, then closes the file.
+//
+// Async: no gate (nothing waits for the recorder); every topic has a reader of its own, 1,000
+// samples deep per instance and without lifespan (transport::recording_reader_qos), so that a
+// late iteration loses nothing that reached the process.
 #pragma once
 #include <memory>
 #include <optional>

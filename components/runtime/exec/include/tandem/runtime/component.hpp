@@ -276,6 +276,7 @@ class Output final : public OutputBase {
     for (T& m : initial) {
       m.header.stamp_ns = stamp_ns;
       writer.write(m);
+      ++written[message_key(m)];  // a sample on the wire like any other: the recorder's check counts it
     }
   }
   transport::WriterStatus status() override { return writer.status(); }
