@@ -20,10 +20,6 @@ namespace tandem::app {
 
 namespace {
 
-/// [samples per instance] ~1 s of a 1 kHz stream: how far the recorder may fall behind (a
-/// loaded machine, a secured participant decrypting every sample) before the oldest is lost.
-constexpr int32_t kRecordDepthPerInstance = 1000;
-
 volatile sig_atomic_t g_record_stop = 0;
 void on_record_signal(int sig) { g_record_stop = sig; }
 
@@ -69,10 +65,9 @@ int record(const RecordArgs& a) {
   std::vector<std::unique_ptr<transport::ErasedReader>> readers;
   for (const auto& t : rec.topics()) {
     // The file should hold every sample, also of the topics whose profile keeps only the latest
-    // (async State, Progress): the readers run deep and without lifespan. Progress batches come
-    // in bursts (a window of members at once), so it gets the deepest history.
-    const int32_t depth = t.info->name == "tandem/progress" ? 4096 : kRecordDepthPerInstance;
-    transport::QosProfile q = transport::recording_reader_qos(table.qos(t.info->name, cfg.mode, profiles), depth);
+    // (async State, Progress): the readers run deep and without lifespan.
+    transport::QosProfile q = transport::recording_reader_qos(table.qos(t.info->name, cfg.mode, profiles),
+                                                              recorder::recording_depth(t.info->name));
     q.partitions = t.info->reader_partitions();  // every vehicle's partition (idl/topics.json)
     readers.push_back(participant->create_reader_erased(t.info->spec(), t.ops, q));
   }

@@ -20,6 +20,8 @@ int64_t real_now_ns() {
 
 std::string key_text(bool keyed, uint32_t key) { return keyed ? std::to_string(key) : std::string(); }
 
+int32_t recording_depth(const std::string& topic) { return topic == "tandem/progress" ? 4096 : 1000; }
+
 namespace {
 
 const char* to_text(transport::Reliability r) { return r == transport::Reliability::Reliable ? "reliable" : "best_effort"; }

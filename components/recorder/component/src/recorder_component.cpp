@@ -9,12 +9,6 @@ namespace tandem::recorder {
 
 namespace {
 constexpr uint32_t kVehicles = 2;
-/// Deep enough for every Progress batch a member can publish while the recorder is a window behind.
-constexpr int32_t kProgressDepth = 4096;
-/// [samples per instance] Async: ~1 s of a 1 kHz stream. Nothing holds an async writer back for
-/// the recorder, so its readers must hold what arrives between two of its iterations, however
-/// late one is (the profiles' depth 1 lost 2-4 % of every state stream at load 1).
-constexpr int32_t kAsyncDepth = 1000;
 }  // namespace
 
 RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
@@ -51,8 +45,9 @@ RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
 void RecorderComponent::declare_ports(runtime::PortSet& ports) {
   ports_ = &ports;
   // The gate (lock-step): the every-step frames of step k (see the header comment). Declared
-  // before the taps, so each topic keeps one reader. Async runs have no gate: every topic gets
-  // a deep reader of its own.
+  // before the taps, so each topic keeps one reader. Async runs have no gate, and nothing holds
+  // an async writer back for the recorder: every topic gets a deep reader of its own (with the
+  // profiles' depth 1, 2-4 % of every 1 kHz stream was lost between two late iterations).
   const bool gated = config_.mode == transport::RunMode::Lockstep;
   for (uint32_t id = 1; gated && id <= kVehicles; ++id) {
     if (has_vehicles_) vehicles_.push_back(ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id}));
@@ -64,11 +59,13 @@ void RecorderComponent::declare_ports(runtime::PortSet& ports) {
   if (gated && has_cable_) payload_ = ports.input<msg::PayloadState>("tandem/payload_state", {});
   const auto& topics = recorder_->topics();
   for (std::size_t i = 0; i < topics.size(); ++i) {
-    const bool progress = topics[i].info->name == "tandem/progress";
+    // Lock-step keeps the gate's readers for the 1 kHz topics (the window holds their writers);
+    // Progress keeps only the latest sample per member, so it always gets a deep reader.
+    const bool deep = !gated || topics[i].info->name == "tandem/progress";
     ports.tap(
         topics[i].info->name, topics[i].ops,
         [this, i](const transport::RawSample& raw) { recorder_->on_sample(i, raw, mono_now_ns()); },
-        progress ? kProgressDepth : (gated ? 0 : kAsyncDepth));
+        deep ? recording_depth(topics[i].info->name) : 0);
   }
 }
 

@@ -61,6 +61,13 @@ class RawRecorder {
   std::vector<Topic> topics_;
 };
 
+/// [samples per instance] How deep a recorder's own reader of `topic` runs
+/// (transport::recording_reader_qos): tandem/progress 4,096 (its batches come in bursts, a window
+/// of members at once); every other topic 1,000, about 1 s of a 1 kHz stream: how far the
+/// recorder may fall behind (a loaded machine, a secured participant decrypting every sample)
+/// before it loses the oldest sample of an instance.
+int32_t recording_depth(const std::string& topic);
+
 /// The instance-key text of a sample's first @key field (runtime::message_key), as producers count it.
 std::string key_text(bool keyed, uint32_t key);
 

@@ -340,8 +340,8 @@ class PortSet {
 
   /// Hands every sample of `topic` to `tap` as its wire payload (transport::RawSample). A
   /// topic the component also reads keeps one reader, which then takes raw payloads and decodes
-  /// them for filing; declare the inputs first. `history_depth` > 0 deepens this reader's
-  /// KEEP_LAST history (a recorder of a topic whose profile keeps only the latest sample).
+  /// them for filing; declare the inputs first. `history_depth` > 0 makes it a recorder's reader
+  /// of its own (transport::recording_reader_qos: that deep per instance, no lifespan).
   void tap(const std::string& topic, const transport::TypeOps& ops, RawTap tap, int32_t history_depth = 0) {
     auto it = topic_inputs_.find(topic);
     if (it != topic_inputs_.end()) {
