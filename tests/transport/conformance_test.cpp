@@ -450,25 +450,35 @@ QosProfile async_state_qos() {
                                               transport::default_qos_profiles());
 }
 
+// A writer of profile `q` and two readers of one topic: the profile's own and a recorder's.
+struct PlainAndRecordingReader {
+  PlainAndRecordingReader(Vendor vendor, const QosProfile& q, const std::string& topic)
+      : pw(make_test_participant(vendor, "recording_writer")),
+        pr(make_test_participant(vendor, "recording_readers")),
+        plain(pr->create_reader<VehicleState>(topic, q)),
+        deep(pr->create_reader<VehicleState>(topic, transport::recording_reader_qos(q, 1000))),
+        w(pw->create_writer<VehicleState>(topic, q)) {}
+  bool matched() {
+    return wait_until([&] { return w.status().matched_readers >= 2 && deep.status().matched_writers >= 1; }, 10s);
+  }
+  std::unique_ptr<transport::Participant> pw, pr;
+  transport::Reader<VehicleState> plain, deep;
+  transport::Writer<VehicleState> w;
+};
+
 TEST_P(Conformance, RecordingReaderKeepsTheBurstADepthOneReaderOverwrites) {
   QosProfile q = async_state_qos();
   ASSERT_EQ(q.history_depth, 1) << "the async State profile changed: this test needs a depth-1 stream";
   q.lifespan_ns = transport::kInfiniteNs;
-  auto pw = participant("burst_writer");
-  auto pr = participant("burst_readers");
-  const std::string topic = unique_topic("s");
-  auto plain = pr->create_reader<VehicleState>(topic, q);
-  auto deep = pr->create_reader<VehicleState>(topic, transport::recording_reader_qos(q, 1000));
-  auto w = pw->create_writer<VehicleState>(topic, q);
-  ASSERT_TRUE(wait_until([&] { return w.status().matched_readers >= 2 && deep.status().matched_writers >= 1; }, 10s))
-      << "the recording reader's QoS must still match the profile's writer";
+  PlainAndRecordingReader e(GetParam(), q, unique_topic("s"));
+  ASSERT_TRUE(e.matched()) << "the recording reader's QoS must still match the profile's writer";
   constexpr uint64_t kBurst = 200;
-  for (uint64_t i = 0; i < kBurst; ++i) w.write(vehicle_sample(31, i, 1));
+  for (uint64_t i = 0; i < kBurst; ++i) e.w.write(vehicle_sample(31, i, 1));
   std::this_thread::sleep_for(100ms);  // neither reader takes while the burst arrives
-  const std::vector<VehicleState> got = take_until(deep, kBurst, 5s);
+  const std::vector<VehicleState> got = take_until(e.deep, kBurst, 5s);
   ASSERT_EQ(got.size(), kBurst) << "the recording reader lost samples of an untaken burst";
   for (uint64_t i = 0; i < kBurst; ++i) ASSERT_EQ(got[i].header.step, i) << "out of order at " << i;
-  const std::vector<VehicleState> newest = take_until(plain, 1, 5s);
+  const std::vector<VehicleState> newest = take_until(e.plain, 1, 5s);
   ASSERT_EQ(newest.size(), 1u) << "the control: a depth-1 reader keeps the newest sample only";
   EXPECT_EQ(newest[0].header.step, kBurst - 1);
 }
@@ -480,17 +490,12 @@ TEST_P(Conformance, RecordingReaderKeepsTheBurstADepthOneReaderOverwrites) {
 TEST_P(Conformance, RecordingReaderLifespanIsTheReadersExceptOnCyclone) {
   const QosProfile q = async_state_qos();
   ASSERT_LT(q.lifespan_ns, 200'000'000) << "the async State profile's lifespan changed";
-  auto pw = participant("late_writer");
-  auto pr = participant("late_readers");
-  const std::string topic = unique_topic("s");
-  auto plain = pr->create_reader<VehicleState>(topic, q);
-  auto deep = pr->create_reader<VehicleState>(topic, transport::recording_reader_qos(q, 1000));
-  auto w = pw->create_writer<VehicleState>(topic, q);
-  ASSERT_TRUE(wait_until([&] { return w.status().matched_readers >= 2 && deep.status().matched_writers >= 1; }, 10s));
-  for (uint64_t i = 0; i < 20; ++i) w.write(vehicle_sample(32, i, 1));
+  PlainAndRecordingReader e(GetParam(), q, unique_topic("s"));
+  ASSERT_TRUE(e.matched());
+  for (uint64_t i = 0; i < 20; ++i) e.w.write(vehicle_sample(32, i, 1));
   std::this_thread::sleep_for(std::chrono::nanoseconds(q.lifespan_ns) + 300ms);
-  EXPECT_TRUE(plain.take().empty()) << "a sample older than the profile's lifespan was delivered";
-  const std::size_t kept = deep.take().size();
+  EXPECT_TRUE(e.plain.take().empty()) << "a sample older than the profile's lifespan was delivered";
+  const std::size_t kept = e.deep.take().size();
   if (GetParam() == Vendor::CycloneDds)
     EXPECT_EQ(kept, 0u) << "Cyclone: the writer's lifespan should expire the samples in every reader";
   else
