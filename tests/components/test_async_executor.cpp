@@ -196,3 +196,58 @@ TEST(AsyncExecutor, ALateJoinerStartsAtTheRunsCurrentStepNotAtTheLastProgress) {
   EXPECT_LT(k_join, 1301 + 1000);  // only the joiner's own start-up on top (well under 1 s)
   EXPECT_EQ(st->first_k, k_join);
 }
+
+TEST(AsyncExecutor, AMemberStartsOnlyOnceEveryMemberHeardEveryMember) {
+  // The peer (member 1, another process) is READY but, for its first 300 ms, has not heard
+  // every member yet. This member heard everyone at once: it must say so in its READY, wait for
+  // the peer to say the same, and then start at step 0, not "under way". (Before the start
+  // waited for that word, a member that heard the last member late joined at the step the
+  // others had reached, and their run's first second passed without it.)
+  auto pa = tr::make_participant({tr::Vendor::Local, 81}), pb = tr::make_participant({tr::Vendor::Local, 81});
+  const std::vector<rt::RosterMember> roster = {{1, "peer", "test"}, {2, "starting", "test"}};
+  rt::RunOptions o;
+  o.mode = rt::RunMode::Async;
+  o.steps = 2000;
+  o.run_id = 47;
+  o.realtime_factor = 1.0;
+  rt::Executor b(*pb, async_qos(), roster, o);
+  auto stepper = std::make_unique<Stepper>();
+  Stepper* st = stepper.get();
+  b.add(roster[1], std::move(stepper));
+  using Steady = std::chrono::steady_clock;
+  std::atomic<bool> stop{false};
+  bool starting_said_it = false;
+  Steady::time_point peer_said_it{}, starting_stepped{};
+  std::thread peer([&] {
+    auto w = pa->create_writer<msg::Progress>("tandem/progress", async_qos()("tandem/progress"));
+    auto r = pa->create_reader<msg::Progress>("tandem/progress", async_qos()("tandem/progress"));
+    msg::Progress p;
+    p.component_id = 1;
+    p.header.producer_id = 1;
+    p.header.run_id = 47;
+    p.last_completed_step = -1;
+    p.state = msg::ProgressState::PROGRESS_READY;
+    const auto t0 = Steady::now();
+    while (!stop && st->first_k < 0) {
+      if (p.reason.empty() && Steady::now() - t0 > std::chrono::milliseconds(300)) {
+        p.reason = "heard every member";
+        peer_said_it = Steady::now();
+      }
+      w.write(p);
+      for (const auto& q : r.take())
+        starting_said_it = starting_said_it || (q.component_id == 2 && q.state == msg::ProgressState::PROGRESS_READY &&
+                                                q.reason == "heard every member");
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    starting_stepped = Steady::now();  // then silent: lost after its lease, the run ends without it
+  });
+  const rt::RunResult r = b.run();
+  stop = true;
+  peer.join();
+  ASSERT_EQ(r.exit_code, 0) << r.message;
+  EXPECT_TRUE(starting_said_it) << "the starting member's READY never said it heard every member";
+  ASSERT_NE(peer_said_it, Steady::time_point{}) << "the member started before the peer said it heard everyone";
+  EXPECT_GE(starting_stepped, peer_said_it);
+  EXPECT_EQ(st->first_k, 0);
+  for (const auto& e : r.events) EXPECT_EQ(e.rfind("joined a run under way", 0), std::string::npos) << e;
+}

@@ -22,6 +22,8 @@ constexpr std::size_t kMaxStepDigests = 64;  // the bound of Progress.step_diges
 // Progress: whoever waits for it in the window then sees its true step. Timing decides only
 // when that sample goes out, never what any component computes.
 constexpr auto kProgressIdle = std::chrono::milliseconds(2);
+// Async start-up (wait_all_ready): the reason of a READY Progress whose process heard every member.
+constexpr const char* kHeardEveryMember = "heard every member";
 
 int64_t realtime_ns() {
   timespec ts{};
@@ -69,6 +71,7 @@ struct Executor::Impl {
   std::map<uint32_t, bool> reported_alive;  // lock-step: "silent but alive" said once per silence
   std::chrono::nanoseconds lease{std::chrono::seconds(2)};
   Clock::time_point last_heartbeat{};
+  bool heard_every_member = false;  // async start-up: this process heard every member's Progress
   std::string abort_reason;
   // async start-up: when each member was first seen stepping, from this process's t_steps
   std::optional<Clock::time_point> t_steps;
@@ -114,7 +117,7 @@ struct Executor::Impl {
     const std::size_t n = std::min(l.unpublished_digests.size(), kMaxStepDigests);
     p.step_digests.assign(l.unpublished_digests.end() - static_cast<std::ptrdiff_t>(n), l.unpublished_digests.end());
     l.unpublished_digests.clear();
-    p.reason = reason.substr(0, 128);
+    p.reason = (reason.empty() && state == msg::ProgressState::PROGRESS_READY && heard_every_member ? kHeardEveryMember : reason).substr(0, 128);
     p.host_tag = here.host_tag;
     p.pid = here.pid;
     l.state = state;
@@ -495,20 +498,43 @@ struct Executor::Impl {
     return r;
   }
 
+  /// Lock-step: until every member was heard (the frames pace the run from then on). Async: the
+  /// run's clock starts when a member starts, so hearing everyone is not enough: a member that
+  /// heard the others late would join "under way" and skip what they ran meanwhile (a Fast DDS
+  /// cable process under SCHED_RR heard the last member 0.9 s after the others and started at
+  /// step 923 while the helicopters held their initial state). So each process says, in its
+  /// READY, that it heard every member (kHeardEveryMember), and starts when every member has
+  /// said so or is running already (a restarted member joins a run under way at once).
   void wait_all_ready(Clock::time_point t0) {
     for (;;) {
       const uint64_t gen = participant.notifier().generation();
       poll_progress();
       heartbeat_if_due();
       if (!abort_reason.empty()) return;
-      if (std::all_of(members.begin(), members.end(), [](const auto& kv) { return kv.second.heard; })) return;
+      const bool heard_all = std::all_of(members.begin(), members.end(), [](const auto& kv) { return kv.second.heard; });
+      if (heard_all && opt.mode == RunMode::Lockstep) return;
+      if (heard_all && !heard_every_member) {
+        heard_every_member = true;
+        for (auto& l : locals) publish_progress(*l, static_cast<int64_t>(l->next_k) - 1, l->state);
+      }
+      if (heard_all && not_yet_heard_all().empty()) return;
       if (Clock::now() - t0 > opt.start_timeout) {
+        const std::string unheard = not_ready_members();
         abort("start: members never became ready within " + std::to_string(opt.start_timeout.count() / 1000) +
-              " s: " + not_ready_members());
+              " s: " + (unheard.empty() ? not_yet_heard_all() + " had not heard every member" : unheard));
         return;
       }
       participant.notifier().wait_for(gen, std::chrono::milliseconds(20));
     }
+  }
+
+  /// Async start-up: the other processes' members still READY without kHeardEveryMember.
+  std::string not_yet_heard_all() const {
+    std::string s;
+    for (const auto& [id, m] : members)
+      if (!is_local(id) && m.state == msg::ProgressState::PROGRESS_READY && m.reason != kHeardEveryMember)
+        s += (s.empty() ? "" : ", ") + member_name(id);
+    return s;
   }
 
   void wait_all_done() {
