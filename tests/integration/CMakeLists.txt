@@ -168,13 +168,14 @@ foreach(seconds 5 20)
     tandem_add_hosts_it(hosts${seconds}s.digest_mixed ${seconds} "${label}" digest fastdds cyclonedds cyclonedds)
   endif()
 endforeach()
-# Soak only: an async run on Fast DDS completes, but its monitor was seen to get 20-99 % of the
-# 60 Hz samples (60 to 297 of 300 rows in seven runs; 202 and 258 with deploy/per-component.json on
-# one host), often below
-# the 80 % the test asks for; the Cyclone async run got 298 and 299.
+# The async run on Fast DDS: its monitor used to get 20-99 % of the 60 Hz samples (60 to 297 of
+# 300 rows in seven runs, 244-299 in five more on 2026-12-17), often below the 80 % the test asks
+# for: processes that heard the last member late joined the run under way. Since the async start
+# waits until every member has heard every member, 40 of 40 runs got 297-299 rows (load 2-3),
+# so the 5 s variant is in the default set; the 20 s ones stay under soak like the others.
 if(TANDEM_WITH_FASTDDS)
   tandem_add_hosts_it(hosts20s.loss10_fastdds 20 soak loss fastdds 10)
-  tandem_add_hosts_it(hosts5s.async_fastdds 5 soak async fastdds)
+  tandem_add_hosts_it(hosts5s.async_fastdds 5 "" async fastdds)
   tandem_add_hosts_it(hosts20s.async_fastdds 20 soak async fastdds)
 endif()
 # tandem campaign: a small plan in parallel on the local transport, and failed runs reported.
