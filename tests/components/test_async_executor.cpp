@@ -147,6 +147,28 @@ class Stepper : public rt::Component {
   std::atomic<int64_t> first_k{-1};
 };
 
+/// A 2 s async run at real time.
+rt::RunOptions two_second_async_run(uint64_t run_id) {
+  rt::RunOptions o;
+  o.mode = rt::RunMode::Async;
+  o.steps = 2000;
+  o.run_id = run_id;
+  o.realtime_factor = 1.0;
+  return o;
+}
+
+/// The Progress another process's member would publish.
+msg::Progress peer_progress(uint32_t id, uint64_t run_id, int64_t last_completed_step, msg::ProgressState state) {
+  msg::Progress p;
+  p.component_id = id;
+  p.header.producer_id = id;
+  p.header.run_id = run_id;
+  p.header.step = last_completed_step < 0 ? 0 : static_cast<uint64_t>(last_completed_step);
+  p.last_completed_step = last_completed_step;
+  p.state = state;
+  return p;
+}
+
 }  // namespace
 
 TEST(AsyncExecutor, ALateJoinerStartsAtTheRunsCurrentStepNotAtTheLastProgress) {
@@ -156,22 +178,11 @@ TEST(AsyncExecutor, ALateJoinerStartsAtTheRunsCurrentStepNotAtTheLastProgress) {
   // behind the others for the rest of the run.
   auto pa = tr::make_participant({tr::Vendor::Local, 80}), pb = tr::make_participant({tr::Vendor::Local, 80});
   const std::vector<rt::RosterMember> roster = {{1, "running", "test"}, {2, "restarted", "test"}};
-  rt::RunOptions o;
-  o.mode = rt::RunMode::Async;
-  o.steps = 2000;
-  o.run_id = 46;
-  o.realtime_factor = 1.0;
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
-  msg::Progress p;
-  p.component_id = 1;
-  p.header.producer_id = 1;
-  p.header.run_id = 46;
-  p.header.step = 1000;
+  msg::Progress p = peer_progress(1, 46, 1000, msg::ProgressState::PROGRESS_RUNNING);
   p.header.stamp_ns = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec - 300'000'000;
-  p.last_completed_step = 1000;
-  p.state = msg::ProgressState::PROGRESS_RUNNING;
-  rt::Executor b(*pb, async_qos(), roster, o);
+  rt::Executor b(*pb, async_qos(), roster, two_second_async_run(46));
   auto stepper = std::make_unique<Stepper>();
   Stepper* st = stepper.get();
   b.add(roster[1], std::move(stepper));
@@ -205,12 +216,7 @@ TEST(AsyncExecutor, AMemberStartsOnlyOnceEveryMemberHeardEveryMember) {
   // others had reached, and their run's first second passed without it.)
   auto pa = tr::make_participant({tr::Vendor::Local, 81}), pb = tr::make_participant({tr::Vendor::Local, 81});
   const std::vector<rt::RosterMember> roster = {{1, "peer", "test"}, {2, "starting", "test"}};
-  rt::RunOptions o;
-  o.mode = rt::RunMode::Async;
-  o.steps = 2000;
-  o.run_id = 47;
-  o.realtime_factor = 1.0;
-  rt::Executor b(*pb, async_qos(), roster, o);
+  rt::Executor b(*pb, async_qos(), roster, two_second_async_run(47));
   auto stepper = std::make_unique<Stepper>();
   Stepper* st = stepper.get();
   b.add(roster[1], std::move(stepper));
@@ -221,12 +227,7 @@ TEST(AsyncExecutor, AMemberStartsOnlyOnceEveryMemberHeardEveryMember) {
   std::thread peer([&] {
     auto w = pa->create_writer<msg::Progress>("tandem/progress", async_qos()("tandem/progress"));
     auto r = pa->create_reader<msg::Progress>("tandem/progress", async_qos()("tandem/progress"));
-    msg::Progress p;
-    p.component_id = 1;
-    p.header.producer_id = 1;
-    p.header.run_id = 47;
-    p.last_completed_step = -1;
-    p.state = msg::ProgressState::PROGRESS_READY;
+    msg::Progress p = peer_progress(1, 47, -1, msg::ProgressState::PROGRESS_READY);
     const auto t0 = Steady::now();
     while (!stop && st->first_k < 0) {
       if (p.reason.empty() && Steady::now() - t0 > std::chrono::milliseconds(300)) {
