@@ -18,6 +18,16 @@ namespace msg = tandem::msg;
 
 namespace {
 
+/// An async run of `steps` steps at `realtime_factor`.
+rt::RunOptions async_run(uint64_t run_id, uint64_t steps, double realtime_factor) {
+  rt::RunOptions o;
+  o.mode = rt::RunMode::Async;
+  o.steps = steps;
+  o.run_id = run_id;
+  o.realtime_factor = realtime_factor;
+  return o;
+}
+
 rt::QosResolver async_qos() {
   return [](const std::string& topic) {
     return tr::default_topic_table().qos(topic, tr::RunMode::Async, tr::default_qos_profiles());
@@ -76,12 +86,7 @@ class Needy : public rt::Component {
 TEST(AsyncExecutor, ComponentHoldsItsInitialStateUntilEveryInputArrived) {
   auto participant = tr::make_participant({tr::Vendor::Local, 78});
   const std::vector<rt::RosterMember> roster = {{1, "producer", "test"}, {2, "needy", "test"}};
-  rt::RunOptions o;
-  o.mode = rt::RunMode::Async;
-  o.steps = 400;
-  o.run_id = 44;
-  o.realtime_factor = 2.0;  // 200 ms of wall time
-  rt::Executor exec(*participant, async_qos(), roster, o);
+  rt::Executor exec(*participant, async_qos(), roster, async_run(44, 400, 2.0));  // 200 ms of wall time
   exec.add(roster[0], std::make_unique<LateProducer>(150));
   auto needy = std::make_unique<Needy>();
   Needy* n = needy.get();
@@ -101,12 +106,7 @@ TEST(AsyncExecutor, ComponentHoldsItsInitialStateUntilEveryInputArrived) {
 TEST(AsyncExecutor, ExternalSourceIsAcceptedWithoutRunIdOrLockstepHeaders) {
   auto participant = tr::make_participant({tr::Vendor::Local, 79});
   const std::vector<rt::RosterMember> roster = {{1, "producer", "test"}, {2, "needy", "test"}};
-  rt::RunOptions o;
-  o.mode = rt::RunMode::Async;
-  o.steps = 300;
-  o.run_id = 45;
-  o.realtime_factor = 1.0;
-  rt::Executor exec(*participant, async_qos(), roster, o);
+  rt::Executor exec(*participant, async_qos(), roster, async_run(45, 300, 1.0));
   exec.add(roster[0], std::make_unique<LateProducer>(1));
   auto needy = std::make_unique<Needy>();
   Needy* n = needy.get();
@@ -147,16 +147,6 @@ class Stepper : public rt::Component {
   std::atomic<int64_t> first_k{-1};
 };
 
-/// A 2 s async run at real time.
-rt::RunOptions two_second_async_run(uint64_t run_id) {
-  rt::RunOptions o;
-  o.mode = rt::RunMode::Async;
-  o.steps = 2000;
-  o.run_id = run_id;
-  o.realtime_factor = 1.0;
-  return o;
-}
-
 /// The Progress another process's member would publish.
 msg::Progress peer_progress(uint32_t id, uint64_t run_id, int64_t last_completed_step, msg::ProgressState state) {
   msg::Progress p;
@@ -182,7 +172,7 @@ TEST(AsyncExecutor, ALateJoinerStartsAtTheRunsCurrentStepNotAtTheLastProgress) {
   clock_gettime(CLOCK_REALTIME, &ts);
   msg::Progress p = peer_progress(1, 46, 1000, msg::ProgressState::PROGRESS_RUNNING);
   p.header.stamp_ns = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec - 300'000'000;
-  rt::Executor b(*pb, async_qos(), roster, two_second_async_run(46));
+  rt::Executor b(*pb, async_qos(), roster, async_run(46, 2000, 1.0));
   auto stepper = std::make_unique<Stepper>();
   Stepper* st = stepper.get();
   b.add(roster[1], std::move(stepper));
@@ -216,7 +206,7 @@ TEST(AsyncExecutor, AMemberStartsOnlyOnceEveryMemberHeardEveryMember) {
   // others had reached, and their run's first second passed without it.)
   auto pa = tr::make_participant({tr::Vendor::Local, 81}), pb = tr::make_participant({tr::Vendor::Local, 81});
   const std::vector<rt::RosterMember> roster = {{1, "peer", "test"}, {2, "starting", "test"}};
-  rt::Executor b(*pb, async_qos(), roster, two_second_async_run(47));
+  rt::Executor b(*pb, async_qos(), roster, async_run(47, 2000, 1.0));
   auto stepper = std::make_unique<Stepper>();
   Stepper* st = stepper.get();
   b.add(roster[1], std::move(stepper));

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "tandem/recorder/mcap.hpp"
+#include "tandem/recorder/recording.hpp"
 
 namespace fs = std::filesystem;
 using namespace tandem::recorder;
@@ -299,4 +300,23 @@ TEST(McapFullDisk, WriteErrorLeavesAValidFileUpToTheLastChunk) {
   EXPECT_GT(r.statistics().message_count, 0u);
   EXPECT_LE(r.statistics().message_count, written);
   std::cout << error << "\nkept " << r.statistics().message_count << " of " << written << " messages\n";
+}
+
+// The producers' counts against a recording's, over the recorded topics only: the differences
+// (lock-step fails on any) and the share an async run reports.
+TEST(RecordingCounts, DifferencesAndTheShareCoverTheRecordedTopicsOnly) {
+  using tandem::recorder::TopicKeyCounts;
+  const TopicKeyCounts written = {{{"tandem/vehicle_state", "1"}, 100}, {{"tandem/vehicle_state", "2"}, 100},
+                                  {{"tandem/reference", ""}, 10}, {{"tandem/cable_shape", ""}, 5}};
+  const TopicKeyCounts recorded = {{{"tandem/vehicle_state", "1"}, 98}, {{"tandem/vehicle_state", "2"}, 101},
+                                   {{"tandem/reference", ""}, 10}};
+  const std::vector<std::string> topics = {"tandem/vehicle_state", "tandem/reference"};  // no cable_shape
+  const auto diffs = tandem::recorder::compare_counts(written, recorded, topics);
+  ASSERT_EQ(diffs.size(), 2u);
+  EXPECT_EQ(diffs[0], "tandem/vehicle_state key 1: producers wrote 100, recorded 98");
+  EXPECT_EQ(diffs[1], "tandem/vehicle_state key 2: producers wrote 100, recorded 101");
+  const auto t = tandem::recorder::count_totals(written, recorded, topics);
+  EXPECT_EQ(t.written, 210u);               // cable_shape is not recorded, so not counted
+  EXPECT_EQ(t.recorded_of_written, 208u);  // 98 + 100 (not the 101: at most what was written) + 10
+  EXPECT_TRUE(tandem::recorder::compare_counts(written, written, topics).empty());
 }

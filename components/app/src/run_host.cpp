@@ -154,16 +154,11 @@ int check_recording_counts(const recorder::TopicKeyCounts& written, const record
     for (const auto& d : diffs) std::cerr << pfx << "RECORDING INCOMPLETE: " << d << "\n";
     return 2;
   }
-  uint64_t wrote = 0, got = 0;
-  for (const auto& [tk, n] : written)
-    if (std::find(topics.begin(), topics.end(), tk.first) != topics.end()) {
-      wrote += n;
-      const auto it = recorded.find(tk);
-      got += it == recorded.end() ? 0 : std::min(it->second, n);
-    }
+  const recorder::CountTotals t = recorder::count_totals(written, recorded, topics);
   for (const auto& d : diffs) std::cerr << pfx << "async recording: " << d << "\n";
-  std::cerr << pfx << "async recording: " << got << " of the " << wrote << " samples the producers wrote ("
-            << (wrote ? 100.0 * static_cast<double>(got) / static_cast<double>(wrote) : 100.0)
+  std::cerr << pfx << "async recording: " << t.recorded_of_written << " of the " << t.written
+            << " samples the producers wrote ("
+            << (t.written ? 100.0 * static_cast<double>(t.recorded_of_written) / static_cast<double>(t.written) : 100.0)
             << " %); an async run does not hold its writers for the recorder\n";
   return 0;
 }

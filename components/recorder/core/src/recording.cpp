@@ -42,17 +42,32 @@ void Recording::close(const StringMap& extra) {
   writer_->close();
 }
 
+namespace {
+bool in_scope(const std::vector<std::string>& recorded_topics, const std::string& topic) {
+  return std::find(recorded_topics.begin(), recorded_topics.end(), topic) != recorded_topics.end();
+}
+}  // namespace
+
+CountTotals count_totals(const TopicKeyCounts& written, const TopicKeyCounts& recorded,
+                         const std::vector<std::string>& recorded_topics) {
+  CountTotals t;
+  for (const auto& [tk, n] : written) {
+    if (!in_scope(recorded_topics, tk.first)) continue;
+    const auto it = recorded.find(tk);
+    t.written += n;
+    t.recorded_of_written += it == recorded.end() ? 0 : std::min(it->second, n);
+  }
+  return t;
+}
+
 std::vector<std::string> compare_counts(const TopicKeyCounts& written, const TopicKeyCounts& recorded,
                                         const std::vector<std::string>& recorded_topics) {
   std::vector<std::string> diffs;
-  auto in_scope = [&](const std::string& t) {
-    return std::find(recorded_topics.begin(), recorded_topics.end(), t) != recorded_topics.end();
-  };
   auto name = [](const std::pair<std::string, std::string>& tk) {
     return tk.first + (tk.second.empty() ? "" : " key " + tk.second);
   };
   for (const auto& [tk, n] : written) {
-    if (!in_scope(tk.first)) continue;
+    if (!in_scope(recorded_topics, tk.first)) continue;
     const auto it = recorded.find(tk);
     const uint64_t got = it == recorded.end() ? 0 : it->second;
     if (got != n) diffs.push_back(name(tk) + ": producers wrote " + std::to_string(n) + ", recorded " + std::to_string(got));
@@ -61,7 +76,7 @@ std::vector<std::string> compare_counts(const TopicKeyCounts& written, const Top
     return std::any_of(written.begin(), written.end(), [&](const auto& kv) { return kv.first.first == t; });
   };
   for (const auto& [tk, n] : recorded)
-    if (in_scope(tk.first) && produced(tk.first) && !written.count(tk))
+    if (in_scope(recorded_topics, tk.first) && produced(tk.first) && !written.count(tk))
       diffs.push_back(name(tk) + ": recorded " + std::to_string(n) + ", but no producer of this run wrote it");
   return diffs;
 }

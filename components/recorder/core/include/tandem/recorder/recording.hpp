@@ -49,6 +49,15 @@ class Recording {
   bool closed_ = false;
 };
 
+/// The producers' samples of the recorded topics, and how many of them the recording holds (per
+/// topic and key at most what was written): the share an async recording reports.
+struct CountTotals {
+  uint64_t written = 0;
+  uint64_t recorded_of_written = 0;
+};
+CountTotals count_totals(const TopicKeyCounts& written, const TopicKeyCounts& recorded,
+                         const std::vector<std::string>& recorded_topics);
+
 /// Compares the producers' counts with a recording's; returns one line per difference
 /// (empty = identical). Only topics present in `recorded_topics` are compared.
 std::vector<std::string> compare_counts(const TopicKeyCounts& written, const TopicKeyCounts& recorded,
