@@ -3,7 +3,6 @@
 set(tandem_component_dirs
   common
   runtime
-  runtime/exec
   helicopter/core
   cable/core
   controller/core

@@ -4,11 +4,10 @@
 #      the default vendor, recorded to runs/figure-eight-per-component/run.mcap);
 #   2. the wind-tolerance campaign (scenarios/wind-sweep.json);
 #   3. the same figure-eight with ideal (kinematic) vehicles in one process (the wind recovery's
-#      yardstick, issue 15);
+#      yardstick);
 #   4. the report of the main run's recording, checked against its summary.json, with the
 #      campaign's knee and the kinematic run, which writes the table.
-# Took 11 min on 2 shared cores at load 7-22: the main run 124 s and its report 49 s, the campaign
-# 319 s, the kinematic run about 5 s, the final report 161 s (longer at high load).
+# The main run's own build is deploy/run-main.sh's (tandem only).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TANDEM_BUILD_DIR:-$repo/build}"

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The README's run command: install, build, and launch figure-eight.json in lock-step with one
-# process per component on the default vendor, recorded to runs/<name>/run.mcap; prints the
-# run's summary, then writes the report of its recording (tandem report, checked against the
-# summary) and prints the page to open.
+# The README's run command: install, build the tandem executable (no tests), and launch
+# figure-eight.json in lock-step with one process per component on the default vendor,
+# recorded to runs/<name>/run.mcap. The run ends with its human summary (the full figures are
+# in runs/<name>/summary.json); then the report of its recording is written (tandem report,
+# checked against the summary) and the page to open is printed.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$repo/deploy/build.sh"
+"$repo/deploy/build.sh" --target tandem
 build="${TANDEM_BUILD_DIR:-$repo/build}"
 cd "$repo"
 args=() record=(--record)

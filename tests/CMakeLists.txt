@@ -14,6 +14,7 @@ set(tandem_test_dirs
   recorder
   security
   report
+  house
 )
 foreach(dir IN LISTS tandem_test_dirs)
   tandem_dir_selected(${dir} selected)

@@ -1,71 +1,18 @@
-# The transport API (headers only, no vendor code) that components, executors and backends use.
-add_library(tandem_transport_api INTERFACE)
-target_include_directories(tandem_transport_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                                     ${PROJECT_SOURCE_DIR}/components/security/include)
-target_link_libraries(tandem_transport_api INTERFACE tandem_msgs)
-
-# Vendor backends: each a static library with its own generated-code include directory, so
-# the two generators' same-named headers never meet (dds-runtime.md A.3).
+# The runtime room. Each folder is one kind of target:
+#   transport/             tandem_transport_api (the neutral headers) and tandem_transport (the
+#                          factory, QoS loader, topic table, bus self-check), plus its tools
+#   transports/<vendor>/   tandem_transport_<vendor>: one backend per vendor (local, fastdds,
+#                          cyclonedds); vendor headers and vendor facts live only there
+#   executors/             tandem_executors: the component contract, ports and the lock-step
+#                          and asynchronous executors (vendor-free: the transport API only)
+# The backends come before the factory that links them; tandem_transport_api is an INTERFACE
+# target, so the backends may name it before it is defined.
+add_subdirectory(transports/local)
 if(TANDEM_WITH_FASTDDS)
   add_subdirectory(transports/fastdds)
 endif()
 if(TANDEM_WITH_CYCLONEDDS)
   add_subdirectory(transports/cyclonedds)
 endif()
-
-# The bus-core helper fills in the sources of tandem_transport (factory, local backend,
-# QoS loader, topic table) below this line.
-
-# --- tandem_transport: the factory, the local backend, the QoS loader, the topic table and
-# the bus self-check. Links the vendor backends whose targets exist.
-find_package(tinyxml2 REQUIRED CONFIG)  # Debian ships tinyxml2-config.cmake
-find_package(Threads REQUIRED)
-set(tandem_runtime_gen ${CMAKE_CURRENT_BINARY_DIR}/generated)
-set(TANDEM_QOS_XML ${PROJECT_SOURCE_DIR}/qos/profiles.xml CACHE INTERNAL "")
-set(TANDEM_RUNTIME_GENERATED_INCLUDE ${tandem_runtime_gen}/include CACHE INTERNAL "")
-add_custom_command(
-  OUTPUT ${tandem_runtime_gen}/embedded_resources.cpp
-         ${tandem_runtime_gen}/include/tandem/transport/generated/topics_json_types.hpp
-  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/tools/embed_resources.py
-          ${TANDEM_QOS_XML} ${TANDEM_TOPICS_JSON}
-          ${tandem_runtime_gen}/embedded_resources.cpp
-          ${tandem_runtime_gen}/include/tandem/transport/generated/topics_json_types.hpp
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/embed_resources.py ${TANDEM_QOS_XML} ${TANDEM_TOPICS_JSON}
-  COMMENT "Embedding qos/profiles.xml and idl/topics.json into tandem_transport"
-  VERBATIM)
-add_custom_target(tandem_transport_embed DEPENDS ${tandem_runtime_gen}/embedded_resources.cpp)
-
-add_library(tandem_transport STATIC
-  src/transport.cpp
-  src/qos_rules.cpp
-  src/qos_loader.cpp
-  src/topics.cpp
-  src/selfcheck.cpp
-  src/local/local_backend.cpp
-  ${tandem_runtime_gen}/embedded_resources.cpp)
-add_dependencies(tandem_transport tandem_transport_embed)
-target_include_directories(tandem_transport
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${tandem_runtime_gen}/include
-  # sample_plan.hpp uses the header-only random filler of the test support (fill_random,
-  # bit_equal) for the self-check's samples; no test library is linked.
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(tandem_transport
-  PUBLIC tandem_transport_api
-  PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json Threads::Threads)
-if(TARGET tandem_transport_fastdds)
-  target_link_libraries(tandem_transport PRIVATE tandem_transport_fastdds)
-  target_compile_definitions(tandem_transport PRIVATE TANDEM_HAVE_FASTDDS)
-endif()
-if(TARGET tandem_transport_cyclonedds)
-  target_link_libraries(tandem_transport PRIVATE tandem_transport_cyclonedds)
-  target_compile_definitions(tandem_transport PRIVATE TANDEM_HAVE_CYCLONEDDS)
-endif()
-
-# Tools: the cross-vendor wire probe (one side of a wire-matrix row per process) and the bus
-# self-check.
-find_package(CLI11 CONFIG REQUIRED)
-add_executable(tandem_wire_probe tools/tandem_wire_probe.cpp)
-target_include_directories(tandem_wire_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests/support)
-target_link_libraries(tandem_wire_probe PRIVATE tandem_transport CLI11::CLI11)
-add_executable(tandem_bus_check tools/tandem_bus_check.cpp)
-target_link_libraries(tandem_bus_check PRIVATE tandem_transport CLI11::CLI11)
+add_subdirectory(transport)
+add_subdirectory(executors)

@@ -17,4 +17,4 @@ add_library(tandem_components STATIC
 target_include_directories(tandem_components PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                     ${PROJECT_SOURCE_DIR}/components/monitor/src
                                                     ${PROJECT_SOURCE_DIR}/components/mission/include)
-target_link_libraries(tandem_components PUBLIC tandem_scenario tandem_runtime tandem_obstacles_core)
+target_link_libraries(tandem_components PUBLIC tandem_scenario tandem_executors tandem_obstacles_core)

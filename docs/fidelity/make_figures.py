@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Before/after figures of issue 15 (flight fidelity) from the runs' timeseries.csv, as SVG.
+"""Flight-fidelity figures (docs/fidelity/README.md) from the runs' timeseries.csv, as SVG: the current
+adaptation stage ("after") beside the one at commit fcfc744 ("before").
 
 Usage: make_figures.py RUNS_DIR OUT_DIR
 RUNS_DIR holds the runs named below (made with `tandem run ... --runs-dir RUNS_DIR --name NAME`,
@@ -81,7 +82,7 @@ def main(runs, out):
     wind = (37.5, 120.0, 190.0)
     # 1. distance d, helicopters before/after and kinematic vehicles.
     ps = []
-    for name, title in [("heli-before", "helicopters, before (main)"), ("heli-after", "helicopters, after (issue 15)"), ("kin", "kinematic vehicles (unchanged)")]:
+    for name, title in [("heli-before", "helicopters, before (fcfc744)"), ("heli-after", "helicopters, after"), ("kin", "kinematic vehicles (unchanged)")]:
         p = Panel(f"d, figure-eight: {title}", "t [s]", "d [m]", (0, 240), (2, 6.5), hlines=(3, 5), vlines=wind)
         c = r[name]; p.line(c["t_s"], c["d_m"], "d", COLORS[0])
         p.line(c["t_s"], [2.2 if a > 0 else float("nan") for a in c["active_obstacles"]], "task 1 active", COLORS[1], 3)
@@ -107,8 +108,8 @@ def main(runs, out):
     render(ps, os.path.join(out, "load_share.svg"), cols=2)
     # 4. city, top view.
     ps = []
-    for n, title in [("city-before-heli", "before: helicopters, main's city.json"), ("city-heli", "after: helicopters"),
-                     ("city-before-kin", "before: kinematic, main's city.json"), ("city-kin", "after: kinematic")]:
+    for n, title in [("city-before-heli", "before: helicopters, fcfc744's city.json"), ("city-heli", "after: helicopters"),
+                     ("city-before-kin", "before: kinematic, fcfc744's city.json"), ("city-kin", "after: kinematic")]:
         if n not in r: continue
         c = r[n]
         p = Panel(f"city, top view, {title}", "y [m]", "x [m]", (-5, 105), (-12, 22))

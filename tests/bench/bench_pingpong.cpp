@@ -23,6 +23,7 @@
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Latency of the control path on loopback (issue 11; a benchmark, not a test): a vehicle state
+// Latency of the control path on loopback (a benchmark, not a test): a vehicle state
 // written -> the velocity command computed from it written, p50 and p99, for each vendor and
 // mixed. Goal: p99 <= 1 ms.
 //
@@ -28,6 +28,7 @@
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace tr = tandem::transport;

@@ -8,9 +8,10 @@
 #include <atomic>
 #include <thread>
 
-#include "tandem/runtime/executor.hpp"
+#include "tandem/runtime/async_executor.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace rt = tandem::runtime;
 namespace tr = tandem::transport;
@@ -86,13 +87,13 @@ class Needy : public rt::Component {
 TEST(AsyncExecutor, ComponentHoldsItsInitialStateUntilEveryInputArrived) {
   auto participant = tr::make_participant({tr::Vendor::Local, 78});
   const std::vector<rt::RosterMember> roster = {{1, "producer", "test"}, {2, "needy", "test"}};
-  rt::Executor exec(*participant, async_qos(), roster, async_run(44, 400, 2.0));  // 200 ms of wall time
+  rt::AsyncExecutor exec(*participant, async_qos(), roster, async_run(44, 400, 2.0));  // 200 ms of wall time
   exec.add(roster[0], std::make_unique<LateProducer>(150));
   auto needy = std::make_unique<Needy>();
   Needy* n = needy.get();
   exec.add(roster[1], std::move(needy));
   const rt::RunResult r = exec.run();
-  ASSERT_EQ(r.exit_code, 0) << r.message;
+  ASSERT_EQ(r.exit_code(), 0) << r.message;
   // Never stepped without its input: the first step is at or after the producer's first frame.
   EXPECT_EQ(n->steps_before_reference, 0);
   EXPECT_GE(n->first_k, 149);
@@ -106,7 +107,7 @@ TEST(AsyncExecutor, ComponentHoldsItsInitialStateUntilEveryInputArrived) {
 TEST(AsyncExecutor, ExternalSourceIsAcceptedWithoutRunIdOrLockstepHeaders) {
   auto participant = tr::make_participant({tr::Vendor::Local, 79});
   const std::vector<rt::RosterMember> roster = {{1, "producer", "test"}, {2, "needy", "test"}};
-  rt::Executor exec(*participant, async_qos(), roster, async_run(45, 300, 1.0));
+  rt::AsyncExecutor exec(*participant, async_qos(), roster, async_run(45, 300, 1.0));
   exec.add(roster[0], std::make_unique<LateProducer>(1));
   auto needy = std::make_unique<Needy>();
   Needy* n = needy.get();
@@ -128,7 +129,7 @@ TEST(AsyncExecutor, ExternalSourceIsAcceptedWithoutRunIdOrLockstepHeaders) {
   const rt::RunResult r = exec.run();
   stop = true;
   outside.join();
-  ASSERT_EQ(r.exit_code, 0) << r.message;
+  ASSERT_EQ(r.exit_code(), 0) << r.message;
   EXPECT_TRUE(n->external_seen);
   EXPECT_FALSE(n->own_seen);  // tandem's own streams still need the run id
 }
@@ -172,7 +173,7 @@ TEST(AsyncExecutor, ALateJoinerStartsAtTheRunsCurrentStepNotAtTheLastProgress) {
   clock_gettime(CLOCK_REALTIME, &ts);
   msg::Progress p = peer_progress(1, 46, 1000, msg::ProgressState::PROGRESS_RUNNING);
   p.header.stamp_ns = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec - 300'000'000;
-  rt::Executor b(*pb, async_qos(), roster, async_run(46, 2000, 1.0));
+  rt::AsyncExecutor b(*pb, async_qos(), roster, async_run(46, 2000, 1.0));
   auto stepper = std::make_unique<Stepper>();
   Stepper* st = stepper.get();
   b.add(roster[1], std::move(stepper));
@@ -189,9 +190,9 @@ TEST(AsyncExecutor, ALateJoinerStartsAtTheRunsCurrentStepNotAtTheLastProgress) {
   const rt::RunResult r = b.run();
   stop = true;
   running.join();
-  ASSERT_EQ(r.exit_code, 0) << r.message;
+  ASSERT_EQ(r.exit_code(), 0) << r.message;
   int64_t k_join = -1;
-  for (const auto& e : r.events)
+  for (const auto& e : r.membership_changes)
     if (e.rfind("joined a run under way at step ", 0) == 0) k_join = std::stoll(e.substr(31));
   ASSERT_GE(k_join, 1301) << "joined at " << k_join << " (the last Progress said 1000, 300 ms ago)";
   EXPECT_LT(k_join, 1301 + 1000);  // only the joiner's own start-up on top (well under 1 s)
@@ -206,7 +207,7 @@ TEST(AsyncExecutor, AMemberStartsOnlyOnceEveryMemberHeardEveryMember) {
   // others had reached, and their run's first second passed without it.)
   auto pa = tr::make_participant({tr::Vendor::Local, 81}), pb = tr::make_participant({tr::Vendor::Local, 81});
   const std::vector<rt::RosterMember> roster = {{1, "peer", "test"}, {2, "starting", "test"}};
-  rt::Executor b(*pb, async_qos(), roster, async_run(47, 2000, 1.0));
+  rt::AsyncExecutor b(*pb, async_qos(), roster, async_run(47, 2000, 1.0));
   auto stepper = std::make_unique<Stepper>();
   Stepper* st = stepper.get();
   b.add(roster[1], std::move(stepper));
@@ -235,10 +236,10 @@ TEST(AsyncExecutor, AMemberStartsOnlyOnceEveryMemberHeardEveryMember) {
   const rt::RunResult r = b.run();
   stop = true;
   peer.join();
-  ASSERT_EQ(r.exit_code, 0) << r.message;
+  ASSERT_EQ(r.exit_code(), 0) << r.message;
   EXPECT_TRUE(starting_said_it) << "the starting member's READY never said it heard every member";
   ASSERT_NE(peer_said_it, Steady::time_point{}) << "the member started before the peer said it heard everyone";
   EXPECT_GE(starting_stepped, peer_said_it);
   EXPECT_EQ(st->first_k, 0);
-  for (const auto& e : r.events) EXPECT_EQ(e.rfind("joined a run under way", 0), std::string::npos) << e;
+  for (const auto& e : r.membership_changes) EXPECT_EQ(e.rfind("joined a run under way", 0), std::string::npos) << e;
 }

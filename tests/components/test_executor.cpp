@@ -14,11 +14,12 @@
 #include <thread>
 
 #include "tandem/runtime/digest.hpp"
-#include "tandem/runtime/executor.hpp"
+#include "tandem/runtime/lockstep_executor.hpp"
 #include "sleeping_child.hpp"
 #include "tandem/runtime/process_probe.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace rt = tandem::runtime;
 namespace tr = tandem::transport;
@@ -101,13 +102,13 @@ TEST(LockstepExecutor, HandsExactlyTheScheduledFrame) {
     rt::RunOptions o;
     o.steps = 500;
     o.run_id = 42;
-    rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+    rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
     exec.add(run.roster[0], std::make_unique<Producer>());
     auto consumer = std::make_unique<Consumer>(latency);
     Consumer* c = consumer.get();
     exec.add(run.roster[1], std::move(consumer));
     const rt::RunResult r = exec.run();
-    ASSERT_EQ(r.exit_code, 0) << r.message;
+    ASSERT_EQ(r.exit_code(), 0) << r.message;
     ASSERT_EQ(c->seen.size(), 500u);
     for (int64_t k = 0; k < 500; ++k) {
       const auto want = rt::Schedule::at_rate(60).latest_at_or_before(k - latency);
@@ -121,11 +122,11 @@ TEST(LockstepExecutor, DuplicateFrameAbortsNamingTheProducer) {
   rt::RunOptions o;
   o.steps = 300;
   o.run_id = 43;
-  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
   exec.add(run.roster[0], std::make_unique<Producer>(true));
   exec.add(run.roster[1], std::make_unique<Consumer>(0));
   const rt::RunResult r = exec.run();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code(), 2);
   EXPECT_NE(r.message.find("duplicate frame tandem/reference step"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("from producer (id 1)"), std::string::npos) << r.message;
 }
@@ -137,13 +138,91 @@ TEST(LockstepExecutor, MissingMemberIsNamedAtStart) {
   o.steps = 10;
   o.run_id = 44;
   o.start_timeout = std::chrono::milliseconds(500);
-  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
   exec.add(run.roster[0], std::make_unique<Producer>());
   exec.add(run.roster[1], std::make_unique<Consumer>(0));
   const rt::RunResult r = exec.run();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code(), 2);
   EXPECT_NE(r.message.find("never became ready"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("ghost (id 3)"), std::string::npos) << r.message;
+}
+
+/// A Producer that reports, at the end of the run, what the executor told it.
+class ReportingProducer : public Producer {
+ public:
+  explicit ReportingProducer(bool duplicate, bool fail) : Producer(duplicate), fail_(fail) {}
+  rt::EndReport end_run(const rt::RunEnd& end) override {
+    ++calls;
+    status = end.result.status;
+    whole_run_here = end.whole_run_here;
+    const auto it = end.result.written.find({"tandem/reference", 0});
+    written = it == end.result.written.end() ? 0 : it->second;
+    rt::EndReport report;
+    report.log.push_back("producer wrote " + std::to_string(written));
+    if (fail_) report.failure = "the producer's own check failed";
+    return report;
+  }
+  int calls = 0;
+  rt::RunStatus status = rt::RunStatus::Done;
+  bool whole_run_here = false;
+  uint64_t written = 0;
+
+ private:
+  bool fail_;
+};
+
+/// A 300-step run of `producer` and, with `with_consumer`, a consumer in the same process
+/// (without it the consumer never comes and the start times out after 300 ms).
+rt::RunResult run_reporting(std::unique_ptr<ReportingProducer> producer, uint64_t run_id, bool with_consumer = true) {
+  Rig run;
+  rt::RunOptions o;
+  o.steps = 300;
+  o.run_id = run_id;
+  o.start_timeout = std::chrono::milliseconds(300);
+  rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
+  exec.add(run.roster[0], std::move(producer));
+  if (with_consumer) exec.add(run.roster[1], std::make_unique<Consumer>(0));
+  return exec.run();
+}
+
+TEST(LockstepExecutor, EveryComponentHearsTheEndOfTheRunOnceWithWhatItsProcessWrote) {
+  auto producer = std::make_unique<ReportingProducer>(false, true);
+  ReportingProducer* p = producer.get();
+  const rt::RunResult r = run_reporting(std::move(producer), 48);
+  ASSERT_EQ(r.status, rt::RunStatus::Done) << r.message;
+  EXPECT_EQ(p->calls, 1);
+  EXPECT_EQ(p->status, rt::RunStatus::Done);
+  EXPECT_TRUE(p->whole_run_here);
+  // The step-0 frame and one per 60 Hz step up to step 300 (published in iteration 299).
+  uint64_t frames = 0;
+  while (rt::Schedule::at_rate(60).step_of(frames) <= 300) ++frames;
+  EXPECT_EQ(p->written, frames);
+  EXPECT_EQ(r.written.at({"tandem/reference", 0}), frames);
+  ASSERT_EQ(r.end_reports.size(), 2u);  // in the order added; the consumer says nothing
+  EXPECT_EQ(r.end_reports[0].component, "producer");
+  EXPECT_EQ(r.end_reports[0].report.log, std::vector<std::string>{"producer wrote " + std::to_string(frames)});
+  EXPECT_TRUE(r.end_reports[1].report.log.empty());
+  ASSERT_NE(r.first_component_failure(), nullptr);
+  EXPECT_EQ(r.first_component_failure()->component, "producer");
+}
+
+TEST(LockstepExecutor, AnAbortedRunStillCallsTheEndOfRunHookWithItsStatus) {
+  auto producer = std::make_unique<ReportingProducer>(true, false);  // a duplicate frame aborts
+  ReportingProducer* p = producer.get();
+  const rt::RunResult r = run_reporting(std::move(producer), 49);
+  ASSERT_EQ(r.status, rt::RunStatus::Aborted);
+  EXPECT_EQ(p->calls, 1);
+  EXPECT_EQ(p->status, rt::RunStatus::Aborted);
+  EXPECT_EQ(r.first_component_failure(), nullptr);
+}
+
+TEST(LockstepExecutor, AMemberInAnotherProcessMeansTheRunIsNotWholeHere) {
+  auto producer = std::make_unique<ReportingProducer>(false, false);
+  ReportingProducer* p = producer.get();
+  const rt::RunResult r = run_reporting(std::move(producer), 50, false);
+  EXPECT_EQ(r.status, rt::RunStatus::Aborted);
+  EXPECT_EQ(p->calls, 1);
+  EXPECT_FALSE(p->whole_run_here);
 }
 
 TEST(LockstepExecutor, SameInputsSameDigests) {
@@ -153,11 +232,11 @@ TEST(LockstepExecutor, SameInputsSameDigests) {
     rt::RunOptions o;
     o.steps = 400;
     o.run_id = 45 + i;
-    rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+    rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
     exec.add(run.roster[0], std::make_unique<Producer>());
     exec.add(run.roster[1], std::make_unique<Consumer>(3));
     const auto r = exec.run();
-    ASSERT_EQ(r.exit_code, 0) << r.message;
+    ASSERT_EQ(r.exit_code(), 0) << r.message;
     finals.push_back(r.final_digest);
   }
   EXPECT_EQ(finals[0], finals[1]);
@@ -200,13 +279,13 @@ TEST(LockstepExecutor, GaussSeidelOrderOneWayRuns) {
   rt::RunOptions o;
   o.steps = 200;
   o.run_id = 50;
-  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
   auto a = std::make_unique<Echo>(1, 2, 0), b = std::make_unique<Echo>(2, 1, -1);
   Echo *pa = a.get(), *pb = b.get();
   exec.add(run.roster[0], std::move(a));
   exec.add(run.roster[1], std::move(b));
   const rt::RunResult r = exec.run();
-  ASSERT_EQ(r.exit_code, 0) << r.message;
+  ASSERT_EQ(r.exit_code(), 0) << r.message;
   ASSERT_EQ(pa->seen.size(), 200u);
   ASSERT_EQ(pb->seen.size(), 200u);
   for (int64_t k = 0; k < 200; ++k) {
@@ -222,11 +301,11 @@ TEST(LockstepExecutor, SameIterationCycleAbortsAsAStallNamingTheWaits) {
   o.steps = 50;
   o.run_id = 51;
   o.stall_timeout = std::chrono::milliseconds(300);
-  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
   exec.add(run.roster[0], std::make_unique<Echo>(1, 2, -1));
   exec.add(run.roster[1], std::make_unique<Echo>(2, 1, -1));
   const rt::RunResult r = exec.run();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code(), 2);
   EXPECT_NE(r.message.find("stalled"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("producer at step 0 waits for tandem/velocity_command key 2 step 1"), std::string::npos)
       << r.message;
@@ -264,11 +343,11 @@ TEST(LockstepExecutor, ProgressCarriesEveryStepDigestInBatches) {
     o.run_id = 60 + every;
     o.progress_every_steps = every;
     o.on_digest = log.sink();
-    rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+    rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
     exec.add(run.roster[0], std::make_unique<Producer>());
     exec.add(run.roster[1], std::make_unique<Consumer>(3));
     const rt::RunResult r = exec.run();
-    ASSERT_EQ(r.exit_code, 0) << r.message;
+    ASSERT_EQ(r.exit_code(), 0) << r.message;
     std::map<uint32_t, std::vector<uint64_t>> on_wire;
     std::map<uint32_t, std::size_t> running_samples;
     std::map<uint32_t, int64_t> last_step;
@@ -314,15 +393,15 @@ TEST(LockstepExecutor, ProgressBatchingChangesNoDigestAndNeverDeadlocksTheWindow
     rt::RunOptions oa = o, ob = o;
     oa.on_digest = log_a.sink();
     ob.on_digest = log_b.sink();
-    rt::Executor a(*pa, lockstep_qos(), roster, oa), b(*pb, lockstep_qos(), roster, ob);
+    rt::LockstepExecutor a(*pa, lockstep_qos(), roster, oa), b(*pb, lockstep_qos(), roster, ob);
     a.add(roster[0], std::make_unique<Producer>());
     b.add(roster[1], std::make_unique<Consumer>(1));
     rt::RunResult ra;
     std::thread ta([&] { ra = a.run(); });
     const rt::RunResult rb = b.run();
     ta.join();
-    ASSERT_EQ(ra.exit_code, 0) << ra.message;
-    ASSERT_EQ(rb.exit_code, 0) << rb.message;
+    ASSERT_EQ(ra.exit_code(), 0) << ra.message;
+    ASSERT_EQ(rb.exit_code(), 0) << rb.message;
     EXPECT_EQ(ra.final_digest, rb.final_digest);
     std::vector<uint64_t> both = log_a.per_component[1];
     both.insert(both.end(), log_b.per_component[2].begin(), log_b.per_component[2].end());
@@ -344,7 +423,7 @@ TEST(LockstepExecutor, ProgressEveryStepsOutsideItsBoundIsRejected) {
     rt::RunOptions o;
     o.steps = 10;
     o.progress_every_steps = every;
-    EXPECT_THROW(rt::Executor(*run.participant, lockstep_qos(), run.roster, o), rt::RunError) << every;
+    EXPECT_THROW(rt::LockstepExecutor(*run.participant, lockstep_qos(), run.roster, o), rt::RunError) << every;
   }
 }
 
@@ -356,7 +435,7 @@ TEST(LockstepExecutor, ProgressWhoseDigestsDisagreeAbortsNamingTheSender) {
   o.steps = 200;
   o.run_id = 80;
   o.start_timeout = std::chrono::milliseconds(3000);
-  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
   exec.add(run.roster[0], std::make_unique<Producer>());
   exec.add(run.roster[1], std::make_unique<Consumer>(0));
   auto remote = tr::make_participant({tr::Vendor::Local, 77});
@@ -383,7 +462,7 @@ TEST(LockstepExecutor, ProgressWhoseDigestsDisagreeAbortsNamingTheSender) {
   const rt::RunResult r = exec.run();
   stop = true;
   liar.join();
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code(), 2);
   EXPECT_NE(r.message.find("protocol error: liar (id 3) progress for step 1"), std::string::npos) << r.message;
 }
 
@@ -399,7 +478,7 @@ rt::RunResult run_beside_a_silent_member(std::chrono::milliseconds silent, uint6
   o.steps = 100;
   o.run_id = 81;
   o.stall_timeout = std::chrono::milliseconds(6000);
-  rt::Executor exec(*run.participant, lockstep_qos(), run.roster, o);
+  rt::LockstepExecutor exec(*run.participant, lockstep_qos(), run.roster, o);
   exec.add(run.roster[0], std::make_unique<Producer>());
   exec.add(run.roster[1], std::make_unique<Consumer>(0));
   auto remote = tr::make_participant({tr::Vendor::Local, 77});
@@ -430,7 +509,7 @@ rt::RunResult run_beside_a_silent_member(std::chrono::milliseconds silent, uint6
 }
 
 bool has_event(const rt::RunResult& r, const std::string& what) {
-  return std::any_of(r.events.begin(), r.events.end(), [&](const std::string& e) { return e.find(what) != std::string::npos; });
+  return std::any_of(r.late_members.begin(), r.late_members.end(), [&](const std::string& e) { return e.find(what) != std::string::npos; });
 }
 
 }  // namespace
@@ -444,7 +523,7 @@ TEST(LockstepExecutor, MemberSilentLongerThanTheLeaseWhoseProcessRunsOnlySlowsTh
   const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(3000), rt::this_host_tag(), child);
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
-  EXPECT_EQ(r.exit_code, 0) << r.message;
+  EXPECT_EQ(r.exit_code(), 0) << r.message;
   EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(4000));
   EXPECT_TRUE(has_event(r, "member slow (id 3) silent for the lease but its process " + std::to_string(child) + " runs"));
 }
@@ -455,7 +534,7 @@ TEST(LockstepExecutor, SilentMemberWhoseProcessEndedIsLostAfterTheLease) {
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
   const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(5000), rt::this_host_tag(), child);
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code(), 2);
   EXPECT_NE(r.message.find("member slow (id 3) lost: no progress for"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("its process " + std::to_string(child) + " gone"), std::string::npos) << r.message;
   EXPECT_LT(r.wall_s, 5.5) << "not detected before the stall timeout (6 s)";
@@ -469,7 +548,7 @@ TEST(LockstepExecutor, SilentMemberWhoseProcessIsStoppedIsLostAfterTheLease) {
   const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(5000), rt::this_host_tag(), child);
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code(), 2);
   EXPECT_NE(r.message.find("its process " + std::to_string(child) + " stopped"), std::string::npos) << r.message;
   EXPECT_LT(r.wall_s, 5.5);
 }
@@ -477,7 +556,7 @@ TEST(LockstepExecutor, SilentMemberWhoseProcessIsStoppedIsLostAfterTheLease) {
 TEST(LockstepExecutor, SilentMemberOnAnotherHostIsLostAfterTheLeaseEvenIfAPidMatches) {
   // Its pid means nothing here: the plain lease decides (a live process of ours has that pid).
   const rt::RunResult r = run_beside_a_silent_member(std::chrono::milliseconds(5000), rt::this_host_tag() ^ 1, getpid());
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code(), 2);
   EXPECT_NE(r.message.find("member slow (id 3) lost: no progress for"), std::string::npos) << r.message;
   EXPECT_EQ(r.message.find("its process"), std::string::npos) << r.message;
   EXPECT_LT(r.wall_s, 5.5);

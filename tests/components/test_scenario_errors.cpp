@@ -5,7 +5,9 @@
 #include <fstream>
 
 #include "tandem/scenario/scenario.hpp"
+#include "tandem/scenario/shell_params.hpp"
 #include "tandem/common/json_reader.hpp"
+#include "tandem/helicopter/params.hpp"
 
 namespace {
 
@@ -166,4 +168,65 @@ TEST(Scenario, BadPayloadMassIsNamed) {
   j["payload"]["mass_kg"] = "heavy";
   m = load_error(j);
   EXPECT_NE(m.find("$.payload.mass_kg: expected a number"), std::string::npos) << m;
+}
+
+// Each shell reads its own blocks of the effective configuration (shell_params.hpp): the same
+// values as the whole parse, and a clear error when a block it needs lacks a key.
+TEST(ShellParams, SameValuesAsTheWholeParse) {
+  namespace sc = tandem::scenario;
+  for (const char* f : {"figure-eight.json", "city.json", "figure-eight-external.json"}) {
+    SCOPED_TRACE(f);
+    const sc::Scenario s = sc::load_scenario(kSrc + "/scenarios/" + f, {"lockstep.coupling=gauss_seidel"});
+    const nlohmann::json& e = s.effective;
+    const auto heli = tandem::helicopter::params_from_json(e.at("helicopter").at("params"), "test");
+    const sc::VehicleGeometry g = sc::vehicle_geometry(e);
+    EXPECT_EQ(g.l_joint_m, heli.l_joint_m);
+    EXPECT_EQ(g.R_mr_m, heli.R_mr_m);
+
+    const sc::CableShellParams cable = sc::cable_shell_params(e);
+    EXPECT_EQ(cable.coupling, "gauss_seidel");
+    EXPECT_EQ(cable.cable_initial, s.cable_initial);
+    EXPECT_EQ(cable.cable.payload_mass_kg, *s.payload_mass_kg);
+    EXPECT_EQ(cable.cable.gravity_m_s2, s.gravity_m_s2);
+    EXPECT_EQ(cable.vehicles[1].p_world_m, s.vehicles[1].p_world_m);
+    EXPECT_EQ(cable.l_joint_m, heli.l_joint_m);
+
+    const sc::HelicopterShellParams h = sc::helicopter_shell_params(e);
+    EXPECT_EQ(h.vehicle.m_kg, heli.m_kg);
+    EXPECT_EQ(h.air_density_kg_m3, s.air_density_kg_m3);
+    EXPECT_EQ(h.command_latency_steps, s.command_latency_steps);
+
+    const sc::ControllerShellParams c = sc::controller_shell_params(e);
+    EXPECT_EQ(c.obstacles.size(), s.obstacles.size());
+    EXPECT_EQ(c.external_sources.size(), s.external_sources.size());
+    EXPECT_EQ(c.controller.to_json(), e.at("controller"));
+
+    const sc::MonitorShellParams m = sc::monitor_shell_params(e);
+    EXPECT_EQ(m.name, s.name);
+    EXPECT_EQ(m.csv_rate_hz, s.csv_rate_hz);
+    EXPECT_EQ(m.wind.windows.size(), s.wind.windows.size());
+    EXPECT_EQ(m.geometry.R_mr_m, heli.R_mr_m);
+
+    const sc::MissionShellParams mi = sc::mission_shell_params(e);
+    EXPECT_EQ(sc::rho_at(mi.rho_schedule, 190.0), s.rho_at(190.0));
+    EXPECT_EQ(mi.reference.kind, s.reference.kind);
+    EXPECT_EQ(sc::wind_shell_params(e).field.windows.size(), s.wind.windows.size());
+    EXPECT_EQ(sc::obstacle_sources_params(e).scenario_name, s.name);
+  }
+}
+
+TEST(ShellParams, MissingKeyIsNamed) {
+  nlohmann::json e = tandem::scenario::load_scenario(kFigureEight).effective;
+  e.at("lockstep").erase("coupling");
+  try {
+    tandem::scenario::cable_shell_params(e);
+    FAIL() << "no error";
+  } catch (const tandem::config::ConfigError& err) {
+    const std::string msg = err.what();
+    EXPECT_NE(msg.find("effective configuration"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("$.lockstep.coupling"), std::string::npos) << msg;
+  }
+  e = tandem::scenario::load_scenario(kFigureEight).effective;
+  e.erase("helicopter");
+  EXPECT_THROW(tandem::scenario::vehicle_geometry(e), tandem::config::ConfigError);
 }

@@ -9,10 +9,11 @@
 #include "tandem/cable/cable_initial_states.hpp"
 #include "tandem/cable/cable_model.hpp"
 #include "tandem/helicopter/params.hpp"
-#include "tandem/runtime/executor.hpp"
+#include "tandem/runtime/lockstep_executor.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace rt = tandem::runtime;
 namespace tr = tandem::transport;
@@ -87,7 +88,7 @@ TEST(CableShell, SameNumbersAsTheCore) {
   rt::RunOptions o;
   o.steps = kSteps;
   o.run_id = 7;
-  rt::Executor exec(*participant,
+  rt::LockstepExecutor exec(*participant,
                     [](const std::string& t) { return tr::default_topic_table().qos(t, tr::RunMode::Lockstep, tr::default_qos_profiles()); },
                     roster, o);
   exec.add(roster[0], std::make_unique<JointDriver>(joints0));
@@ -104,7 +105,7 @@ TEST(CableShell, SameNumbersAsTheCore) {
   PayloadProbe* pr = probe.get();
   exec.add(roster[3], std::move(probe));
   const rt::RunResult r = exec.run();
-  ASSERT_EQ(r.exit_code, 0) << r.message;
+  ASSERT_EQ(r.exit_code(), 0) << r.message;
 
   // The core alone, with the same joint states and wind.
   nlohmann::json block = s.effective.at("cable");

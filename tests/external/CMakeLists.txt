@@ -1,4 +1,4 @@
-# Independent external obstacle sources (issue 11): small programs built from
+# Independent external obstacle sources: small programs built from
 # idl/tandem_msgs.idl with the vendor's own generator, linked to the vendor's library and to
 # nothing of tandem. They prove that any DDS application can inject tracks into a run.
 if(TANDEM_WITH_CYCLONEDDS)

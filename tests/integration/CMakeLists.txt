@@ -18,14 +18,11 @@ function(tandem_add_it name)
 endfunction()
 
 # Digest equality over the first seconds of figure-eight.json: every component, every step, in
-# every placement and vendor, against the in-process run on the local transport. 5 s (take-off)
-# in every placement; 20 s (the payload lifts off at about 8 s) on the local transport, Cyclone
-# DDS, and one process per component on Fast DDS: its "member lost" aborts under load were CPU
-# starvation, and a lock-step member on the same machine is now lost only when its process has
-# ended or is stopped (50 of 50 runs of tests/stress/fastdds_stall.py at load 16-37: 0 stalls,
-# 0 aborts; README "Speed"); single_fastdds and mixed_vendor passed 30 of 30 runs each of
-# their own campaign (ctest --repeat until-fail:30, load 2-4). A fifth field would label a
-# placement's 20 s variant (e.g. soak).
+# every placement and vendor, against the in-process run on the local transport: 5 s (take-off)
+# and 20 s (the payload lifts off at about 8 s) in every placement. A lock-step member on the
+# same machine is lost only when its process has ended or is stopped, so load alone never
+# aborts these runs (docs/performance.md). A fifth field would label a placement's 20 s variant
+# (e.g. soak).
 set(placements "")
 if(TANDEM_WITH_FASTDDS)
   list(APPEND placements "single_fastdds:run:single-process.json:fastdds:"
@@ -75,12 +72,12 @@ if(TANDEM_WITH_CYCLONEDDS)
 endif()
 if(TANDEM_WITH_FASTDDS)
   tandem_add_it(abort.kill_member_fastdds TIMEOUT 120 COMMAND ${it_dir}/kill_member.sh fastdds)
-  # The same on Fast DDS, whose resource-limit rules differ (the reader that counts the ignored
-  # tracks once asked for more than Fast DDS accepts, and every lock-step controller failed).
+  # The same on Fast DDS, whose resource-limit rules differ: the reader that counts the ignored
+  # tracks must ask for no more than Fast DDS accepts.
   tandem_add_it(tracks.live_ignored_lockstep_fastdds TIMEOUT 180 COMMAND ${it_dir}/live_tracks_lockstep.sh fastdds)
 endif()
 
-# Asynchronous runs that fail safe (issue 11): one process per component starts calmly.
+# Asynchronous runs that fail safe: one process per component starts calmly.
 if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.startup_per_component_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/async_startup.sh cyclonedds)
   # Failsafes: stale commands -> hover and resume; stale vehicle and payload states -> the
@@ -90,15 +87,12 @@ if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(async.failsafe_physics_process_cyclonedds TIMEOUT 180
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds physics)
   # Both run under SCHED_RR (raise_priority, tests/integration/lib.sh): an async run is a
-  # real-time program, and on this shared 2-core VM nice does not help (autogroups).
+  # real-time program, and on a shared machine nice does not help (autogroups).
   # The same with the helicopters and the cable in two processes: the stiff hook spring then
   # couples two processes across DDS at 1 kHz in real time, which only holds while both keep
-  # real time. Soak: at normal priority it passed 17 of 35 runs at load averages 11-46
-  # (session 5: the two processes fell behind real time and their hook coupling broke down,
-  # hook forces up to 85 N before the stop). Under SCHED_RR it passed 12 of 12 at load averages
-  # 23-26 (2026-12-17), but with hook forces of 2.6-10.2 N before the stop where the one-process
-  # layout had 2.2-2.5 N in every run: the coupling still depends on the scheduler. An async
-  # deployment should not split them (README, deploy/README.md); the warning says so.
+  # real time, so the result depends on the scheduler and the load (soak; figures in
+  # docs/async-and-external-tracks.md). An async deployment should not split them
+  # (deploy/README.md); the run's warning says so.
   tandem_add_it(async.failsafe_split_physics_cyclonedds TIMEOUT 180 LABELS soak
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds split)
   # Malformed tracks played by a roster member change no digest and are counted by cause.
@@ -108,7 +102,7 @@ if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(tracks.live_ignored_lockstep_cyclonedds TIMEOUT 180 COMMAND ${it_dir}/live_tracks_lockstep.sh cyclonedds)
 endif()
 
-# An outside application injects an obstacle into an async run on the other vendor (issue 11):
+# An outside application injects an obstacle into an async run on the other vendor:
 # the plain-C Cyclone client (tests/external, linked to libddsc only) into a Fast DDS run,
 # tandem inject on Fast DDS into a Cyclone run, and the C++ Fast DDS client (tests/external,
 # linked to libfastrtps/libfastcdr only) into a Cyclone run.
@@ -126,7 +120,7 @@ endif()
 # and the kinematic vehicles in place of the helicopters.
 tandem_add_it(smoke.city_20s TIMEOUT 300 COMMAND ${it_dir}/smoke.sh city.json 20 lockstep local)
 # The whole city run (150 s simulated, about 30 s of wall time on a quiet machine): avoidance at
-# both buildings, positive clearance of every body, arrival on time (issue 15).
+# both buildings, positive clearance of every body, arrival on time.
 tandem_add_it(fidelity.city_avoidance_helicopters TIMEOUT 900 LABELS fidelity COMMAND ${it_dir}/city_avoidance.sh)
 tandem_add_it(fidelity.city_avoidance_kinematic TIMEOUT 900 LABELS fidelity
               COMMAND ${it_dir}/city_avoidance.sh kinematic-single-process.json)
@@ -168,11 +162,9 @@ foreach(seconds 5 20)
     tandem_add_hosts_it(hosts${seconds}s.digest_mixed ${seconds} "${label}" digest fastdds cyclonedds cyclonedds)
   endif()
 endforeach()
-# The async run on Fast DDS: its monitor used to get 20-99 % of the 60 Hz samples (60 to 297 of
-# 300 rows in seven runs, 244-299 in five more on 2026-12-17), often below the 80 % the test asks
-# for: processes that heard the last member late joined the run under way. Since the async start
-# waits until every member has heard every member, 40 of 40 runs got 297-299 rows (load 2-3),
-# so the 5 s variant is in the default set; the 20 s ones stay under soak like the others.
+# The async run on Fast DDS: the async start waits until every member has heard every member,
+# so no process joins the run under way and the monitor gets its 60 Hz samples from the start;
+# the 5 s variant is in the default set, the 20 s ones stay under soak like the others.
 if(TANDEM_WITH_FASTDDS)
   tandem_add_hosts_it(hosts20s.loss10_fastdds 20 soak loss fastdds 10)
   tandem_add_hosts_it(hosts5s.async_fastdds 5 "" async fastdds)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # city_avoidance.sh [DEPLOY]: the whole city run (scenarios/city.json, 150 s, the paper's Fig. 11)
-# in one process on the local transport, checked from its summary.json (issue 15):
+# in one process on the local transport, checked from its summary.json:
 # - task 1 activates at both buildings (a detection while the reference passes each one);
 # - no vehicle, cable node or the payload is ever inside a building (min clearance > 0 and no
 #   sample with a body inside), by the monitor's fidelity block;

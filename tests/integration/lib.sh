@@ -27,11 +27,10 @@ source "$(dirname "${BASH_SOURCE[0]}")/../support/test_domain.sh"
 # raise_priority: an async (wall-clock paced) run is a real-time program: at 1 kHz its processes
 # must get the CPU when their step is due, which a deployment arranges with a real-time
 # scheduling policy. On a machine loaded by other work the test arranges it the same way: this
-# shell and every process it starts from now on run under SCHED_RR, priority 10. (Measured on
-# this 2-core VM at load average 30 with `tests/integration/wakeup_latency.py`: a 1 ms sleep loop
-# woke up to 484 ms late at nice 0, 377 ms at nice -15 (autogroups make nice count only within a
-# session) and at most 3 ms under SCHED_RR.) Without the privilege (root or CAP_SYS_NICE) the
-# test runs at normal priority and says so.
+# shell and every process it starts from now on run under SCHED_RR, priority 10: nice does not
+# help, since autogroups make it count only within a session (the wake-up latencies under each
+# policy, measured with tests/integration/wakeup_latency.py, are in docs/performance.md).
+# Without the privilege (root or CAP_SYS_NICE) the test runs at normal priority and says so.
 # TANDEM_IT_NORMAL_PRIORITY=1 skips it (to measure what the priority changes).
 raise_priority() {
   if [ -n "${TANDEM_IT_NORMAL_PRIORITY:-}" ]; then

@@ -2,7 +2,7 @@
 # wire_matrix.json, each running two tandem_wire_probe processes; plus checks of the matrix data.
 # Rows whose vendors are not built report SKIPPED (not passed).
 add_executable(interop_wire_matrix_test wire_matrix_test.cpp)
-target_include_directories(interop_wire_matrix_test PRIVATE ${PROJECT_SOURCE_DIR}/components/runtime/src)
+target_include_directories(interop_wire_matrix_test PRIVATE ${PROJECT_SOURCE_DIR}/components/runtime/transport/src)
 target_link_libraries(interop_wire_matrix_test PRIVATE tandem_transport tandem_msgs tandem_test_support
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(interop_wire_matrix_test PRIVATE

@@ -24,12 +24,14 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "sample_plan.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/qos_rules.hpp"
 #include "tandem/transport/topics.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace tandem::test {
@@ -56,9 +58,78 @@ std::string sanitize(const std::string& s) {
   return out;
 }
 
+using nlohmann::json;
+
+// A matrix error; load_matrix turns it into the one invalid row.
+struct BadMatrix : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Row `r` (number `index`, from 1) expanded to one row per topic, without count and instances.
+std::vector<Row> expand_row(const json& r, const json& d, const std::string& where, std::size_t index) {
+  for (const auto& [k, v] : r.items()) {
+    static const std::set<std::string> known{"writer", "reader", "topics", "mode", "topic", "writer_profile",
+                                             "reader_profile", "expect", "why", "count"};
+    if (!known.count(k)) throw BadMatrix(where + ": unknown field '" + k + "'");
+  }
+  Row base;
+  base.writer = r.at("writer").get<std::string>();
+  base.reader = r.at("reader").get<std::string>();
+  base.expect = r.at("expect").get<std::string>();
+  for (const std::string& v : {base.writer, base.reader}) {
+    if (v != "fastdds" && v != "cyclonedds")
+      throw BadMatrix(where + ": vendor '" + v + "' (a wire row needs fastdds or cyclonedds: separate processes)");
+  }
+  if (base.expect != "delivered" && base.expect != "no_match") throw BadMatrix(where + ": expect must be delivered or no_match");
+  base.seed = d.at("seed").get<uint64_t>() + index * 1000;
+  base.timeout_s = base.expect == "no_match" ? d.at("no_match_timeout_s").get<double>() : d.at("timeout_s").get<double>();
+  const auto& topics = transport::default_topic_table();
+  std::vector<Row> expanded;
+  if (r.contains("topics")) {
+    if (r["topics"] != "all" || !r.contains("mode") || r.contains("topic"))
+      throw BadMatrix(where + ": use \"topics\": \"all\" with a \"mode\", or one \"topic\" with two profiles");
+    const auto mode = transport::parse_run_mode(r["mode"].get<std::string>());
+    if (!mode) throw BadMatrix(where + ": unknown mode");
+    for (const auto& t : topics.topics()) {
+      Row x = base;
+      x.mode = transport::to_string(*mode);
+      x.topic = t.name;
+      x.writer_profile = x.reader_profile = t.qos_profile(*mode);
+      expanded.push_back(x);
+    }
+  } else {
+    Row x = base;
+    x.topic = r.at("topic").get<std::string>();
+    x.writer_profile = r.at("writer_profile").get<std::string>();
+    x.reader_profile = r.at("reader_profile").get<std::string>();
+    if (!topics.find(x.topic)) throw BadMatrix(where + ": unknown topic '" + x.topic + "'");
+    expanded.push_back(x);
+  }
+  return expanded;
+}
+
+// Sets x's count, instances and id. Both probes must derive the same sample stream: instances
+// and count within both profiles' guarantees.
+void plan_row(Row& x, const json& d, std::size_t wanted, const std::string& where) {
+  const auto& profiles = transport::default_qos_profiles();
+  const QosProfile* wq = profiles.find(x.writer_profile);
+  const QosProfile* rq = profiles.find(x.reader_profile);
+  if (!wq || !rq) throw BadMatrix(where + ": unknown profile in " + x.writer_profile + " / " + x.reader_profile);
+  const bool keyed = transport::default_topic_table().at(x.topic).keyed();
+  std::size_t inst = d.at("instances").get<std::size_t>();
+  const auto wp = transport::detail::plan_samples(keyed, *wq, wanted, inst);
+  const auto rp = transport::detail::plan_samples(keyed, *rq, wanted, inst);
+  inst = std::min(wp.instances, rp.instances);
+  x.count = std::min(transport::detail::plan_samples(keyed, *wq, wanted, inst).count,
+                     transport::detail::plan_samples(keyed, *rq, wanted, inst).count);
+  x.instances = keyed ? std::min(inst, std::max<std::size_t>(x.count, 1)) : 1;
+  x.id = sanitize(x.writer + "_to_" + x.reader + "_" +
+                  (x.mode.empty() ? x.writer_profile + "_vs_" + x.reader_profile : x.mode) + "_" +
+                  x.topic.substr(x.topic.find('/') + 1));
+}
+
 // Reads and expands the matrix; a bad file becomes one row whose `error` says why.
 std::vector<Row> load_matrix() {
-  using nlohmann::json;
   const std::string path = TANDEM_WIRE_MATRIX;
   auto bad = [&](const std::string& why) { return std::vector<Row>{Row{"invalid_matrix", {}, {}, {}, {}, {}, {}, {}, 0, 1, 0, 0, path + ": " + why}}; };
   std::ifstream in(path);
@@ -71,67 +142,14 @@ std::vector<Row> load_matrix() {
   }
   try {
     const json& d = doc.at("defaults");
-    const auto& topics = transport::default_topic_table();
-    const auto& profiles = transport::default_qos_profiles();
     std::vector<Row> rows;
     std::size_t index = 0;
     for (const json& r : doc.at("rows")) {
       const std::string where = "rows[" + std::to_string(index++) + "]";
-      for (const auto& [k, v] : r.items()) {
-        static const std::set<std::string> known{"writer", "reader", "topics", "mode", "topic", "writer_profile",
-                                                 "reader_profile", "expect", "why", "count"};
-        if (!known.count(k)) return bad(where + ": unknown field '" + k + "'");
-      }
-      Row base;
-      base.writer = r.at("writer").get<std::string>();
-      base.reader = r.at("reader").get<std::string>();
-      base.expect = r.at("expect").get<std::string>();
-      for (const std::string& v : {base.writer, base.reader}) {
-        if (v != "fastdds" && v != "cyclonedds")
-          return bad(where + ": vendor '" + v + "' (a wire row needs fastdds or cyclonedds: separate processes)");
-      }
-      if (base.expect != "delivered" && base.expect != "no_match") return bad(where + ": expect must be delivered or no_match");
-      base.seed = d.at("seed").get<uint64_t>() + index * 1000;
-      base.timeout_s = base.expect == "no_match" ? d.at("no_match_timeout_s").get<double>() : d.at("timeout_s").get<double>();
+      std::vector<Row> expanded = expand_row(r, d, where, index);
       const std::size_t wanted = r.contains("count") ? r["count"].get<std::size_t>() : d.at("count").get<std::size_t>();
-      std::vector<Row> expanded;
-      if (r.contains("topics")) {
-        if (r["topics"] != "all" || !r.contains("mode") || r.contains("topic"))
-          return bad(where + ": use \"topics\": \"all\" with a \"mode\", or one \"topic\" with two profiles");
-        const auto mode = transport::parse_run_mode(r["mode"].get<std::string>());
-        if (!mode) return bad(where + ": unknown mode");
-        for (const auto& t : topics.topics()) {
-          Row x = base;
-          x.mode = transport::to_string(*mode);
-          x.topic = t.name;
-          x.writer_profile = x.reader_profile = t.qos_profile(*mode);
-          expanded.push_back(x);
-        }
-      } else {
-        Row x = base;
-        x.topic = r.at("topic").get<std::string>();
-        x.writer_profile = r.at("writer_profile").get<std::string>();
-        x.reader_profile = r.at("reader_profile").get<std::string>();
-        if (!topics.find(x.topic)) return bad(where + ": unknown topic '" + x.topic + "'");
-        expanded.push_back(x);
-      }
       for (Row& x : expanded) {
-        const QosProfile* wq = profiles.find(x.writer_profile);
-        const QosProfile* rq = profiles.find(x.reader_profile);
-        if (!wq || !rq) return bad(where + ": unknown profile in " + x.writer_profile + " / " + x.reader_profile);
-        // Both probes must derive the same sample stream: instances and count within both
-        // profiles' guarantees.
-        const bool keyed = topics.at(x.topic).keyed();
-        std::size_t inst = d.at("instances").get<std::size_t>();
-        const auto wp = transport::detail::plan_samples(keyed, *wq, wanted, inst);
-        const auto rp = transport::detail::plan_samples(keyed, *rq, wanted, inst);
-        inst = std::min(wp.instances, rp.instances);
-        x.count = std::min(transport::detail::plan_samples(keyed, *wq, wanted, inst).count,
-                           transport::detail::plan_samples(keyed, *rq, wanted, inst).count);
-        x.instances = keyed ? std::min(inst, std::max<std::size_t>(x.count, 1)) : 1;
-        x.id = sanitize(x.writer + "_to_" + x.reader + "_" +
-                        (x.mode.empty() ? x.writer_profile + "_vs_" + x.reader_profile : x.mode) + "_" +
-                        x.topic.substr(x.topic.find('/') + 1));
+        plan_row(x, d, wanted, where);
         rows.push_back(x);
       }
     }

@@ -46,7 +46,6 @@ endif()
 # Golden files: every topic type's generated schema text parsed by the npm parser, and values
 # encoded by the neutral XCDR1 encoder decoded equal by the npm decoder (each compression).
 add_executable(mcap_golden_writer golden_writer.cpp)
-target_include_directories(mcap_golden_writer PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(mcap_golden_writer PRIVATE tandem_recorder_core tandem_transport_api nlohmann_json::nlohmann_json)
 if(TANDEM_NODE)
   add_test(NAME recorder.golden_write COMMAND mcap_golden_writer ${CMAKE_CURRENT_BINARY_DIR}/golden)

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "random_fill.hpp"
+#include "tandem/transport/random_sample.hpp"
 #include "tandem/recorder/mcap.hpp"
 #include "tandem/recorder/schemas.hpp"
 #include "tandem/transport/topic_types.hpp"
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       const uint16_t ch = w.add_channel(s, std::string("golden/") + T::kTypeName, "cdr", {});
       for (int i = 0; i < 5; ++i) {
         T sample;
-        test::fill_random(sample, rng);
+        transport::fill_random(sample, rng);
         const auto bytes = transport::xcdr1::encode(sample);
         w.write_message(ch, static_cast<uint32_t>(i + 1), t, t, bytes.data(), bytes.size(), 0);
         expected.push_back({{"topic", std::string("golden/") + T::kTypeName}, {"log_time", std::to_string(t)}, {"value", to_json(sample)}});

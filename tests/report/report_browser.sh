@@ -7,7 +7,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/../integration/lib.sh"
 acquire_domain
 cd "$SRC"
 if ! "$TANDEM" run --help | grep -q -- "--record"; then
-  # Until the recorder (issue 10) is in this build, runs leave no run.mcap: say so, and skip.
+  # A build without the recorder leaves no run.mcap: say so, and skip.
   echo "SKIP: tandem run has no --record in this build (no recorder)"
   exit 77
 fi

@@ -15,9 +15,8 @@ target_link_libraries(security_probe PRIVATE tandem_app CLI11::CLI11)
 set(sec_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};SECURITY_PROBE=$<TARGET_FILE:security_probe>")
 foreach(vendor cyclonedds fastdds)
   if((vendor STREQUAL "cyclonedds" AND TANDEM_WITH_CYCLONEDDS) OR (vendor STREQUAL "fastdds" AND TANDEM_WITH_FASTDDS))
-    # A secured 2 s lock-step run (one process per component) shares the domain (RUN=1). On Fast
-    # DDS one of two such runs hung past 9 minutes in session 6 (not reproduced since: 28 of 28
-    # passed at load 7-11, 2026-12-17); every wait of the test is now bounded and names its party.
+    # A secured 2 s lock-step run (one process per component) shares the domain (RUN=1). Every
+    # wait of the test is bounded and names the party it waits for.
     add_test(NAME security.attacks_${vendor} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/attacks.sh ${vendor})
     set_tests_properties(security.attacks_${vendor} PROPERTIES ENVIRONMENT "${sec_env};RUN=1" TIMEOUT 600
                          LABELS "security;integration" RUN_SERIAL TRUE)
@@ -27,12 +26,9 @@ endforeach()
 # Secured lock-step runs: every component's per-step digests equal the unsecured in-process
 # reference (the integration tests' digest5s.reference_local fixture). One process per component
 # on every vendor and mixed, and two processes (physics | control) on Fast DDS and mixed.
-# Fast DDS 2.9.1 secured one process per component gets past start-up since SPDP goes by unicast
-# only. Session 5 saw one mid-run stall in 5 runs and a regressed Progress in 3 of ~27 (README,
-# "Security"); session 6 saw 0 of 11 at load 29-42 under the old lease rule (every run "member
-# lost"), then, with the same-host lease rule (process probe), 9 of 9 runs of each of
-# security.digest5s_per_component_fastdds and security.digest5s_mixed_vendor passed at load 5-15,
-# without a stall or a regression; so they are in the default set.
+# Fast DDS 2.9.1 secured one process per component gets past start-up because SPDP goes by
+# unicast only when there are peers (fastdds_participant.cpp, pin_discovery). The measured
+# stability of these runs is in README, "Security".
 set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
 set(here ../tests/security)  # digest_run.sh takes deployments relative to deploy/
 set(secured_runs "")

@@ -7,8 +7,9 @@
 
 #include "deployment.hpp"
 #include "security_plan.hpp"
-#include "tandem/common/json_reader.hpp"
 #include "tandem/app/builtin_components.hpp"
+#include "tandem/common/json_reader.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace fs = std::filesystem;
 using namespace tandem;

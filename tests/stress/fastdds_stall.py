@@ -5,7 +5,8 @@ and reports what the stalled streams' writers and readers hold, from the wire.
   tests/stress/fastdds_stall.py [--runs 50] [--seconds 20] [--load 2] [--deploy per-component.json]
                                 [--dds fastdds] [--secure] [--stop-at-first] [--json FILE] [--tandem PATH]
 
-Not a test (ctest does not run it): a tool to study the Fast DDS 2.9.1 stall (issue 14).
+Not a test (ctest does not run it): a tool to study the Fast DDS 2.9.1 reliable-stream stall
+(../shared/specs/fastdds-stall-notes.md, docs/known-limitations.md).
 Per run it starts --load busy loops (bounded: they end with the run), launches the placement
 with per-step digests on, and watches the digest files. When no digest grows for 3 s while
 the run is alive, the run counts as stalled: the RTPS traffic of the run's domain on loopback

@@ -14,11 +14,12 @@
 #include <random>
 #include <thread>
 
-#include "random_fill.hpp"
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/qos_rules.hpp"
+#include "tandem/transport/random_sample.hpp"
 #include "tandem/transport/topics.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "transport_test_util.hpp"
 
 namespace tandem::test {
@@ -34,7 +35,7 @@ using msg::VehicleState;
 VehicleState vehicle_sample(uint64_t seed, uint64_t i, uint32_t vehicle_id) {
   std::mt19937_64 rng(seed * 1'000'003ull + i);
   VehicleState s;
-  fill_random(s, rng);
+  transport::fill_random(s, rng);
   s.vehicle_id = vehicle_id;
   s.header.step = i;
   return s;
@@ -89,7 +90,7 @@ TEST_P(Conformance, KeyedInstancesLateJoinerGetsLatestSamplePerInstance) {
   for (const auto& s : got) {
     ++seen[s.vehicle_id];
     ASSERT_TRUE(last.count(s.vehicle_id)) << "unknown instance " << s.vehicle_id;
-    EXPECT_TRUE(bit_equal(s, last[s.vehicle_id])) << "instance " << s.vehicle_id << " is not its last written sample";
+    EXPECT_TRUE(transport::bit_equal(s, last[s.vehicle_id])) << "instance " << s.vehicle_id << " is not its last written sample";
   }
   EXPECT_EQ(seen.size(), 4u);
 }
@@ -114,7 +115,7 @@ TEST_P(Conformance, KeyedInstancesLiveDeliveryKeepsOrderPerInstance) {
     ASSERT_TRUE(sent.count(s.vehicle_id));
     const std::size_t k = next[s.vehicle_id]++;
     ASSERT_LT(k, sent[s.vehicle_id].size());
-    EXPECT_TRUE(bit_equal(s, sent[s.vehicle_id][k])) << "instance " << s.vehicle_id << " sample " << k << " out of order or altered";
+    EXPECT_TRUE(transport::bit_equal(s, sent[s.vehicle_id][k])) << "instance " << s.vehicle_id << " sample " << k << " out of order or altered";
   }
 }
 
@@ -136,7 +137,7 @@ TEST_P(Conformance, ReliableKeepAllDeliversTenThousandSamplesNoneLost) {
     const auto until = std::chrono::steady_clock::now() + 60s;
     while (!stop && steps.size() < kCount && std::chrono::steady_clock::now() < until) {
       r.take_each([&](const VehicleState& s) {
-        if (!bit_equal(s, vehicle_sample(13, s.header.step, 1))) ++altered;
+        if (!transport::bit_equal(s, vehicle_sample(13, s.header.step, 1))) ++altered;
         steps.push_back(s.header.step);
       });
       std::this_thread::sleep_for(1ms);
@@ -174,7 +175,7 @@ TEST_P(Conformance, TransientLocalLateJoinerGetsExactlyTheConfiguredDepth) {
   std::map<uint32_t, std::vector<uint64_t>> steps;
   for (const auto& s : got) {
     steps[s.vehicle_id].push_back(s.header.step);
-    EXPECT_TRUE(bit_equal(s, vehicle_sample(14, s.header.step, s.vehicle_id)));
+    EXPECT_TRUE(transport::bit_equal(s, vehicle_sample(14, s.header.step, s.vehicle_id)));
   }
   EXPECT_EQ(steps[1], (std::vector<uint64_t>{7, 8, 9, 10, 11}));
   EXPECT_EQ(steps[2], (std::vector<uint64_t>{107, 108, 109, 110, 111}));
@@ -289,7 +290,7 @@ TEST_P(QosMatching, CompatibleCounterpartMatchesAndDelivers) {
       },
       5s);
   ASSERT_FALSE(got.empty()) << pair.name;
-  EXPECT_TRUE(bit_equal(got[0], vehicle_sample(17, 0, 1)));
+  EXPECT_TRUE(transport::bit_equal(got[0], vehicle_sample(17, 0, 1)));
 }
 
 std::string qos_matching_name(const testing::TestParamInfo<std::tuple<Vendor, int>>& info) {
@@ -549,7 +550,7 @@ TEST_P(CrossVendor, TransientLocalLateJoinerGetsExactlyTheConfiguredDepth) {
   ASSERT_EQ(got.size(), 5u);
   for (std::size_t k = 0; k < got.size(); ++k) {
     EXPECT_EQ(got[k].header.step, 7 + k);
-    EXPECT_TRUE(bit_equal(got[k], vehicle_sample(22, 7 + k, 3)));
+    EXPECT_TRUE(transport::bit_equal(got[k], vehicle_sample(22, 7 + k, 3)));
   }
 }
 
@@ -568,7 +569,7 @@ TEST_P(CrossVendor, ReliableKeepAllDeliversAThousandSamplesNoneLost) {
   ASSERT_EQ(got.size(), 1000u);
   for (uint64_t i = 0; i < 1000; ++i) {
     ASSERT_EQ(got[i].header.step, i);
-    ASSERT_TRUE(bit_equal(got[i], vehicle_sample(23, i, 1)));
+    ASSERT_TRUE(transport::bit_equal(got[i], vehicle_sample(23, i, 1)));
   }
 }
 

@@ -9,7 +9,7 @@
 
 #include "cyclonedds_test_util.hpp"
 #include "cyclonedds_types.hpp"
-#include "random_fill.hpp"
+#include "tandem/transport/random_sample.hpp"
 
 namespace tandem {
 namespace {
@@ -34,7 +34,7 @@ T round_trip(const T& in) {
   T out{};
   // Pre-fill the output with junk: from_c must overwrite every field.
   std::mt19937_64 junk(99);
-  test::fill_random(out, junk);
+  transport::fill_random(out, junk);
   type.from_c(c.get(), &out);
   return out;
 }
@@ -58,9 +58,9 @@ TEST(CycloneConvert, RandomSamplesRoundTripBitExact) {
     for (int i = 0; i < kSamples; ++i) {
       T in{};
       // Every other sample with longer sequences and strings (still within the bounds).
-      test::fill_random(in, rng, i % 2 ? test::FillLimits{64, 200} : test::FillLimits{});
+      transport::fill_random(in, rng, i % 2 ? transport::FillLimits{64, 200} : transport::FillLimits{});
       const T out = round_trip(in);
-      ASSERT_TRUE(test::bit_equal(in, out)) << T::kTypeName << " sample " << i;
+      ASSERT_TRUE(transport::bit_equal(in, out)) << T::kTypeName << " sample " << i;
     }
   });
 }
@@ -73,7 +73,7 @@ TEST(CycloneConvert, SamplesAtTheirBoundsRoundTripBitExact) {
       T in{};
       cyctest::fill_at_bound(in, rng, /*unbounded_len=*/100'000);
       const T out = round_trip(in);
-      ASSERT_TRUE(test::bit_equal(in, out)) << T::kTypeName;
+      ASSERT_TRUE(transport::bit_equal(in, out)) << T::kTypeName;
     }
   });
   // The largest: 2048 obstacle tracks, each with a 32-character source name.
@@ -82,14 +82,14 @@ TEST(CycloneConvert, SamplesAtTheirBoundsRoundTripBitExact) {
   cyctest::fill_at_bound(set, rng, 10);
   ASSERT_EQ(set.tracks.size(), 2048u);
   ASSERT_EQ(set.tracks.back().source.size(), 32u);
-  EXPECT_TRUE(test::bit_equal(set, round_trip(set)));
+  EXPECT_TRUE(transport::bit_equal(set, round_trip(set)));
 }
 
 TEST(CycloneConvert, EmptySequencesAndStringsRoundTrip) {
   cyctest::for_each_topic_type([](auto tag) {
     using T = typename decltype(tag)::type;
     const T in{};
-    EXPECT_TRUE(test::bit_equal(in, round_trip(in))) << T::kTypeName;
+    EXPECT_TRUE(transport::bit_equal(in, round_trip(in))) << T::kTypeName;
   });
 }
 
@@ -128,7 +128,7 @@ TEST(CycloneConvert, NestedOverBoundStringNamesThePath) {
   ASSERT_NO_THROW(c.assign(&rc));
   msg::RunConfig out{};
   type.from_c(c.get(), &out);
-  EXPECT_TRUE(test::bit_equal(rc, out));
+  EXPECT_TRUE(transport::bit_equal(rc, out));
 }
 
 TEST(CycloneConvert, SequenceOverItsBoundIsAnError) {

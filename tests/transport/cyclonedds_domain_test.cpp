@@ -12,8 +12,10 @@
 
 #include "backends.hpp"
 #include "cyclonedds_domain.hpp"
-#include "tandem/msg/messages.hpp"
+#include "cyclonedds_test_util.hpp"
 #include "dds/dds.h"
+#include "tandem/msg/messages.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace tandem {
@@ -28,13 +30,7 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-ParticipantOptions options(const std::string& name = "domain-test") {
-  ParticipantOptions o;
-  o.vendor = Vendor::CycloneDds;
-  o.domain_id = test::test_domain();
-  o.name = name;
-  return o;
-}
+ParticipantOptions options(const std::string& name = "domain-test") { return cyctest::cyclone_options(name); }
 
 // Creates the domain with the backend's configuration plus a tracing fragment and returns
 // Cyclone's configuration trace: "config: Domain/...: value {sources}" lines.

@@ -33,7 +33,8 @@
 
 #include "backends.hpp"
 #include "cyclonedds_test_util.hpp"
-#include "random_fill.hpp"
+#include "tandem/transport/random_sample.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace tandem {
@@ -52,7 +53,7 @@ struct CdrOut {
       c << static_cast<int32_t>(v);
     } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) {
       c << v;
-    } else if constexpr (test::is_message<T>::value) {
+    } else if constexpr (transport::is_message<T>::value) {
       T::visit(v, [&](const auto&, const auto& f) { put(f); });
     } else if constexpr (cyctest::is_vector<T>::value) {
       c << static_cast<uint32_t>(v.size());
@@ -72,7 +73,7 @@ struct CdrIn {
       v = static_cast<T>(i);
     } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string>) {
       c >> v;
-    } else if constexpr (test::is_message<T>::value) {
+    } else if constexpr (transport::is_message<T>::value) {
       T::visit(v, [&](const auto&, auto& f) { get(f); });
     } else if constexpr (cyctest::is_vector<T>::value) {
       uint32_t n;
@@ -176,6 +177,50 @@ fdds::DomainParticipantQos pinned_fast_qos() {
   return q;
 }
 
+// The writer or reader QoS both sides of the test use: reliable, transient-local, keep-all.
+template <class Q>
+Q reliable_keep_all(Q q) {
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  return q;
+}
+
+// 20 samples each way between matched endpoints, compared bit for bit in write order.
+void exchange_both_ways(transport::Writer<msg::Progress>& cyc_writer, transport::Reader<msg::Progress>& cyc_reader,
+                        fdds::DataWriter* fast_writer, fdds::DataReader* fast_reader) {
+  // Samples, both ways (transient-local on both sides covers the reader-side match lag, A.2.2).
+  std::mt19937_64 rng(5);
+  std::vector<msg::Progress> c2f, f2c;
+  for (int i = 0; i < 20; ++i) {
+    msg::Progress a{}, b{};
+    transport::fill_random(a, rng);
+    transport::fill_random(b, rng);
+    a.component_id = 7;  // one instance each way: order is the write order
+    b.component_id = 8;
+    c2f.push_back(a);
+    f2c.push_back(b);
+    cyc_writer.write(a);
+    ASSERT_EQ(fast_writer->write(&b), true);
+  }
+  std::vector<msg::Progress> got_fast, got_cyc;
+  const auto deadline2 = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < deadline2 && (got_fast.size() < 20 || got_cyc.size() < 20)) {
+    msg::Progress s{};
+    fdds::SampleInfo info;
+    while (fast_reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) got_fast.push_back(s);
+    for (auto& g : cyc_reader.take()) got_cyc.push_back(g);
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_EQ(got_fast.size(), 20u) << "Cyclone -> Fast";
+  ASSERT_EQ(got_cyc.size(), 20u) << "Fast -> Cyclone";
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_TRUE(transport::bit_equal(got_fast[i], c2f[i])) << "Cyclone -> Fast sample " << i;
+    EXPECT_TRUE(transport::bit_equal(got_cyc[i], f2c[i])) << "Fast -> Cyclone sample " << i;
+  }
+}
+
 TEST(CycloneFastDds, PinnedParticipantsDiscoverEachOtherAndExchangeBothWays) {
   ::setenv("SKIP_DEFAULT_XML_FILE", "1", 1);  // no stray Fast DDS XML
   ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
@@ -203,16 +248,8 @@ TEST(CycloneFastDds, PinnedParticipantsDiscoverEachOtherAndExchangeBothWays) {
   ASSERT_TRUE(t_c2f && t_f2c);
   fdds::Publisher* pub = fast->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   fdds::Subscriber* sub = fast->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
-  wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  wq.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
-  rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  rq.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  rq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  fdds::DataWriter* fast_writer = pub->create_datawriter(t_f2c, wq);
-  fdds::DataReader* fast_reader = sub->create_datareader(t_c2f, rq);
+  fdds::DataWriter* fast_writer = pub->create_datawriter(t_f2c, reliable_keep_all(fdds::DATAWRITER_QOS_DEFAULT));
+  fdds::DataReader* fast_reader = sub->create_datareader(t_c2f, reliable_keep_all(fdds::DATAREADER_QOS_DEFAULT));
   ASSERT_TRUE(fast_writer && fast_reader);
 
   // Discovery and matching, both directions, seen from both vendors.
@@ -233,36 +270,7 @@ TEST(CycloneFastDds, PinnedParticipantsDiscoverEachOtherAndExchangeBothWays) {
   EXPECT_EQ(cyc_reader.status().matched_writers, 1) << "Cyclone reader did not match the Fast writer";
   ASSERT_TRUE(fast_matched()) << "Fast endpoints did not match the Cyclone endpoints";
 
-  // Samples, both ways (transient-local on both sides covers the reader-side match lag, A.2.2).
-  std::mt19937_64 rng(5);
-  std::vector<msg::Progress> c2f, f2c;
-  for (int i = 0; i < 20; ++i) {
-    msg::Progress a{}, b{};
-    test::fill_random(a, rng);
-    test::fill_random(b, rng);
-    a.component_id = 7;  // one instance each way: order is the write order
-    b.component_id = 8;
-    c2f.push_back(a);
-    f2c.push_back(b);
-    cyc_writer.write(a);
-    ASSERT_EQ(fast_writer->write(&b), true);
-  }
-  std::vector<msg::Progress> got_fast, got_cyc;
-  const auto deadline2 = std::chrono::steady_clock::now() + 10s;
-  while (std::chrono::steady_clock::now() < deadline2 && (got_fast.size() < 20 || got_cyc.size() < 20)) {
-    msg::Progress s{};
-    fdds::SampleInfo info;
-    while (fast_reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK)
-      if (info.valid_data) got_fast.push_back(s);
-    for (auto& g : cyc_reader.take()) got_cyc.push_back(g);
-    std::this_thread::sleep_for(5ms);
-  }
-  ASSERT_EQ(got_fast.size(), 20u) << "Cyclone -> Fast";
-  ASSERT_EQ(got_cyc.size(), 20u) << "Fast -> Cyclone";
-  for (int i = 0; i < 20; ++i) {
-    EXPECT_TRUE(test::bit_equal(got_fast[i], c2f[i])) << "Cyclone -> Fast sample " << i;
-    EXPECT_TRUE(test::bit_equal(got_cyc[i], f2c[i])) << "Fast -> Cyclone sample " << i;
-  }
+  exchange_both_ways(cyc_writer, cyc_reader, fast_writer, fast_reader);
 
   fast->delete_contained_entities();
   factory->delete_participant(fast);

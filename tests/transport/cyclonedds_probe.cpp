@@ -32,7 +32,8 @@
 
 #include "backends.hpp"
 #include "cyclonedds_test_util.hpp"
-#include "random_fill.hpp"
+#include "tandem/transport/random_sample.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 using namespace tandem;
@@ -110,10 +111,7 @@ void linger(int timeout_ms) {
 }
 
 std::unique_ptr<Participant> make(const Args& a, const std::string& name) {
-  ParticipantOptions o;
-  o.vendor = Vendor::CycloneDds;
-  o.domain_id = test::test_domain();
-  o.name = name;
+  ParticipantOptions o = cyctest::cyclone_options(name);
   o.network = a.net;
   return make_cyclonedds_participant(o);
 }
@@ -127,7 +125,7 @@ std::vector<T> expected(const Args& a, std::size_t type_index) {
   std::vector<T> v;
   for (int i = 0; i < a.count; ++i) {
     T s{};
-    test::fill_random(s, rng);
+    transport::fill_random(s, rng);
     v.push_back(s);
   }
   T big{};
@@ -190,7 +188,7 @@ int run_sub(const Args& a) {
                         for (const T& g : r->take()) {
                           bool found = false;
                           for (std::size_t i = 0; i < want->size() && !found; ++i)
-                            if (!(*used)[i] && test::bit_equal(g, (*want)[i])) (*used)[i] = found = true;
+                            if (!(*used)[i] && transport::bit_equal(g, (*want)[i])) (*used)[i] = found = true;
                           if (!found && error.empty()) error = std::string(T::kTypeName) + ": unexpected sample";
                         }
                         std::size_t missing = 0;

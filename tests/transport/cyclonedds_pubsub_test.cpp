@@ -18,7 +18,8 @@
 #include "cyclonedds_types.hpp"
 #include "dds/dds.h"
 #include "dds/ddsi/ddsi_serdata.h"
-#include "random_fill.hpp"
+#include "tandem/transport/random_sample.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace tandem {
@@ -27,13 +28,7 @@ namespace {
 using namespace std::chrono_literals;
 using namespace transport;
 
-std::unique_ptr<Participant> participant(const std::string& name) {
-  ParticipantOptions o;
-  o.vendor = Vendor::CycloneDds;
-  o.domain_id = test::test_domain();
-  o.name = name;
-  return make_cyclonedds_participant(o);
-}
+std::unique_ptr<Participant> participant(const std::string& name) { return cyctest::cyclone_participant(name); }
 
 // A bare Cyclone reader that takes the serialized samples (dds_takecdr).
 class CdrTap {
@@ -118,7 +113,7 @@ void pubsub_every_field(int random_samples, std::size_t unbounded_len) {
   std::vector<T> sent;
   for (int i = 0; i < random_samples; ++i) {
     T s{};
-    test::fill_random(s, rng);
+    transport::fill_random(s, rng);
     sent.push_back(s);
   }
   T big{};
@@ -138,7 +133,7 @@ void pubsub_every_field(int random_samples, std::size_t unbounded_len) {
   for (const T& g : got) {
     bool found = false;
     for (std::size_t i = 0; i < sent.size() && !found; ++i)
-      if (!used[i] && test::bit_equal(g, sent[i])) used[i] = found = true;
+      if (!used[i] && transport::bit_equal(g, sent[i])) used[i] = found = true;
     ASSERT_TRUE(found) << "a received sample equals no sent sample";
   }
 

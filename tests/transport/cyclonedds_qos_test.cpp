@@ -15,6 +15,7 @@
 #include "cyclonedds_test_util.hpp"
 #include "cyclonedds_types.hpp"
 #include "dds/dds.h"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace tandem {
@@ -24,13 +25,7 @@ using namespace std::chrono_literals;
 using namespace transport;
 using cyclonedds::EntityRole;
 
-std::unique_ptr<Participant> participant(const std::string& name = "qos-test") {
-  ParticipantOptions o;
-  o.vendor = Vendor::CycloneDds;
-  o.domain_id = test::test_domain();
-  o.name = name;
-  return make_cyclonedds_participant(o);
-}
+std::unique_ptr<Participant> participant(const std::string& name = "qos-test") { return cyctest::cyclone_participant(name); }
 
 // Profiles that between them give every QosProfile field a non-default value.
 std::vector<QosProfile> mapping_profiles() {
@@ -337,7 +332,7 @@ TEST(CycloneQos, DeadlineMissesAndLivelinessChangesAreCounted) {
   ASSERT_TRUE(cyctest::wait_until(pp->notifier(), 5s, [&] { return r.status().deadline_missed_total >= 1; }));
   EXPECT_GE(w.status().deadline_missed_total, 1);
   // Cyclone 0.10 revives a writer that has lost its liveliness on its next write (an assert
-  // alone renews only a lease that has not yet expired, measured here and across processes).
+  // alone renews only a lease that has not yet expired, here as across processes).
   w.write(c);
   EXPECT_TRUE(cyctest::wait_until(pp->notifier(), 5s, [&] { return r.status().alive_writers == 1; }));
 }

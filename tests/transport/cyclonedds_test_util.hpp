@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <tuple>
@@ -13,12 +14,29 @@
 #include <utility>
 #include <vector>
 
-#include "random_fill.hpp"
+#include "backends.hpp"
 #include "tandem/msg/messages.hpp"
-#include "tandem/transport/transport.hpp"
 #include "tandem/transport/container_traits.hpp"
+#include "tandem/transport/random_sample.hpp"
+#include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
+#include "test_domain.hpp"
 
 namespace tandem::cyctest {
+
+/// A Cyclone participant's options: named `name`, on this test process's domain, loopback.
+inline transport::ParticipantOptions cyclone_options(const std::string& name) {
+  transport::ParticipantOptions o;
+  o.vendor = transport::Vendor::CycloneDds;
+  o.domain_id = test::test_domain();
+  o.name = name;
+  return o;
+}
+
+/// That participant, made by the backend itself (not through the factory).
+inline std::unique_ptr<transport::Participant> cyclone_participant(const std::string& name) {
+  return transport::make_cyclonedds_participant(cyclone_options(name));
+}
 
 template <class T>
 struct Tag {
@@ -41,7 +59,7 @@ void fill_at_bound(T& value, std::mt19937_64& rng, std::size_t unbounded_len, st
   if constexpr (std::is_same_v<T, std::string>) {
     value.resize(bound ? bound : unbounded_len);
     for (char& c : value) c = static_cast<char>('A' + rng() % 26);
-  } else if constexpr (test::is_message<T>::value) {
+  } else if constexpr (transport::is_message<T>::value) {
     T::visit(value, [&](const auto& info, auto& field) { fill_at_bound(field, rng, unbounded_len, info.bound); });
   } else if constexpr (is_vector<T>::value) {
     value.resize(bound ? bound : unbounded_len);
@@ -49,7 +67,7 @@ void fill_at_bound(T& value, std::mt19937_64& rng, std::size_t unbounded_len, st
   } else if constexpr (is_array<T>::value) {
     for (auto& e : value) fill_at_bound(e, rng, unbounded_len, bound);
   } else {
-    test::fill_random(value, rng);
+    transport::fill_random(value, rng);
   }
 }
 
@@ -77,7 +95,7 @@ class Xcdr1 {
       put(static_cast<uint32_t>(v.size() + 1));
       out_.insert(out_.end(), v.begin(), v.end());
       out_.push_back(0);
-    } else if constexpr (test::is_message<T>::value) {
+    } else if constexpr (transport::is_message<T>::value) {
       T::visit(v, [&](const auto&, const auto& field) { put(field); });
     } else if constexpr (is_vector<T>::value) {
       put(static_cast<uint32_t>(v.size()));

@@ -16,8 +16,8 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include "fastdds_test_util.hpp"
-#include "random_fill.hpp"
 #include "tandem/msg/messages.hpp"
+#include "tandem/transport/random_sample.hpp"
 #include "tandem_fastdds_registry.hpp"
 
 namespace {
@@ -67,10 +67,10 @@ void check_type(std::mt19937_64& rng) {
 
   for (int i = 0; i < kRandomSamplesPerType; ++i) {
     T in{}, out{};
-    test::fill_random(in, rng);
-    ASSERT_EQ(e.check_project(&in), "") << "random_fill stays within the IDL bounds";
+    transport::fill_random(in, rng);
+    ASSERT_EQ(e.check_project(&in), "") << "fill_random stays within the IDL bounds";
     const auto cdr = round_trip(in, out, *type);
-    ASSERT_TRUE(test::bit_equal(in, out)) << "sample " << i << " changed in the round trip";
+    ASSERT_TRUE(transport::bit_equal(in, out)) << "sample " << i << " changed in the round trip";
     // XCDR1, little endian: encapsulation 0x0001 (dds-runtime.md A.2.6).
     ASSERT_GE(cdr.size(), 4u);
     EXPECT_EQ(cdr[0], 0x00);
@@ -83,7 +83,7 @@ void check_type(std::mt19937_64& rng) {
     test::fill_max(in, rng);
     ASSERT_EQ(e.check_project(&in), "");
     round_trip(in, out, *type);
-    ASSERT_TRUE(test::bit_equal(in, out)) << "maximum-size sample " << i << " changed in the round trip";
+    ASSERT_TRUE(transport::bit_equal(in, out)) << "maximum-size sample " << i << " changed in the round trip";
   }
 
   // Keys: equal keys give equal instance handles, different keys different ones.
@@ -91,8 +91,8 @@ void check_type(std::mt19937_64& rng) {
     EXPECT_TRUE(e.keyed);
     FastSample a(e), b(e);
     T x{}, y{};
-    test::fill_random(x, rng);
-    test::fill_random(y, rng);
+    transport::fill_random(x, rng);
+    transport::fill_random(y, rng);
     test::set_keys(x, 7);
     test::set_keys(y, 7);
     e.to_fast(&x, a.p);
@@ -146,7 +146,7 @@ TEST(FastddsConvert, SpecialDoublesSurviveBitExact) {
     in.p_world_m = {d, d, d};
     in.psi_rad = d;
     round_trip(in, out, *type);
-    EXPECT_TRUE(test::bit_equal(in, out)) << std::hex << bits;
+    EXPECT_TRUE(transport::bit_equal(in, out)) << std::hex << bits;
   }
 }
 

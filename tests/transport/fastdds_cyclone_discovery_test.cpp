@@ -20,6 +20,7 @@
 #include "fastdds_test_util.hpp"
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace {

@@ -33,6 +33,7 @@
 #include "fastdds_test_util.hpp"
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace {
 

@@ -15,9 +15,10 @@
 
 #include "backends.hpp"
 #include "fastdds_test_util.hpp"
-#include "random_fill.hpp"
 #include "tandem/msg/messages.hpp"
+#include "tandem/transport/random_sample.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace {
@@ -62,7 +63,7 @@ void pubsub(const TopicRow& row) {
 
   std::mt19937_64 rng(std::hash<std::string>{}(row.name));
   std::vector<T> sent(kRandomSamples + 1);
-  for (int i = 0; i < kRandomSamples; ++i) test::fill_random(sent[i], rng);
+  for (int i = 0; i < kRandomSamples; ++i) transport::fill_random(sent[i], rng);
   test::fill_max(sent[kRandomSamples], rng);  // the largest sample the IDL allows
   for (auto& s : sent) test::set_keys(s, 3);  // one instance: per-instance order is write order
 
@@ -78,7 +79,7 @@ void pubsub(const TopicRow& row) {
   }
   EXPECT_GT(pr->notifier().generation(), gen0) << "the reader never signalled the Notifier";
   ASSERT_EQ(got.size(), sent.size()) << row.name << ": samples missing";
-  for (std::size_t i = 0; i < sent.size(); ++i) EXPECT_TRUE(test::bit_equal(sent[i], got[i])) << row.name << " sample " << i;
+  for (std::size_t i = 0; i < sent.size(); ++i) EXPECT_TRUE(transport::bit_equal(sent[i], got[i])) << row.name << " sample " << i;
   EXPECT_EQ(reader.status().samples_rejected_total, 0);
   EXPECT_EQ(reader.status().samples_lost_total, 0);
 }

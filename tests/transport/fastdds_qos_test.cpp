@@ -23,6 +23,7 @@
 #include "fastdds_test_util.hpp"
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "tandem_fastdds_knobs.hpp"
 #include "test_domain.hpp"
 

@@ -12,10 +12,10 @@
 #include <type_traits>
 #include <vector>
 
-#include "random_fill.hpp"
 #include "tandem/msg/messages.hpp"
-#include "tandem/transport/qos.hpp"
 #include "tandem/transport/container_traits.hpp"
+#include "tandem/transport/qos.hpp"
+#include "tandem/transport/random_sample.hpp"
 
 namespace tandem::test {
 
@@ -46,10 +46,10 @@ void fill_max(T& v, std::mt19937_64& rng, std::size_t bound = 0, std::size_t unb
     for (auto& e : v) fill_max(e, rng, 0, unbounded_len);
   } else if constexpr (is_array<T>::value) {
     for (auto& e : v) fill_max(e, rng, 0, unbounded_len);
-  } else if constexpr (is_message<T>::value) {
+  } else if constexpr (transport::is_message<T>::value) {
     T::visit(v, [&](const auto& info, auto& field) { fill_max(field, rng, info.bound, unbounded_len); });
   } else {
-    fill_random(v, rng);
+    transport::fill_random(v, rng);
   }
 }
 

@@ -4,8 +4,9 @@
 
 #include <random>
 
-#include "random_fill.hpp"
 #include "tandem/msg/messages.hpp"
+#include "tandem/transport/random_sample.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "transport_test_util.hpp"
 
 namespace tandem::test {
@@ -120,14 +121,14 @@ TEST(LocalBackend, SamplesAreCopiesNotReferences) {
   auto w = p->create_writer<msg::CableShape>(unique_topic("t"), q);
   std::mt19937_64 rng(5);
   msg::CableShape s;
-  fill_random(s, rng);
+  transport::fill_random(s, rng);
   const msg::CableShape sent = s;
   w.write(s);
   s.p_world_m.clear();
   s.cable_count = 99;
   auto got = r.take();
   ASSERT_EQ(got.size(), 1u);
-  EXPECT_TRUE(bit_equal(got[0], sent));
+  EXPECT_TRUE(transport::bit_equal(got[0], sent));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "tandem/transport/qos_rules.hpp"
 #include "tandem/transport/topic_types.hpp"
 #include "tandem/transport/topics.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "transport_test_util.hpp"
 
 namespace tandem::test {

@@ -10,9 +10,11 @@
 #include <chrono>
 #include <random>
 
-#include "random_fill.hpp"
 #include "tandem/msg/messages.hpp"
+#include "tandem/transport/random_sample.hpp"
 #include "tandem/transport/topic_types.hpp"
+#include "tandem/transport/vendor.hpp"
+#include "tandem/transport/wall_clock.hpp"
 #include "tandem/transport/xcdr1.hpp"
 #include "transport_test_util.hpp"
 
@@ -21,10 +23,6 @@ namespace {
 
 using transport::Vendor;
 using namespace std::chrono_literals;
-
-int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 struct Pair {
   Vendor writer, reader;
@@ -56,9 +54,9 @@ TEST_P(RawSamples, EveryTopicTypeArrivesAsItsXcdr1Bytes) {
     auto r = reader_side.create_reader<T>(topic, q);
     std::mt19937_64 rng(42);
     std::vector<T> sent(3);
-    for (auto& s : sent) fill_random(s, rng);
+    for (auto& s : sent) transport::fill_random(s, rng);
     ASSERT_TRUE(wait_until([&] { return w.status().matched_readers >= 1 && r.status().matched_writers >= 1; }, 10s));
-    const int64_t before = now_ns();
+    const int64_t before = transport::realtime_ns();
     for (const auto& s : sent) w.write(s);
     std::vector<std::vector<uint8_t>> got;
     std::vector<int64_t> source_ts;
@@ -83,7 +81,7 @@ TEST_P(RawSamples, EveryTopicTypeArrivesAsItsXcdr1Bytes) {
       T back;
       transport::xcdr1::decode(bytes.data(), bytes.size(), back);
       std::size_t j = 0;
-      while (j < sent.size() && !(bit_equal(back, sent[j]) && !matched[j])) ++j;
+      while (j < sent.size() && !(transport::bit_equal(back, sent[j]) && !matched[j])) ++j;
       ASSERT_LT(j, sent.size()) << "received a payload that decodes to no sent sample";
       matched[j] = true;
       const std::vector<uint8_t> expect = transport::xcdr1::encode(sent[j]);
@@ -97,7 +95,7 @@ TEST_P(RawSamples, EveryTopicTypeArrivesAsItsXcdr1Bytes) {
       else EXPECT_EQ(bytes[3], expect[3]) << "options (padding count)";
       if (GetParam().writer != Vendor::Local) {
         EXPECT_GE(source_ts[i], before - 1'000'000'000) << "source timestamp";
-        EXPECT_LE(source_ts[i], now_ns() + 1'000'000'000);
+        EXPECT_LE(source_ts[i], transport::realtime_ns() + 1'000'000'000);
       }
     }
   });

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "tandem/transport/selfcheck.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace tandem::transport {

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace tandem::transport {
 namespace {

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "test_domain.hpp"
 
 namespace tandem::test {

@@ -1,5 +1,5 @@
-// The async input counts of every process of a run (issue 11: "telemetry and the summary count
-// deadline misses, stale and rejected samples"). Each process of an async run writes its own
+// The async input counts of every process of a run: the summary counts the deadline misses,
+// stale and rejected samples of every process. Each process of an async run writes its own
 // file when its run ends, as the recorder's producers do with counts/written-<process>.json:
 //   RUN_DIR/counts/async-inputs-<process>.json
 // and whoever writes the final summary merges them into summary.json's "async_inputs", per

@@ -6,6 +6,7 @@
 
 #include "tandem/common/json_reader.hpp"
 #include "tandem/transport/net_address.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace tandem::app {
 
@@ -40,13 +41,41 @@ const ProcessSpec& Deployment::process_of(const std::string& component) const {
 
 const ProcessSpec& Deployment::run_owner() const { return process_of(components.front().name); }
 
+bool Deployment::has_kind(const ProcessSpec* p, ComponentKind k) const {
+  for (const auto& c : components)
+    if (c.kind_id == k && (!p || process_of(c.name).name == p->name)) return true;
+  return false;
+}
+
+namespace {
+constexpr std::pair<ComponentKind, const char*> kKindNames[] = {
+    {ComponentKind::Helicopter, "helicopter"},   {ComponentKind::KinematicVehicle, "kinematic_vehicle"},
+    {ComponentKind::Cable, "cable"},             {ComponentKind::Controller, "controller"},
+    {ComponentKind::Mission, "mission"},         {ComponentKind::Obstacles, "obstacles"},
+    {ComponentKind::TrackPlayer, "track_player"}, {ComponentKind::Wind, "wind"},
+    {ComponentKind::Monitor, "monitor"},         {ComponentKind::Recorder, "recorder"},
+};
+}  // namespace
+
+const char* kind_name(ComponentKind k) {
+  for (const auto& [kind, name] : kKindNames)
+    if (kind == k) return name;
+  return "";
+}
+
+ComponentKind parse_component_kind(const std::string& name) {
+  for (const auto& [kind, n] : kKindNames)
+    if (name == n) return kind;
+  return ComponentKind::Other;
+}
+
 std::string async_hook_coupling_warning(const Deployment& d) {
   const auto process_of = [&d](const std::string& component) { return d.process_of(component).name; };
   std::string split;
   for (const auto& cable : d.components) {
-    if (cable.kind != "cable") continue;
+    if (cable.kind_id != ComponentKind::Cable) continue;
     for (const auto& heli : d.components)
-      if (heli.kind == "helicopter" && process_of(heli.name) != process_of(cable.name))
+      if (heli.kind_id == ComponentKind::Helicopter && process_of(heli.name) != process_of(cable.name))
         split += (split.empty() ? "" : ", ") + heli.name + " (process " + process_of(heli.name) + ") and " +
                  cable.name + " (process " + process_of(cable.name) + ")";
   }
@@ -64,7 +93,9 @@ transport::Vendor default_vendor() {
   return transport::Vendor::Local;
 }
 
-transport::Vendor resolve_vendor(const std::string& name, const std::string& where) {
+transport::Vendor resolve_vendor(const std::string& declared, const std::optional<std::string>& dds_flag,
+                                 const std::string& where) {
+  const std::string name = declared == "default" && dds_flag ? *dds_flag : declared;
   if (name == "default") return transport::vendor_from_env(default_vendor());
   const auto v = transport::parse_vendor(name);
   if (!v) throw ConfigError(where + ": unknown vendor '" + name + "' (fastdds, cyclonedds, local, default)");
@@ -179,6 +210,7 @@ Deployment parse_deployment(const nlohmann::json& j, const std::string& file) {
     s.component_id = static_cast<uint32_t>(i + 1);
     s.name = c.string("name");
     s.kind = c.string("kind");
+    s.kind_id = parse_component_kind(s.kind);
     if (c.has("settings")) {
       s.settings = c.raw("settings");
       if (!s.settings.is_object()) c.fail_key("settings", "expected an object");

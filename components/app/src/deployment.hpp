@@ -18,10 +18,33 @@
 
 namespace tandem::app {
 
+/// The built-in component kinds the host treats specially (which process shows progress, warns
+/// about a split hook coupling, reads ignored live tracks...); every other registered kind is
+/// Other. Parsed once, when the deployment is loaded, so the host never compares kind strings.
+enum class ComponentKind {
+  Helicopter,
+  KinematicVehicle,
+  Cable,
+  Controller,
+  Mission,
+  Obstacles,
+  TrackPlayer,
+  Wind,
+  Monitor,
+  Recorder,
+  Other,  // registered by someone else (a test, a plug-in)
+};
+
+/// The registered name of a built-in kind ("track_player"); "" for Other.
+const char* kind_name(ComponentKind k);
+/// The built-in kind registered under `name`, else Other.
+ComponentKind parse_component_kind(const std::string& name);
+
 struct ComponentSpec {
   uint32_t component_id = 0;  // 1-based position in the deployment's component list
   std::string name;
-  std::string kind;
+  std::string kind;           // the registered kind name (the roster's)
+  ComponentKind kind_id = ComponentKind::Other;
   nlohmann::json settings = nlohmann::json::object();
 };
 
@@ -59,6 +82,8 @@ struct Deployment {
   const ProcessSpec& process_of(const std::string& component) const;
   /// The process that publishes RunConfig: the one hosting the first component (id 1).
   const ProcessSpec& run_owner() const;
+  /// Whether process `p` hosts a component of kind `k` (any process when `p` is null).
+  bool has_kind(const ProcessSpec* p, ComponentKind k) const;
 };
 
 /// Async runs: the stiff hook spring couples each helicopter and the cable both ways at every
@@ -77,8 +102,12 @@ std::string async_hook_coupling_warning(const Deployment& d);
 Deployment load_deployment(const std::string& path);
 Deployment parse_deployment(const nlohmann::json& j, const std::string& file);
 
-/// The vendor a process spec resolves to.
-transport::Vendor resolve_vendor(const std::string& name, const std::string& where);
+/// The one vendor resolution of every verb: `declared` (a deployment process's vendor; a verb
+/// without a deployment passes "default") unless it is "default"; else `dds_flag` (--dds); else
+/// TANDEM_DDS; else default_vendor(). An unknown vendor, or one not compiled into this build, is
+/// an error naming `where`.
+transport::Vendor resolve_vendor(const std::string& declared, const std::optional<std::string>& dds_flag,
+                                 const std::string& where);
 
 /// The build's default vendor: Cyclone DDS when compiled in (lower latency on loopback,
 /// dds-runtime.md A.4), else Fast DDS, else local.

@@ -5,6 +5,7 @@
 
 #include "tandem/common/json_reader.hpp"
 #include "tandem/runtime/component.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace tandem::app {
 
@@ -40,7 +41,8 @@ std::vector<std::string> topics_written_by(const transport::TopicTable& topics, 
 }
 
 HandshakeHalf half_of(Vendor v) {
-  return transport::vendor_initiates_secure_handshakes(v) ? HandshakeHalf::Lower : HandshakeHalf::Upper;
+  return transport::vendor_capabilities(v).must_initiate_mixed_secure_handshakes ? HandshakeHalf::Lower
+                                                                               : HandshakeHalf::Upper;
 }
 
 void check_dds_vendor(Vendor v, const std::string& where) {

@@ -5,7 +5,7 @@
 //
 // Identities (one participant each; the participant's name "tandem-<process>" is the CN):
 //   tandem-<process>.<half>   one per deployment process and handshake half (lower: Cyclone,
-//                             upper: Fast DDS; see transport::vendor_initiates_secure_handshakes)
+//                             upper: Fast DDS; see transport::VendorCapabilities)
 //   tandem-recorder.<half>    reads every topic, writes none
 //   <source>.<half>           an external obstacle source (--obstacle-source): writes obstacle
 //                             tracks, reads RunConfig and Progress

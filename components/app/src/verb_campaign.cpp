@@ -17,6 +17,7 @@
 
 #include "child_process.hpp"
 #include "run_host.hpp"
+#include "run_options.hpp"
 #include "tandem/common/json_reader.hpp"
 #include "tandem/scenario/campaign.hpp"
 #include "tandem/scenario/scenario.hpp"
@@ -69,176 +70,227 @@ struct Active {
   bool timed_out = false;
 };
 
-int run_campaign(const std::string& file, const std::string& runs_dir, std::optional<uint32_t> workers_override,
-                 bool progress, bool tabulate_only) {
-  Campaign c;
-  nlohmann::json base;
-  try {
-    c = scenario::load_campaign(file);
-    if (workers_override) c.workers = *workers_override;
-    base = scenario::load_scenario(c.scenario_path, c.overrides, c.duration_s).effective;
-  } catch (const std::exception& e) {
-    std::cerr << "campaign: error: " << e.what() << "\n";
-    return 1;
-  }
-  const auto plan = scenario::campaign_plan(c);
-  const fs::path out = fs::path(runs_dir) / c.name;
-  // Check every run's configuration before starting any: a bad value must not leave half a campaign.
-  std::vector<fs::path> configs;
-  try {
-    fs::create_directories(out);
-    for (const auto& r : plan) {
-      if (tabulate_only) break;
-      const nlohmann::json e = scenario::campaign_run_config(c, base, r);
-      scenario::parse_scenario(e, (out / r.name / "scenario.json").string());
-      fs::create_directories(out / r.name);
-      configs.push_back(out / r.name / "scenario.json");
-      std::ofstream(configs.back()) << e.dump(2) << "\n";
+/// One campaign from its checked run configurations to its table: starts the runs `workers` at
+/// a time, reaps them, kills those past the run timeout, and shows one progress line.
+class CampaignRunner {
+ public:
+  CampaignRunner(Campaign c, std::vector<CampaignRun> plan, fs::path out, std::vector<fs::path> configs, bool progress)
+      : c_(std::move(c)), plan_(std::move(plan)), out_(std::move(out)), configs_(std::move(configs)),
+        progress_(progress), tty_(isatty(STDERR_FILENO) != 0), results_(plan_.size()) {}
+
+  /// The runs are there already (an earlier campaign): read their summaries again.
+  void tabulate_existing() {
+    for (const auto& r : plan_) {
+      CampaignResult& res = results_[r.index];
+      res.run = r;
+      try {
+        read_summary(out_ / r.name, res);
+      } catch (const std::exception& e) {
+        res.failure = std::string("no usable summary: ") + e.what();
+        ++failed_;
+      }
     }
-  } catch (const std::exception& e) {
-    std::cerr << "campaign: error: " << e.what() << "\n";
-    return 1;
+    next_ = plan_.size();
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = on_campaign_stop;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  /// Runs every run not yet run; false when a child could not be started.
+  bool run_all() {
+    bool show_now = false;
+    while (next_ < plan_.size() || !active_.empty()) {
+      while (!g_campaign_stop && next_ < plan_.size() && active_.size() < c_.workers)
+        if (!start(plan_[next_++])) return false;
+      if (show_now) {
+        show(true);
+        show_now = false;
+      }
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, WNOHANG);
+      if (pid > 0) {
+        // Shown after the next run has started, so "running" counts it.
+        show_now = reap(pid, status);
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+      kill_overdue();
+      show(false);
+    }
+    if (show_now) show(true);
+    if (tty_ && progress_) std::fprintf(stderr, "\n");
+    return true;
+  }
 
-  const std::string self = self_exe_path();
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  std::vector<CampaignResult> results(plan.size());
-  std::vector<Active> active;
-  std::size_t next = 0, done = 0, failed = 0;
-  const auto t0 = Clock::now();
-  auto last_print = t0 - std::chrono::hours(1);
-  double run_wall_sum = 0;
-  const auto show = [&](bool force) {
-    if (!progress) return;
+  /// Writes campaign.{md,svg,json}; returns the exit code (2 when interrupted or every run failed).
+  int write_outputs() {
+    // Runs never started (interrupted) are failures too, so the table always has every row.
+    for (std::size_t i = 0; i < plan_.size(); ++i) {
+      if (results_[i].run.name.empty()) {
+        results_[i].run = plan_[i];
+        results_[i].failure = "not run (campaign interrupted)";
+      }
+    }
+    std::vector<scenario::Knee> knees;
+    for (std::size_t s = 0; s < c_.series.size(); ++s) {
+      std::vector<CampaignResult> rs;
+      for (const auto& r : results_)
+        if (r.run.series == s) rs.push_back(r);
+      knees.push_back(scenario::find_knee(rs, c_.knee_factor));
+    }
+    const std::string md = scenario::campaign_markdown(c_, results_, knees);
+    std::ofstream(out_ / "campaign.md") << md;
+    std::ofstream(out_ / "campaign.svg") << scenario::campaign_svg(c_, results_, knees);
+    std::ofstream(out_ / "campaign.json") << scenario::campaign_json(c_, results_, knees).dump(2) << "\n";
+    std::cout << md << "\nwrote " << (out_ / "campaign.md").string() << ", campaign.svg, campaign.json\n";
+    if (g_campaign_stop) return 2;
+    return failed_ == plan_.size() ? 2 : 0;
+  }
+
+ private:
+  /// One isolated `tandem run`: the local transport, or a DDS domain of its own.
+  bool start(const CampaignRun& r) {
+    RunArgs a;
+    a.scenario_path = configs_[r.index].string();
+    a.deploy_path = c_.deploy_path;
+    a.dds = c_.dds;
+    if (c_.dds != "local") a.domain = c_.domain_base + r.index;
+    a.runs_dir = out_.string();
+    a.name = r.name;
+    a.progress = false;
+    a.digests = false;
+    std::vector<std::string> argv = {self_, "run"};
+    for (auto& arg : run_argv(a)) argv.push_back(std::move(arg));
+    const pid_t pid = spawn_child(argv, (out_ / r.name / "run.log").string(), "campaign");
+    if (pid < 0) {
+      std::cerr << "campaign: fork failed\n";
+      return false;
+    }
+    active_.push_back({r, pid, Clock::now()});
+    return true;
+  }
+
+  /// Files the result of the child `pid` if it is one of the campaign's; true if it was.
+  bool reap(pid_t pid, int status) {
+    for (auto it = active_.begin(); it != active_.end(); ++it) {
+      if (it->pid != pid) continue;
+      CampaignResult& res = results_[it->run.index];
+      res.run = it->run;
+      res.wall_s = std::chrono::duration<double>(Clock::now() - it->start).count();
+      const fs::path dir = out_ / it->run.name;
+      if (it->timed_out) {
+        res.failure = "killed after the run timeout of " + std::to_string(static_cast<int>(c_.run_timeout_s)) + " s";
+      } else if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+        res.failure = describe_exit(status) + ": " + last_line(dir / "run.log");
+      } else {
+        try {
+          read_summary(dir, res);
+        } catch (const std::exception& e) {
+          res.failure = std::string("unreadable summary: ") + e.what();
+        }
+      }
+      ++done_;
+      run_wall_sum_ += res.wall_s;
+      if (!res.ok) {
+        ++failed_;
+        if (tty_ && progress_) std::fprintf(stderr, "\n");
+        std::fprintf(stderr, "campaign %s: run %s failed: %s (log: %s)\n", c_.name.c_str(), res.run.name.c_str(),
+                     res.failure.c_str(), (dir / "run.log").c_str());
+      }
+      active_.erase(it);
+      return true;
+    }
+    return false;
+  }
+
+  void kill_overdue() {
+    for (auto& a : active_) {
+      const double el = std::chrono::duration<double>(Clock::now() - a.start).count();
+      if ((el > c_.run_timeout_s || g_campaign_stop) && !a.timed_out) {
+        a.timed_out = true;
+        kill(a.pid, SIGKILL);
+      }
+    }
+  }
+
+  void show(bool force) {
+    if (!progress_) return;
     const auto now = Clock::now();
-    if (!force && now - last_print < std::chrono::seconds(tty ? 1 : 15)) return;
-    last_print = now;
-    const double el = std::chrono::duration<double>(now - t0).count();
+    if (!force && now - last_print_ < std::chrono::seconds(tty_ ? 1 : 15)) return;
+    last_print_ = now;
+    const double el = std::chrono::duration<double>(now - t0_).count();
     std::string eta = "?";
-    if (done > 0) {
+    if (done_ > 0) {
       // Remaining runs at the mean wall time per run, spread over the workers.
-      const double per_run = run_wall_sum / static_cast<double>(done);
-      const double left = per_run * static_cast<double>(plan.size() - done) / c.workers;
+      const double per_run = run_wall_sum_ / static_cast<double>(done_);
+      const double left = per_run * static_cast<double>(plan_.size() - done_) / c_.workers;
       char b[32];
       std::snprintf(b, sizeof b, "%.0f s", left);
       eta = b;
     }
     char line[256];
     std::snprintf(line, sizeof line, "campaign %s: %zu/%zu runs done, %zu failed, %zu running, %.0f s elapsed, ETA %s",
-                  c.name.c_str(), done, plan.size(), failed, active.size(), el, eta.c_str());
-    if (tty)
+                  c_.name.c_str(), done_, plan_.size(), failed_, active_.size(), el, eta.c_str());
+    if (tty_)
       std::fprintf(stderr, "\r%s   ", line);
     else
       std::fprintf(stderr, "%s\n", line);
     std::fflush(stderr);
-  };
+  }
 
-  if (tabulate_only) {
-    // The runs are there already (an earlier campaign): read their summaries again.
-    for (const auto& r : plan) {
-      CampaignResult& res = results[r.index];
-      res.run = r;
-      try {
-        read_summary(out / r.name, res);
-      } catch (const std::exception& e) {
-        res.failure = std::string("no usable summary: ") + e.what();
-        ++failed;
-      }
-    }
-    next = plan.size();
+  const Campaign c_;
+  const std::vector<CampaignRun> plan_;
+  const fs::path out_;
+  const std::vector<fs::path> configs_;
+  const bool progress_, tty_;
+  const std::string self_ = self_exe_path();
+  std::vector<CampaignResult> results_;
+  std::vector<Active> active_;
+  std::size_t next_ = 0, done_ = 0, failed_ = 0;
+  const Clock::time_point t0_ = Clock::now();
+  Clock::time_point last_print_ = t0_ - std::chrono::hours(1);
+  double run_wall_sum_ = 0;
+};
+
+/// Writes every run's scenario.json, checked, before any run starts: a bad value must not
+/// leave half a campaign.
+std::vector<fs::path> write_run_configs(const Campaign& c, const nlohmann::json& base,
+                                        const std::vector<CampaignRun>& plan, const fs::path& out) {
+  std::vector<fs::path> configs;
+  fs::create_directories(out);
+  for (const auto& r : plan) {
+    const nlohmann::json e = scenario::campaign_run_config(c, base, r);
+    scenario::parse_scenario(e, (out / r.name / "scenario.json").string());
+    fs::create_directories(out / r.name);
+    configs.push_back(out / r.name / "scenario.json");
+    std::ofstream(configs.back()) << e.dump(2) << "\n";
   }
-  bool show_now = false;
-  while ((next < plan.size() || !active.empty())) {
-    while (!g_campaign_stop && next < plan.size() && active.size() < c.workers) {
-      const CampaignRun& r = plan[next];
-      std::vector<std::string> argv = {self, "run", "--scenario", configs[next].string(), "--deploy", c.deploy_path,
-                                       "--dds", c.dds, "--runs-dir", out.string(), "--name", r.name,
-                                       "--no-progress", "--no-digests"};
-      if (c.dds != "local") argv.insert(argv.end(), {"--domain", std::to_string(c.domain_base + r.index)});
-      const pid_t pid = spawn_child(argv, (out / r.name / "run.log").string(), "campaign");
-      if (pid < 0) {
-        std::cerr << "campaign: fork failed\n";
-        return 1;
-      }
-      active.push_back({r, pid, Clock::now()});
-      ++next;
-    }
-    if (show_now) {
-      show(true);
-      show_now = false;
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      for (auto it = active.begin(); it != active.end(); ++it) {
-        if (it->pid != pid) continue;
-        CampaignResult& res = results[it->run.index];
-        res.run = it->run;
-        res.wall_s = std::chrono::duration<double>(Clock::now() - it->start).count();
-        const fs::path dir = out / it->run.name;
-        if (it->timed_out) {
-          res.failure = "killed after the run timeout of " + std::to_string(static_cast<int>(c.run_timeout_s)) + " s";
-        } else if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-          res.failure = describe_exit(status) + ": " + last_line(dir / "run.log");
-        } else {
-          try {
-            read_summary(dir, res);
-          } catch (const std::exception& e) {
-            res.failure = std::string("unreadable summary: ") + e.what();
-          }
-        }
-        ++done;
-        run_wall_sum += res.wall_s;
-        if (!res.ok) {
-          ++failed;
-          if (tty && progress) std::fprintf(stderr, "\n");
-          std::fprintf(stderr, "campaign %s: run %s failed: %s (log: %s)\n", c.name.c_str(), res.run.name.c_str(),
-                       res.failure.c_str(), (dir / "run.log").c_str());
-        }
-        active.erase(it);
-        show_now = true;  // after the next run has started, so "running" counts it
-        break;
-      }
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    for (auto& a : active) {
-      const double el = std::chrono::duration<double>(Clock::now() - a.start).count();
-      if ((el > c.run_timeout_s || g_campaign_stop) && !a.timed_out) {
-        a.timed_out = true;
-        kill(a.pid, SIGKILL);
-      }
-    }
-    show(false);
+  return configs;
+}
+
+int run_campaign(const std::string& file, const std::string& runs_dir, std::optional<uint32_t> workers_override,
+                 bool progress, bool tabulate_only) {
+  Campaign c;
+  std::vector<CampaignRun> plan;
+  fs::path out;
+  std::vector<fs::path> configs;
+  try {
+    c = scenario::load_campaign(file);
+    if (workers_override) c.workers = *workers_override;
+    const nlohmann::json base = scenario::load_scenario(c.scenario_path, c.overrides, c.duration_s).effective;
+    plan = scenario::campaign_plan(c);
+    out = fs::path(runs_dir) / c.name;
+    if (tabulate_only) fs::create_directories(out);
+    else configs = write_run_configs(c, base, plan, out);
+  } catch (const std::exception& e) {
+    std::cerr << "campaign: error: " << e.what() << "\n";
+    return 1;
   }
-  if (show_now) show(true);
-  if (tty && progress) std::fprintf(stderr, "\n");
-  // Runs never started (interrupted) are failures too, so the table always has every row.
-  for (std::size_t i = 0; i < plan.size(); ++i) {
-    if (results[i].run.name.empty()) {
-      results[i].run = plan[i];
-      results[i].failure = "not run (campaign interrupted)";
-    }
-  }
-  std::vector<scenario::Knee> knees;
-  for (std::size_t s = 0; s < c.series.size(); ++s) {
-    std::vector<CampaignResult> rs;
-    for (const auto& r : results)
-      if (r.run.series == s) rs.push_back(r);
-    knees.push_back(scenario::find_knee(rs, c.knee_factor));
-  }
-  const std::string md = scenario::campaign_markdown(c, results, knees);
-  std::ofstream(out / "campaign.md") << md;
-  std::ofstream(out / "campaign.svg") << scenario::campaign_svg(c, results, knees);
-  std::ofstream(out / "campaign.json") << scenario::campaign_json(c, results, knees).dump(2) << "\n";
-  std::cout << md << "\nwrote " << (out / "campaign.md").string() << ", campaign.svg, campaign.json\n";
-  if (g_campaign_stop) return 2;
-  return failed == plan.size() ? 2 : 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_campaign_stop;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  CampaignRunner runner(std::move(c), std::move(plan), out, std::move(configs), progress);
+  if (tabulate_only) runner.tabulate_existing();
+  if (!runner.run_all()) return 1;
+  return runner.write_outputs();
 }
 
 }  // namespace

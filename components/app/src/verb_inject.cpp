@@ -11,9 +11,9 @@
 // Secured runs (--secure DIR): live, the participant authenticates as an external obstacle source
 // (--identity NAME, made by `tandem security init DIR --obstacle-source NAME`), whose permissions
 // allow writing obstacle tracks only; with --lockstep, as the deployment process it hosts.
-#include <time.h>
-
 #include <chrono>
+#include <fstream>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -25,6 +25,8 @@
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topics.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
+#include "tandem/transport/wall_clock.hpp"
 #include "verb.hpp"
 
 namespace tandem::app {
@@ -49,12 +51,6 @@ stamp_s  [s] observation time on the t_s axis (default t_s)
 valid_s  [s] the track is valid from its stamp for this long (default 1)
 CSV numbers may be nan, inf, -inf: they are sent as such (the controller rejects and counts them).
 A line that cannot be read is an error naming the line and the field; nothing is sent after it.)";
-
-int64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 Eigen::Vector3d vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
@@ -91,8 +87,21 @@ msg::ObstacleTrack to_msg(const obstacles::TrackRow& r, int64_t t0_real_ns, cons
   return t;
 }
 
+/// Waits up to `wait_s` for a reader (the controller) to match, so that the first rows are not
+/// written into the void; sends anyway after that, saying so.
+void wait_for_reader(const std::function<int()>& matched_readers, double wait_s) {
+  const auto t_wait = std::chrono::steady_clock::now();
+  while (matched_readers() == 0) {
+    if (std::chrono::steady_clock::now() - t_wait > std::chrono::duration<double>(wait_s)) {
+      std::cerr << "inject: no reader matched within " << wait_s << " s; sending anyway\n";
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 int inject_live(const InjectArgs& a) {
-  const transport::Vendor vendor = resolve_vendor(a.dds.value_or("default"), "tandem inject --dds");
+  const transport::Vendor vendor = resolve_vendor("default", a.dds, "tandem inject --dds");
   transport::ParticipantOptions popts;
   popts.vendor = vendor;
   popts.domain_id = a.domain;
@@ -114,17 +123,8 @@ int inject_live(const InjectArgs& a) {
     single = participant->create_writer<msg::ObstacleTrack>(
         "tandem/obstacle_track", topics.qos("tandem/obstacle_track", transport::RunMode::Async, profiles));
   }
-  // Wait for a reader (the controller) so that the first rows are not written into the void.
-  const auto t_wait = std::chrono::steady_clock::now();
-  for (;;) {
-    const int matched = a.sets ? sets.status().matched_readers : single.status().matched_readers;
-    if (matched > 0) break;
-    if (std::chrono::steady_clock::now() - t_wait > std::chrono::duration<double>(a.wait_for_reader_s)) {
-      std::cerr << "inject: no reader matched within " << a.wait_for_reader_s << " s; sending anyway\n";
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_for_reader([&] { return a.sets ? sets.status().matched_readers : single.status().matched_readers; },
+                  a.wait_for_reader_s);
   std::unique_ptr<std::istream> file;
   std::istream* in = &std::cin;
   std::vector<obstacles::TrackRow> pattern_rows;
@@ -143,7 +143,7 @@ int inject_live(const InjectArgs& a) {
     return reader.next();
   };
   const auto t0 = std::chrono::steady_clock::now();
-  const int64_t t0_real = realtime_ns();
+  const int64_t t0_real = transport::realtime_ns();
   uint64_t written = 0;
   std::optional<obstacles::TrackRow> row = next_row();
   while (row) {
@@ -172,73 +172,84 @@ int inject_live(const InjectArgs& a) {
   return 0;
 }
 
+/// --lockstep FILE: hosts the deployment's track_player process (or --process) in the run.
+int inject_lockstep(const InjectArgs& a, bool domain_given) {
+  if (a.run.scenario_path.empty() || a.run.deploy_path.empty())
+    throw CLI::ValidationError("--lockstep", "needs --scenario and --deploy of the run to join");
+  obstacles::read_track_file(*a.lockstep_file);  // a bad line is named before the run is joined
+  if (a.identity)
+    throw CLI::ValidationError("--identity", "is for live injection; with --lockstep the deployment "
+                                             "process's identity of --secure is used");
+  RunArgs r = a.run;
+  r.mode = transport::RunMode::Lockstep;
+  r.dds = a.dds;
+  if (domain_given) r.domain = a.domain;
+  r.track_file = *a.lockstep_file;
+  r.progress = false;
+  r.log_prefix = "[inject] ";
+  r.secure_dir = a.secure_dir;
+  if (!r.process) {
+    const Deployment d = load_deployment(r.deploy_path);
+    for (const auto& p : d.processes)
+      if (d.has_kind(&p, ComponentKind::TrackPlayer)) r.process = p.name;
+    if (!r.process) throw CLI::ValidationError("--deploy", r.deploy_path + " has no track_player component");
+  }
+  return run_here(r);
+}
+
+/// The options of live injection (file, stdin or pattern) and the transport.
+void add_live_options(CLI::App* cmd, InjectArgs& a) {
+  cmd->add_option("input", a.input, "track file (CSV or JSON lines), or - for stdin");
+  cmd->add_flag("--sets", a.sets, "live: publish the rows of one time and source as one ObstacleTrackSet "
+                                  "(tandem/obstacle_tracks) instead of single tracks (tandem/obstacle_track)");
+  cmd->add_option("--source-name", a.source_name, "live: the tracks' human-readable source name");
+  cmd->add_option("--wait-for-reader-s", a.wait_for_reader_s, "live: wait this long for a reader to match first");
+  auto* pat = cmd->add_flag("--pattern", a.pattern, "live: a point moving at constant velocity instead of a file");
+  cmd->add_option("--source-id", a.source_id, "pattern: source id")->needs(pat);
+  cmd->add_option("--track-id", a.track_id, "pattern: track id")->needs(pat);
+  cmd->add_option("--position", a.position, "pattern: x,y,z [m] at t = 0")->expected(3)->delimiter(',')->needs(pat);
+  cmd->add_option("--velocity", a.velocity, "pattern: vx,vy,vz [m/s]")->expected(3)->delimiter(',')->needs(pat);
+  cmd->add_option("--extent", a.extent, "pattern: half extent ex,ey,ez [m]")->expected(3)->delimiter(',')->needs(pat);
+  cmd->add_option("--rate-hz", a.rate_hz, "pattern: rows per second")->check(CLI::Range(0.01, 1000.0))->needs(pat);
+  cmd->add_option("--for-s", a.duration_s, "pattern: how long [s]")->check(CLI::PositiveNumber)->needs(pat);
+  cmd->add_option("--valid-s", a.valid_s, "pattern: validity of each row [s]")->check(CLI::NonNegativeNumber)->needs(pat);
+  cmd->add_option("--dds", a.dds, "vendor: fastdds or cyclonedds (default: $TANDEM_DDS, else cyclonedds); "
+                                  "with --lockstep it replaces the deployment's \"default\"")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds", "local"}));
+  cmd->add_option("--domain", a.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  cmd->add_option("--secure", a.secure_dir,
+                  "DDS Security: the directory of `tandem security init`; live: with --identity, with --lockstep: "
+                  "the deployment process's identity");
+  cmd->add_option("--identity", a.identity,
+                  "live, with --secure: the obstacle source's identity (made by security init --obstacle-source NAME)");
+}
+
+/// The options of --lockstep: the run to join.
+void add_lockstep_options(CLI::App* cmd, InjectArgs& a) {
+  cmd->add_option("--lockstep", a.lockstep_file,
+                  "join a lock-step run as its track_player (tracks-<id>) and play FILE at the run's steps")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--scenario", a.run.scenario_path, "--lockstep: the run's scenario")->check(CLI::ExistingFile);
+  cmd->add_option("--deploy", a.run.deploy_path, "--lockstep: the run's deployment (with a track_player)")->check(CLI::ExistingFile);
+  cmd->add_option("--process", a.run.process, "--lockstep: the deployment process to host (default: the one with the track_player)");
+  cmd->add_option("--run-id", a.run.run_id, "--lockstep: the run id (as given to the other processes)");
+  cmd->add_option("--duration-s", a.run.duration_s, "--lockstep: the run's duration")->check(CLI::PositiveNumber);
+  cmd->add_option("--runs-dir", a.run.runs_dir, "--lockstep: where run outputs go");
+  cmd->add_option("--name", a.run.name, "--lockstep: the run's name");
+  cmd->add_option("--set", a.run.overrides, "--lockstep: the run's scenario overrides");
+}
+
 }  // namespace
 
 Verb add_inject_verb(CLI::App& app) {
   auto a = std::make_shared<InjectArgs>();
   auto* cmd = app.add_subcommand("inject", "publish obstacle tracks into a run (file, stdin or a pattern; --help lists the columns)");
   cmd->footer(kColumnsHelp);
-  cmd->add_option("input", a->input, "track file (CSV or JSON lines), or - for stdin");
-  cmd->add_option("--lockstep", a->lockstep_file,
-                  "join a lock-step run as its track_player (tracks-<id>) and play FILE at the run's steps")
-      ->check(CLI::ExistingFile);
-  cmd->add_flag("--sets", a->sets, "live: publish the rows of one time and source as one ObstacleTrackSet "
-                                   "(tandem/obstacle_tracks) instead of single tracks (tandem/obstacle_track)");
-  cmd->add_option("--source-name", a->source_name, "live: the tracks' human-readable source name");
-  cmd->add_option("--wait-for-reader-s", a->wait_for_reader_s, "live: wait this long for a reader to match first");
-  auto* pat = cmd->add_flag("--pattern", a->pattern, "live: a point moving at constant velocity instead of a file");
-  cmd->add_option("--source-id", a->source_id, "pattern: source id")->needs(pat);
-  cmd->add_option("--track-id", a->track_id, "pattern: track id")->needs(pat);
-  cmd->add_option("--position", a->position, "pattern: x,y,z [m] at t = 0")->expected(3)->delimiter(',')->needs(pat);
-  cmd->add_option("--velocity", a->velocity, "pattern: vx,vy,vz [m/s]")->expected(3)->delimiter(',')->needs(pat);
-  cmd->add_option("--extent", a->extent, "pattern: half extent ex,ey,ez [m]")->expected(3)->delimiter(',')->needs(pat);
-  cmd->add_option("--rate-hz", a->rate_hz, "pattern: rows per second")->check(CLI::Range(0.01, 1000.0))->needs(pat);
-  cmd->add_option("--for-s", a->duration_s, "pattern: how long [s]")->check(CLI::PositiveNumber)->needs(pat);
-  cmd->add_option("--valid-s", a->valid_s, "pattern: validity of each row [s]")->check(CLI::NonNegativeNumber)->needs(pat);
-  cmd->add_option("--dds", a->dds, "vendor: fastdds or cyclonedds (default: $TANDEM_DDS, else cyclonedds); "
-                                   "with --lockstep it replaces the deployment's \"default\"")
-      ->check(CLI::IsMember({"fastdds", "cyclonedds", "local"}));
-  cmd->add_option("--domain", a->domain, "DDS domain id")->check(CLI::Range(0, 232));
-  cmd->add_option("--secure", a->secure_dir,
-                  "DDS Security: the directory of `tandem security init`; live: with --identity, with --lockstep: "
-                  "the deployment process's identity");
-  cmd->add_option("--identity", a->identity,
-                  "live, with --secure: the obstacle source's identity (made by security init --obstacle-source NAME)");
-  // --lockstep: the run to join
-  cmd->add_option("--scenario", a->run.scenario_path, "--lockstep: the run's scenario")->check(CLI::ExistingFile);
-  cmd->add_option("--deploy", a->run.deploy_path, "--lockstep: the run's deployment (with a track_player)")->check(CLI::ExistingFile);
-  cmd->add_option("--process", a->run.process, "--lockstep: the deployment process to host (default: the one with the track_player)");
-  cmd->add_option("--run-id", a->run.run_id, "--lockstep: the run id (as given to the other processes)");
-  cmd->add_option("--duration-s", a->run.duration_s, "--lockstep: the run's duration")->check(CLI::PositiveNumber);
-  cmd->add_option("--runs-dir", a->run.runs_dir, "--lockstep: where run outputs go");
-  cmd->add_option("--name", a->run.name, "--lockstep: the run's name");
-  cmd->add_option("--set", a->run.overrides, "--lockstep: the run's scenario overrides");
+  add_live_options(cmd, *a);
+  add_lockstep_options(cmd, *a);
   return {cmd, [a, cmd]() -> int {
             try {
-              if (a->lockstep_file) {
-                if (a->run.scenario_path.empty() || a->run.deploy_path.empty())
-                  throw CLI::ValidationError("--lockstep", "needs --scenario and --deploy of the run to join");
-                obstacles::read_track_file(*a->lockstep_file);  // a bad line is named before the run is joined
-                RunArgs r = a->run;
-                r.mode = transport::RunMode::Lockstep;
-                r.dds = a->dds;
-                if (cmd->count("--domain")) r.domain = a->domain;
-                r.track_file = *a->lockstep_file;
-                r.progress = false;
-                r.log_prefix = "[inject] ";
-                if (a->identity)
-                  throw CLI::ValidationError("--identity", "is for live injection; with --lockstep the deployment "
-                                                           "process's identity of --secure is used");
-                r.secure_dir = a->secure_dir;
-                if (!r.process) {
-                  const Deployment d = load_deployment(r.deploy_path);
-                  for (const auto& p : d.processes)
-                    for (const auto& c : p.components)
-                      if (d.component(c).kind == "track_player") r.process = p.name;
-                  if (!r.process) throw CLI::ValidationError("--deploy", r.deploy_path + " has no track_player component");
-                }
-                return run_here(r);
-              }
+              if (a->lockstep_file) return inject_lockstep(*a, cmd->count("--domain") != 0);
               if (!a->pattern && a->input.empty()) throw CLI::ValidationError("input", "give a track file, - for stdin, or --pattern");
               if (a->pattern && !a->input.empty()) throw CLI::ValidationError("input", "give either a file or --pattern");
               if (a->secure_dir && !a->identity)
@@ -246,13 +257,7 @@ Verb add_inject_verb(CLI::App& app) {
                                                        "`tandem security init DIR --obstacle-source NAME`");
               if (a->identity && !a->secure_dir) throw CLI::ValidationError("--identity", "needs --secure DIR");
               return inject_live(*a);
-            } catch (const obstacles::TrackFileError& e) {
-              std::cerr << "inject: error: " << e.what() << "\n";
-              return 1;
-            } catch (const CLI::ValidationError& e) {
-              std::cerr << "inject: error: " << e.what() << "\n";
-              return 1;
-            } catch (const std::exception& e) {
+            } catch (const std::exception& e) {  // a bad track file or option, or a run error
               std::cerr << "inject: error: " << e.what() << "\n";
               return 1;
             }

@@ -11,9 +11,11 @@
 #include <memory>
 #include <thread>
 
+#include "deployment.hpp"
 #include "security_plan.hpp"
 #include "tandem/recorder/raw_recorder.hpp"
 #include "tandem/transport/qos_loader.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "verb.hpp"
 
 namespace tandem::app {
@@ -38,7 +40,7 @@ struct RecordArgs {
 };
 
 int record(const RecordArgs& a) {
-  const transport::Vendor vendor = a.dds ? *transport::parse_vendor(*a.dds) : transport::vendor_from_env(transport::Vendor::CycloneDds);
+  const transport::Vendor vendor = resolve_vendor("default", a.dds, "tandem record --dds");
   const transport::QosProfiles profiles = transport::load_qos_or_default(a.qos_path);
   const transport::TopicTable& table = transport::default_topic_table();
   recorder::RecorderConfig cfg;

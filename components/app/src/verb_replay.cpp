@@ -20,10 +20,12 @@
 #include <set>
 #include <thread>
 
+#include "deployment.hpp"
 #include "tandem/recorder/mcap.hpp"
 #include "tandem/runtime/component.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topic_types.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "verb.hpp"
 
 namespace tandem::app {
@@ -60,24 +62,55 @@ struct Msg {
   std::vector<uint8_t> data;
 };
 
-int replay(const ReplayArgs& a) {
-  const recorder::McapReader r = recorder::McapReader::open(a.file);
+/// The QoS profiles' mode: --mode, else the recording's, else lock-step.
+transport::RunMode recording_mode(const recorder::McapReader& r, const ReplayArgs& a) {
   std::string mode_text = a.mode.value_or("");
-  std::map<std::string, uint32_t> roster;  // name -> component id (from the recorded RunConfig)
   for (const auto& m : r.metadata())
     if (m.name == "recording" && mode_text.empty() && m.values.count("mode")) mode_text = m.values.at("mode");
   const auto mode = transport::parse_run_mode(mode_text.empty() ? "lockstep" : mode_text);
   if (!mode) throw std::runtime_error(a.file + ": recording metadata mode '" + mode_text + "' is neither lockstep nor async");
-  const transport::Vendor vendor = a.dds ? *transport::parse_vendor(*a.dds) : transport::vendor_from_env(transport::Vendor::CycloneDds);
+  return *mode;
+}
+
+/// A typed writer for `ch`'s topic: the recorded payload is decoded and written through the
+/// typed path (see the header comment).
+void open_writer(Channel& ch, const std::string& type_name, transport::Participant& participant, transport::RunMode mode,
+                 const std::string& file) {
   const transport::TopicTable& table = transport::default_topic_table();
   const transport::QosProfiles& profiles = transport::default_qos_profiles();
+  const transport::TopicInfo* info = table.find(ch.topic);
+  const bool ok = transport::with_topic_type(type_name, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    const transport::QosProfile q =
+        info ? table.qos(ch.topic, mode, profiles) : table.qos(table.by_type(T::kTypeName).at(0)->name, mode, profiles);
+    ch.writer = participant.create_writer_erased(transport::TopicSpec{ch.topic, T::kTypeName}, transport::TypeOps::of<T>(), q);
+    transport::ErasedWriter* w = ch.writer.get();
+    ch.write = [w](const uint8_t* d, std::size_t n) {
+      T m;
+      transport::xcdr1::decode(d, n, m);
+      w->write(&m);
+    };
+    ch.step_of = [](const uint8_t* d, std::size_t n) -> int64_t {
+      if constexpr (runtime::FramedMessage<T>) {
+        T m;
+        transport::xcdr1::decode(d, n, m);
+        return static_cast<int64_t>(m.header.step);
+      }
+      return -1;
+    };
+    if constexpr (std::is_same_v<T, msg::Progress>)
+      ch.progress_component = [](const uint8_t* d, std::size_t n) -> int64_t {
+        msg::Progress m;
+        transport::xcdr1::decode(d, n, m);
+        return m.component_id;
+      };
+  });
+  if (!ok) throw std::runtime_error(file + ": channel '" + ch.topic + "' has type '" + type_name + "', which is no tandem topic type");
+}
 
-  transport::ParticipantOptions po;
-  po.vendor = vendor;
-  po.domain_id = a.domain;
-  po.name = "tandem-replay";
-  auto participant = transport::make_participant(po);
-
+/// The recording's channels, with a writer for each chosen one (--topics, --exclude-topics).
+std::map<uint16_t, Channel> open_channels(const recorder::McapReader& r, const ReplayArgs& a,
+                                          transport::Participant& participant, transport::RunMode mode) {
   std::map<uint16_t, Channel> channels;
   for (const auto& [id, c] : r.channels()) {
     Channel ch;
@@ -85,48 +118,26 @@ int replay(const ReplayArgs& a) {
     const bool chosen = a.topics.empty() || std::find(a.topics.begin(), a.topics.end(), c.topic) != a.topics.end();
     const bool excluded = std::find(a.exclude.begin(), a.exclude.end(), c.topic) != a.exclude.end();
     ch.skip = !chosen || excluded;
-    const auto s = r.schemas().find(c.schema_id);
     if (!ch.skip) {
+      const auto s = r.schemas().find(c.schema_id);
       if (s == r.schemas().end()) throw std::runtime_error(a.file + ": channel '" + c.topic + "' has no schema; cannot replay it");
       if (c.message_encoding != "cdr") throw std::runtime_error(a.file + ": channel '" + c.topic + "' is not cdr");
-      const transport::TopicInfo* info = table.find(c.topic);
-      const bool ok = transport::with_topic_type(s->second.name, [&](auto tag) {
-        using T = typename decltype(tag)::type;
-        const transport::QosProfile q =
-            info ? table.qos(c.topic, *mode, profiles) : table.qos(table.by_type(T::kTypeName).at(0)->name, *mode, profiles);
-        ch.writer = participant->create_writer_erased(transport::TopicSpec{c.topic, T::kTypeName}, transport::TypeOps::of<T>(), q);
-        transport::ErasedWriter* w = ch.writer.get();
-        ch.write = [w](const uint8_t* d, std::size_t n) {
-          T m;
-          transport::xcdr1::decode(d, n, m);
-          w->write(&m);
-        };
-        ch.step_of = [](const uint8_t* d, std::size_t n) -> int64_t {
-          if constexpr (runtime::FramedMessage<T>) {
-            T m;
-            transport::xcdr1::decode(d, n, m);
-            return static_cast<int64_t>(m.header.step);
-          }
-          return -1;
-        };
-        if constexpr (std::is_same_v<T, msg::Progress>)
-          ch.progress_component = [](const uint8_t* d, std::size_t n) -> int64_t {
-            msg::Progress m;
-            transport::xcdr1::decode(d, n, m);
-            return m.component_id;
-          };
-      });
-      if (!ok) throw std::runtime_error(a.file + ": channel '" + c.topic + "' has type '" + s->second.name + "', which is no tandem topic type");
+      open_writer(ch, s->second.name, participant, mode, a.file);
     }
     channels.emplace(id, std::move(ch));
   }
+  return channels;
+}
 
+/// The messages to replay in log-time order (--start-s, --end-s), and the recorded roster
+/// (name -> component id, from the recorded RunConfig) for --paced-by.
+std::vector<Msg> collect_messages(const recorder::McapReader& r, const std::map<uint16_t, Channel>& channels,
+                                  const ReplayArgs& a, std::map<std::string, uint32_t>& roster) {
   std::vector<Msg> msgs;
   uint64_t first = UINT64_MAX;
   r.for_each_message([&](const recorder::MessageView& m) { first = std::min(first, m.log_time); });
   r.for_each_message([&](const recorder::MessageView& m) {
     const auto& ch = channels.at(m.channel_id);
-    // The roster, for --paced-by, from the recorded RunConfig.
     if (ch.topic == "tandem/run_config") {
       msg::RunConfig rc;
       try {
@@ -141,34 +152,89 @@ int replay(const ReplayArgs& a) {
     msgs.push_back({m.log_time, m.channel_id, std::vector<uint8_t>(m.data, m.data + m.size)});
   });
   std::stable_sort(msgs.begin(), msgs.end(), [](const Msg& x, const Msg& y) { return x.log_time < y.log_time; });
+  return msgs;
+}
 
-  std::set<uint32_t> live;
-  for (const auto& name : a.paced_by) {
-    const auto it = roster.find(name);
-    if (it == roster.end()) throw std::runtime_error("--paced-by " + name + ": no such member in the recording's RunConfig roster");
-    live.insert(it->second);
+/// --paced-by: the live lock-step members the replay feeds, and their Progress.
+class LivePacing {
+ public:
+  LivePacing(const ReplayArgs& a, const std::map<std::string, uint32_t>& roster, transport::Participant& participant,
+             transport::RunMode mode)
+      : participant_(participant), window_(a.window), timeout_s_(a.timeout_s) {
+    for (const auto& name : a.paced_by) {
+      const auto it = roster.find(name);
+      if (it == roster.end()) throw std::runtime_error("--paced-by " + name + ": no such member in the recording's RunConfig roster");
+      live_.insert(it->second);
+    }
+    if (!live_.empty())
+      progress_ = participant.create_reader<msg::Progress>(
+          "tandem/progress", transport::default_topic_table().qos("tandem/progress", mode, transport::default_qos_profiles()));
   }
-  transport::Reader<msg::Progress> progress;
-  std::map<uint32_t, msg::Progress> live_progress;
-  if (!live.empty())
-    progress = participant->create_reader<msg::Progress>("tandem/progress", table.qos("tandem/progress", *mode, profiles));
-  auto poll_progress = [&] {
-    progress.take_each([&](const msg::Progress& p) {
-      if (!live.count(p.component_id)) return;
+  bool empty() const { return live_.empty(); }
+  std::size_t size() const { return live_.size(); }
+  bool is_live(uint32_t id) const { return live_.count(id) != 0; }
+
+  /// Waits until a frame of `step` is within the window of the slowest live member.
+  void wait_for(int64_t step) {
+    const auto waited_since = std::chrono::steady_clock::now();
+    while (step >= 0) {
+      poll();
+      const int64_t slowest = slowest_live();
+      if (step - 1 - window_ <= slowest || (slowest == -2 && step - 1 - window_ < 0)) return;
+      if (std::chrono::steady_clock::now() - waited_since > std::chrono::duration<double>(timeout_s_))
+        throw std::runtime_error("replay: no progress of the live members for " + std::to_string(timeout_s_) +
+                                 " s at step " + std::to_string(step));
+      const uint64_t gen = participant_.notifier().generation();
+      participant_.notifier().wait_for(gen, std::chrono::milliseconds(5));
+    }
+  }
+  bool all_done() {
+    poll();
+    return std::all_of(live_.begin(), live_.end(), [&](uint32_t id) {
+      return progress_of_.count(id) && progress_of_[id].state == msg::ProgressState::PROGRESS_DONE;
+    });
+  }
+
+ private:
+  void poll() {
+    progress_.take_each([&](const msg::Progress& p) {
+      if (!live_.count(p.component_id)) return;
       if (p.state == msg::ProgressState::PROGRESS_ABORT)
         throw std::runtime_error("live member " + std::to_string(p.component_id) + " aborted: " + p.reason);
-      live_progress[p.component_id] = p;
+      progress_of_[p.component_id] = p;
     });
-  };
-  auto slowest_live = [&]() -> int64_t {
+  }
+  /// -2 until every live member was heard.
+  int64_t slowest_live() const {
     int64_t s = INT64_MAX;
-    for (uint32_t id : live) {
-      const auto it = live_progress.find(id);
-      if (it == live_progress.end()) return -2;
+    for (uint32_t id : live_) {
+      const auto it = progress_of_.find(id);
+      if (it == progress_of_.end()) return -2;
       if (it->second.state != msg::ProgressState::PROGRESS_DONE) s = std::min(s, it->second.last_completed_step);
     }
     return s;
-  };
+  }
+  transport::Participant& participant_;
+  int64_t window_;
+  double timeout_s_;
+  std::set<uint32_t> live_;
+  transport::Reader<msg::Progress> progress_;
+  std::map<uint32_t, msg::Progress> progress_of_;
+};
+
+int replay(const ReplayArgs& a) {
+  const recorder::McapReader r = recorder::McapReader::open(a.file);
+  const transport::RunMode mode = recording_mode(r, a);
+  const transport::Vendor vendor = resolve_vendor("default", a.dds, "tandem replay --dds");
+  transport::ParticipantOptions po;
+  po.vendor = vendor;
+  po.domain_id = a.domain;
+  po.name = "tandem-replay";
+  auto participant = transport::make_participant(po);
+  std::map<uint16_t, Channel> channels = open_channels(r, a, *participant, mode);
+  std::map<std::string, uint32_t> roster;
+  const std::vector<Msg> msgs = collect_messages(r, channels, a, roster);
+  LivePacing live(a, roster, *participant, mode);
 
   std::cerr << "replay: " << msgs.size() << " messages on " << transport::to_string(vendor) << " domain " << a.domain
             << (a.asap ? ", as fast as possible" : ", rate " + std::to_string(a.rate))
@@ -177,19 +243,9 @@ int replay(const ReplayArgs& a) {
   std::size_t sent = 0;
   for (const Msg& m : msgs) {
     Channel& ch = channels.at(m.channel);
-    if (ch.progress_component && live.count(static_cast<uint32_t>(ch.progress_component(m.data.data(), m.data.size())))) continue;
+    if (ch.progress_component && live.is_live(static_cast<uint32_t>(ch.progress_component(m.data.data(), m.data.size())))) continue;
     if (!live.empty()) {
-      const int64_t step = ch.step_of(m.data.data(), m.data.size());
-      auto waited_since = std::chrono::steady_clock::now();
-      while (step >= 0) {
-        poll_progress();
-        const int64_t slowest = slowest_live();
-        if (step - 1 - a.window <= slowest || (slowest == -2 && step - 1 - a.window < 0)) break;
-        if (std::chrono::steady_clock::now() - waited_since > std::chrono::duration<double>(a.timeout_s))
-          throw std::runtime_error("replay: no progress of the live members for " + std::to_string(a.timeout_s) + " s at step " + std::to_string(step));
-        const uint64_t gen = participant->notifier().generation();
-        participant->notifier().wait_for(gen, std::chrono::milliseconds(5));
-      }
+      live.wait_for(ch.step_of(m.data.data(), m.data.size()));
     } else if (!a.asap) {
       // Absolute deadlines from the first message: no drift from accumulated sleeps.
       std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -201,13 +257,7 @@ int replay(const ReplayArgs& a) {
   // Give reliable readers time to get the last samples; with live members, until they are done.
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(live.empty() ? a.linger_s : a.timeout_s);
   while (std::chrono::steady_clock::now() < end) {
-    if (!live.empty()) {
-      poll_progress();
-      if (std::all_of(live.begin(), live.end(), [&](uint32_t id) {
-            return live_progress.count(id) && live_progress[id].state == msg::ProgressState::PROGRESS_DONE;
-          }))
-        break;
-    }
+    if (!live.empty() && live.all_done()) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::cerr << "replay: " << sent << " messages sent in "

@@ -2,15 +2,15 @@
 // Another planner can replace it by publishing the same topic.
 //
 // Consumes: nothing.
-// Produces: tandem/reference at the controller's 60 Hz ticks (frames at steps floor(j*1000/60)),
-//           with position, velocity, acceleration, jerk and rho.
-
-#include "tandem/shells/shells.hpp"
-#include "tandem/scenario/scenario.hpp"
+// Produces: tandem/reference at its rate in the topic table (idl/topics.json, the controller's
+//           tick rate: frames at steps floor(j * 1000 / rate)), with position, velocity,
+//           acceleration, jerk and rho.
 #include "tandem/controller/reference_trajectory.hpp"
 #include "tandem/mission/waypoint_reference.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
+#include "tandem/scenario/shell_params.hpp"
+#include "tandem/shells/shells.hpp"
 
 namespace tandem::shells {
 
@@ -18,9 +18,9 @@ namespace {
 
 class MissionComponent final : public runtime::Component {
  public:
-  explicit MissionComponent(const runtime::ComponentContext& ctx)
-      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")) {
-    const auto& r = scenario_.reference;
+  explicit MissionComponent(scenario::MissionShellParams p)
+      : config_(std::move(p)), schedule_(runtime::table_schedule("tandem/reference")) {
+    const auto& r = config_.reference;
     if (r.kind == "figure_eight") {
       figure_eight_ = controller::FigureEightReference(
           controller::FigureEightParams{r.radius_m, r.period_s, r.z0_m, r.climb_m});
@@ -29,20 +29,15 @@ class MissionComponent final : public runtime::Component {
     }
   }
 
-  void declare_ports(runtime::PortSet& ports) override {
-    out_ = ports.output<msg::Reference>("tandem/reference", schedule());
-  }
+  void declare_ports(runtime::PortSet& ports) override { out_ = ports.output<msg::Reference>("tandem/reference", schedule_); }
 
   void initialize(runtime::StepIO& io) override { publish_tick(io, 0); }
 
   void step(runtime::StepIO& io) override {
-    if (schedule().contains(io.k() + 1)) publish_tick(io, io.k() + 1);
+    if (schedule_.contains(io.k() + 1)) publish_tick(io, io.k() + 1);
   }
 
   uint64_t digest() const override { return digest_; }
-
-  static runtime::Schedule schedule() { return runtime::Schedule::at_rate(kControllerRateHz); }
-  static constexpr uint32_t kControllerRateHz = 60;
 
  private:
   void publish_tick(runtime::StepIO& io, runtime::Step step) {
@@ -61,12 +56,13 @@ class MissionComponent final : public runtime::Component {
       m.a_m_s2 = runtime::to_array(p.a_m_s2);
       m.j_m_s3 = runtime::to_array(p.j_m_s3);
     }
-    m.rho = scenario_.rho_at(t_s);
+    m.rho = scenario::rho_at(config_.rho_schedule, t_s);
     io.publish(out_, m);
     digest_ = runtime::Digest().u64(digest_).u64(step).bytes(m.p_m.data(), 24).f64(m.rho).value();
   }
 
-  scenario::Scenario scenario_;
+  scenario::MissionShellParams config_;
+  runtime::Schedule schedule_;
   controller::FigureEightReference figure_eight_;
   std::optional<mission::WaypointReference> waypoints_;
   runtime::OutputHandle<msg::Reference> out_;
@@ -76,7 +72,9 @@ class MissionComponent final : public runtime::Component {
 }  // namespace
 
 void register_mission_component(runtime::ComponentRegistry& reg) {
-  reg.add("mission", [](const runtime::ComponentContext& ctx) { return std::make_unique<MissionComponent>(ctx); });
+  reg.add("mission", [](const runtime::ComponentContext& ctx) {
+    return std::make_unique<MissionComponent>(scenario::mission_shell_params(ctx.scenario));
+  });
 }
 
 }  // namespace tandem::shells

@@ -1,4 +1,4 @@
-// Flight-fidelity figures of a run (issue 15), measured by the monitor from its samples: how
+// Flight-fidelity figures of a run, measured by the monitor from its samples: how
 // well the vehicles track the controller's velocity commands, how often d is inside the band,
 // how close the load share comes to rho in calm air, how fast the payload recovers after the
 // wind stops, and how close any body comes to a building. Pure: plain samples in, JSON out;

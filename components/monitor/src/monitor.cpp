@@ -4,8 +4,6 @@
 #include <filesystem>
 #include <iomanip>
 
-#include "tandem/controller/controller_params.hpp"
-#include "tandem/helicopter/params.hpp"
 #include "tandem/shells/shells.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
@@ -19,21 +17,17 @@ constexpr double kSettleS = 20.0;
 /// A re-activation of task 1 within this time of the last active sample continues the same
 /// detection: the potential crosses zero repeatedly while the formation skims the boundary.
 constexpr double kDetectionGapS = 1.0;
-constexpr uint32_t kCableShapeRateHz = 20;  // the cable shell's tandem/cable_shape rate
 
-FidelitySettings fidelity_settings(const scenario::Scenario& sc, const nlohmann::json& effective) {
-  const controller::ControllerParams cp =
-      controller::ControllerParams::from_json(effective.at("controller"), "effective configuration: $.controller");
+FidelitySettings fidelity_settings(const scenario::MonitorShellParams& sc) {
+  const controller::ControllerParams& cp = sc.controller;
   FidelitySettings f;
   f.after_s = kSettleS;
   f.d_min_m = cp.d_min_m;
   f.d_max_m = cp.d_max_m;
   f.k_gamma1_1_rad_s = cp.k_gamma1_1;
-  // The helicopter shell has validated the parameters; kinematic vehicles stand for the same
-  // helicopters, so they are checked with the same rotor radius.
-  f.vehicle_radius_m =
-      helicopter::params_from_json(effective.at("helicopter").at("params"), "effective configuration: $.helicopter.params")
-          .R_mr_m;
+  // Kinematic vehicles stand for the same helicopters, so they are checked with the same rotor
+  // radius.
+  f.vehicle_radius_m = sc.geometry.R_mr_m;
   f.duration_s = sc.duration_s;
   for (const auto& w : sc.wind.windows) {
     const double t0 = static_cast<double>(w.t_start_ns) * 1e-9, t1 = static_cast<double>(w.t_end_ns) * 1e-9;
@@ -51,17 +45,18 @@ FidelitySettings fidelity_settings(const scenario::Scenario& sc, const nlohmann:
 }
 }  // namespace
 
-Monitor::Monitor(const runtime::ComponentContext& ctx)
-    : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
-      run_dir_(ctx.settings.value("run_dir", std::string("."))),
+Monitor::Monitor(scenario::MonitorShellParams p, const runtime::ComponentContext& ctx)
+    : scenario_(std::move(p)),
+      run_dir_(ctx.host.run_dir.empty() ? std::string(".") : ctx.host.run_dir),
+      host_(ctx.host),
+      // One step after the controller's ticks (at the CSV rate), when its outputs of the tick exist.
       samples_(runtime::Schedule::at_rate(scenario_.csv_rate_hz, 1)),
-      fusion_(make_track_fusion(scenario_, ctx.mode)),
+      tracks_(scenario_.obstacles, scenario_.external_sources, ctx.mode, ctx.roster),
       async_run_(ctx.mode == runtime::RunMode::Async),
-      roster_(ctx.roster),
       detections_(kDetectionGapS, 1.0 / scenario_.csv_rate_hz),
-      fidelity_(fidelity_settings(scenario_, ctx.scenario)) {
+      fidelity_(fidelity_settings(scenario_)) {
   scenario_buildings_empty_ = std::all_of(scenario_.obstacles.begin(), scenario_.obstacles.end(),
-                                          [](const scenario::ObstacleSource& s) { return s.buildings.empty(); });
+                                          [](const scenario::ObstacleSource& src) { return src.buildings.empty(); });
   for (std::size_t i = 0; i < scenario_.rho_schedule.size(); ++i) {
     Phase p;
     p.t_start_s = scenario_.rho_schedule[i].t_s;
@@ -72,32 +67,26 @@ Monitor::Monitor(const runtime::ComponentContext& ctx)
 }
 
 void Monitor::declare_ports(runtime::PortSet& ports) {
+  using runtime::table_schedule;
+  // Every stream at its rate in the topic table; the controller's outputs (telemetry, commands)
+  // carry the step after its tick.
   for (uint32_t id = 1; id <= 2; ++id) {
-    vehicle_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id, .needed_at = samples_});
-    force_[id - 1] = ports.input<msg::LoadForce>("tandem/load_force", {.key = id, .needed_at = samples_});
+    vehicle_[id - 1] = ports.input<msg::VehicleState>(
+        "tandem/vehicle_state", {.key = id, .frames = table_schedule("tandem/vehicle_state"), .needed_at = samples_});
+    force_[id - 1] = ports.input<msg::LoadForce>(
+        "tandem/load_force", {.key = id, .frames = table_schedule("tandem/load_force"), .needed_at = samples_});
   }
-  payload_ = ports.input<msg::PayloadState>("tandem/payload_state", {.needed_at = samples_});
-  telemetry_ = ports.input<msg::FormationTelemetry>("tandem/formation_telemetry",
-                                                    {.frames = runtime::Schedule::at_rate(60, 1), .needed_at = samples_});
-  reference_ = ports.input<msg::Reference>("tandem/reference", {.frames = runtime::Schedule::at_rate(60), .needed_at = samples_});
+  payload_ = ports.input<msg::PayloadState>("tandem/payload_state",
+                                            {.frames = table_schedule("tandem/payload_state"), .needed_at = samples_});
+  telemetry_ = ports.input<msg::FormationTelemetry>(
+      "tandem/formation_telemetry", {.frames = table_schedule("tandem/formation_telemetry", 1), .needed_at = samples_});
+  reference_ = ports.input<msg::Reference>("tandem/reference", {.frames = table_schedule("tandem/reference"), .needed_at = samples_});
   for (uint32_t id = 1; id <= 2; ++id)
     command_[id - 1] = ports.input<msg::VelocityCommand>(
-        "tandem/velocity_command", {.key = id, .frames = runtime::Schedule::at_rate(60, 1), .needed_at = samples_});
-  cable_shape_ = ports.input<msg::CableShape>(
-      "tandem/cable_shape", {.frames = runtime::Schedule::at_rate(kCableShapeRateHz), .needed_at = samples_});
-  if (ports.mode() == runtime::RunMode::Async) {
-    all_sets_ = ports.input<msg::ObstacleTrackSet>("tandem/obstacle_tracks", {.external = true, .every_sample = true});
-    all_singles_ = ports.input<msg::ObstacleTrack>("tandem/obstacle_track", {.external = true, .every_sample = true});
-    return;
-  }
-  std::vector<std::pair<uint32_t, uint32_t>> sources;
-  for (const auto& s : scenario_.obstacles) sources.emplace_back(s.source_id, s.rate_hz);
-  for (uint32_t id : played_external_sources(scenario_, roster_)) sources.emplace_back(id, kTrackPlayerRateHz);
-  std::sort(sources.begin(), sources.end());
-  for (const auto& [id, rate] : sources) {
-    tracks_.push_back(ports.input<msg::ObstacleTrackSet>(
-        "tandem/obstacle_tracks", {.key = id, .frames = runtime::Schedule::at_rate(rate), .needed_at = samples_}));
-  }
+        "tandem/velocity_command", {.key = id, .frames = table_schedule("tandem/velocity_command", 1), .needed_at = samples_});
+  cable_shape_ = ports.input<msg::CableShape>("tandem/cable_shape",
+                                              {.frames = table_schedule("tandem/cable_shape"), .needed_at = samples_});
+  tracks_.declare(ports, samples_);
 }
 
 void Monitor::initialize(runtime::StepIO&) {
@@ -113,10 +102,7 @@ void Monitor::initialize(runtime::StepIO&) {
 }
 
 void Monitor::step(runtime::StepIO& io) {
-  if (io.mode() == runtime::RunMode::Async) {
-    ingest_track_sets(fusion_, io.get_all(all_sets_), io.t_ns(), io.stamp_now_ns(), scratch_);
-    ingest_single_tracks(fusion_, io.get_all(all_singles_), io.t_ns(), io.stamp_now_ns());
-  }
+  tracks_.take_arrivals(io);  // async: every sample since the last iteration, samples or not
   if (!samples_.contains(io.k())) return;
   const auto* v1 = io.get(vehicle_[0]);
   const auto* v2 = io.get(vehicle_[1]);
@@ -163,13 +149,8 @@ void Monitor::step(runtime::StepIO& io) {
   // a detection at this instant is attributed).
   double nearest = 1e300;
   std::pair<uint32_t, uint32_t> nearest_track{0, 0};
-  if (io.mode() == runtime::RunMode::Lockstep) {
-    std::vector<const msg::ObstacleTrackSet*> sets;
-    for (const auto& h : tracks_)
-      if (const auto* set = io.get(h)) sets.push_back(set);
-    ingest_track_sets(fusion_, sets, io.t_ns(), io.t_ns(), scratch_);
-  }
-  fusion_.obstacles_at(io.t_ns(), io.stamp_now_ns(), fused_, &fused_keys_);
+  tracks_.take_frames(io);  // lock-step: each source's frame for this sample
+  tracks_.fusion().obstacles_at(io.t_ns(), io.stamp_now_ns(), fused_, &fused_keys_);
   for (std::size_t i = 0; i < fused_.size(); ++i) {
     Track& rec = obstacle_distance_[fused_keys_[i]];
     const double dist = (centre - fused_[i].p_world_m).norm();
@@ -247,12 +228,11 @@ void Monitor::observe_fidelity(runtime::StepIO& io, double t, double d, double s
   last_fidelity_ = std::move(f);
 }
 
-nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const std::string& vendor,
-                                      const std::string& deployment) const {
+nlohmann::json Monitor::summary(const runtime::RunResult& result) const {
   nlohmann::json s;
   s["scenario"] = scenario_.name;
-  s["deployment"] = deployment;
-  s["vendor_of_monitor_process"] = vendor;
+  s["deployment"] = host_.deployment;
+  s["vendor_of_monitor_process"] = host_.vendor;
   s["simulated_s"] = scenario_.duration_s;
   s["samples"] = n_;
   auto rms = [](const double* sq, uint64_t n) {
@@ -299,9 +279,8 @@ nlohmann::json Monitor::write_summary(const runtime::RunResult& result, const st
   std::ostringstream hex;
   hex << std::hex << std::setw(16) << std::setfill('0') << result.final_digest;
   s["final_digest"] = hex.str();
-  s["exit"] = result.exit_code == 0 ? "done" : "aborted: " + result.message;
-  add_deployment_summary(s, result);  // issue 11: external tracks, async start-up and failsafes
-  std::ofstream(std::filesystem::path(run_dir_) / "summary.json") << s.dump(2) << "\n";
+  s["exit"] = result.status == runtime::RunStatus::Done ? "done" : "aborted: " + result.message;
+  add_deployment_summary(s, result);  // external tracks, async start-up and failsafes
   return s;
 }
 
@@ -327,7 +306,9 @@ nlohmann::json DetectionLog::to_json() const {
 }
 
 void register_monitor_component(runtime::ComponentRegistry& reg) {
-  reg.add("monitor", [](const runtime::ComponentContext& ctx) { return std::make_unique<Monitor>(ctx); });
+  reg.add("monitor", [](const runtime::ComponentContext& ctx) {
+    return std::make_unique<Monitor>(scenario::monitor_shell_params(ctx.scenario), ctx);
+  });
 }
 
 }  // namespace tandem::shells

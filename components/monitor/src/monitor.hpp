@@ -3,7 +3,7 @@
 // Consumes, at the controller ticks + 1 (iterations floor(j * 1000 / csv_rate_hz) + 1):
 //   tandem/vehicle_state key 1, 2; tandem/payload_state; tandem/load_force key 1, 2;
 //   tandem/formation_telemetry; tandem/reference; tandem/obstacle_tracks of every source;
-//   tandem/velocity_command key 1, 2 and tandem/cable_shape (20 Hz, the latest frame at or
+//   tandem/velocity_command key 1, 2 and tandem/cable_shape (the latest frame at or
 //   before the sample) for the flight-fidelity figures (fidelity.hpp).
 // Produces: no topics. Files in the run directory: timeseries.csv (one row per sample) and,
 //   after the run, summary.json with figures measured from the run.
@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "fidelity.hpp"
-#include "tandem/scenario/scenario.hpp"
 #include "tandem/runtime/component.hpp"
-#include "tandem/runtime/executor.hpp"
+#include "tandem/scenario/shell_params.hpp"
+#include "tandem/runtime/run_result.hpp"
 #include "tandem/shells/track_inputs.hpp"
 
 namespace tandem::shells {
@@ -81,16 +81,19 @@ class InputsMissingLog {
 
 class Monitor final : public runtime::Component {
  public:
-  explicit Monitor(const runtime::ComponentContext& ctx);
+  Monitor(scenario::MonitorShellParams p, const runtime::ComponentContext& ctx);
   void declare_ports(runtime::PortSet& ports) override;
   void initialize(runtime::StepIO& io) override;
   void step(runtime::StepIO& io) override;
   uint64_t digest() const override { return digest_; }
 
-  /// Writes summary.json (adding the run's real-time factor, vendor, deployment and final
-  /// digest) and returns it.
-  nlohmann::json write_summary(const runtime::RunResult& result, const std::string& vendor,
-                               const std::string& deployment) const;
+  /// After the run (done or aborted): writes summary.json and returns, when the run is done,
+  /// the human summary for the terminal (a dozen lines: the figures a user looks at first and
+  /// where the files are).
+  runtime::EndReport end_run(const runtime::RunEnd& end) override;
+  /// summary.json: the figures measured from the run, the run's outcome (real-time factor,
+  /// final digest, exit) and where it was hosted (vendor, deployment).
+  nlohmann::json summary(const runtime::RunResult& result) const;
 
  private:
   /// The summary's block on real deployments (monitor_deployment.cpp): validation of obstacle
@@ -109,8 +112,9 @@ class Monitor final : public runtime::Component {
     uint64_t n = 0, n_late = 0;
   };
 
-  scenario::Scenario scenario_;
+  scenario::MonitorShellParams scenario_;  // the monitor's blocks of the scenario
   std::string run_dir_;
+  runtime::HostInfo host_;  // where the run is hosted, for summary.json
   runtime::Schedule samples_;
   std::ofstream csv_;
   runtime::InputHandle<msg::VehicleState> vehicle_[2];
@@ -118,16 +122,11 @@ class Monitor final : public runtime::Component {
   runtime::InputHandle<msg::PayloadState> payload_;
   runtime::InputHandle<msg::FormationTelemetry> telemetry_;
   runtime::InputHandle<msg::Reference> reference_;
-  std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;  // lock-step: one per source
-  runtime::InputHandle<msg::ObstacleTrackSet> all_sets_;              // async: every set
-  runtime::InputHandle<msg::ObstacleTrack> all_singles_;              // async: every single update
   // The same validation as the controller's, for the distances to the tracks it would use.
-  controller::TrackFusion fusion_;
+  TrackInputs tracks_;
   std::vector<controller::ObstacleInput> fused_;
   std::vector<std::pair<uint32_t, uint32_t>> fused_keys_;
-  std::vector<controller::TrackObservation> scratch_;
   bool async_run_ = false;
-  std::vector<runtime::RosterMember> roster_;
   // From the controller's telemetry: validation counts by cause, ticks without fresh inputs.
   static constexpr auto& kTrackRejectCauses = controller::kTrackRejectNames;
   controller::TrackRejectCounts tracks_rejected_{};

@@ -7,10 +7,10 @@
 //           from "late". External trackers publish on the same topic with their own source_id.
 #include <cmath>
 
-#include "tandem/shells/shells.hpp"
-#include "tandem/scenario/scenario.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
+#include "tandem/scenario/shell_params.hpp"
+#include "tandem/shells/shells.hpp"
 
 namespace tandem::shells {
 
@@ -18,18 +18,17 @@ namespace {
 
 class ObstaclesComponent final : public runtime::Component {
  public:
-  explicit ObstaclesComponent(const runtime::ComponentContext& ctx) {
-    const scenario::Scenario s = scenario::parse_scenario(ctx.scenario, "effective configuration");
+  ObstaclesComponent(const scenario::ObstacleSourcesParams& s, const runtime::ComponentContext& ctx) {
     const uint32_t id = ctx.settings.value("source_id", 0u);
     for (const auto& src : s.obstacles)
       if (src.source_id == id) source_ = src;
     if (source_.source_id == 0 || source_.source_id != id) {
       throw runtime::RunError("component " + ctx.name + ": settings.source_id " + std::to_string(id) +
-                              " names no obstacle source of scenario " + s.name);
+                              " names no obstacle source of scenario " + s.scenario_name);
     }
     for (const auto& b : source_.buildings)
       for (const auto& p : building_wall_points(b)) walls_.push_back(p);
-    schedule_ = runtime::Schedule::at_rate(source_.rate_hz);
+    schedule_ = runtime::Schedule::at_rate(source_.rate_hz);  // the scenario's, per source
   }
 
   void declare_ports(runtime::PortSet& ports) override {
@@ -94,7 +93,9 @@ class ObstaclesComponent final : public runtime::Component {
 }  // namespace
 
 void register_obstacles_component(runtime::ComponentRegistry& reg) {
-  reg.add("obstacles", [](const runtime::ComponentContext& ctx) { return std::make_unique<ObstaclesComponent>(ctx); });
+  reg.add("obstacles", [](const runtime::ComponentContext& ctx) {
+    return std::make_unique<ObstaclesComponent>(scenario::obstacle_sources_params(ctx.scenario), ctx);
+  });
 }
 
 }  // namespace tandem::shells

@@ -6,16 +6,16 @@
 // --lockstep FILE`). The instance must be named "tracks-<source_id>": that is how the
 // controller and the monitor know, from the roster alone, that the source is played.
 // Consumes: nothing.
-// Produces: tandem/obstacle_tracks key source_id at 60 Hz (kTrackPlayerRateHz): at step s the
+// Produces: tandem/obstacle_tracks key source_id at the topic table's rate (idl/topics.json,
+//           60 Hz; TrackInputs expects a played source at that rate): at step s the
 //           set holds every row with t in (t of the previous set, t_s], each row exactly once,
 //           as it is in the file (malformed values included: the consumers validate them).
 //           Stamps are on the run's time axis in lock-step, on the wall clock in async runs.
 #include "tandem/obstacles/track_file.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
-#include "tandem/scenario/scenario.hpp"
+#include "tandem/scenario/shell_params.hpp"
 #include "tandem/shells/shells.hpp"
-#include "tandem/shells/track_inputs.hpp"
 
 namespace tandem::shells {
 
@@ -23,15 +23,15 @@ namespace {
 
 class TrackPlayer final : public runtime::Component {
  public:
-  explicit TrackPlayer(const runtime::ComponentContext& ctx) : schedule_(runtime::Schedule::at_rate(kTrackPlayerRateHz)) {
-    const scenario::Scenario s = scenario::parse_scenario(ctx.scenario, "effective configuration");
+  TrackPlayer(const scenario::ObstacleSourcesParams& s, const runtime::ComponentContext& ctx)
+      : schedule_(runtime::table_schedule("tandem/obstacle_tracks")) {
     source_id_ = ctx.settings.value("source_id", 0u);
     const scenario::ExternalSource* src = nullptr;
     for (const auto& x : s.external_sources)
       if (x.source_id == source_id_) src = &x;
     if (!src)
       throw runtime::RunError("component " + ctx.name + ": settings.source_id " + std::to_string(source_id_) +
-                              " names no external source of scenario " + s.name);
+                              " names no external source of scenario " + s.scenario_name);
     if (ctx.name != "tracks-" + std::to_string(source_id_))
       throw runtime::RunError("component " + ctx.name + ": a track_player of source " + std::to_string(source_id_) +
                               " must be named tracks-" + std::to_string(source_id_));
@@ -95,7 +95,9 @@ class TrackPlayer final : public runtime::Component {
 }  // namespace
 
 void register_track_player_component(runtime::ComponentRegistry& reg) {
-  reg.add("track_player", [](const runtime::ComponentContext& ctx) { return std::make_unique<TrackPlayer>(ctx); });
+  reg.add("track_player", [](const runtime::ComponentContext& ctx) {
+    return std::make_unique<TrackPlayer>(scenario::obstacle_sources_params(ctx.scenario), ctx);
+  });
 }
 
 }  // namespace tandem::shells

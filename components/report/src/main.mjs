@@ -6,7 +6,7 @@
 // --summary: the run's own summary.json; every figure it shares with the report must agree
 // (fidelity.mjs disagreements()), else exit 4; its final digest goes in REPRODUCTION.md's header.
 // --kinematic: the summary.json of the same scenario flown by ideal vehicles (the wind recovery's
-// yardstick, issue 15).
+// yardstick).
 import { copyFile, mkdir, readFile, writeFile } from "node:fs/promises";
 import { createRequire } from "node:module";
 import { dirname, join, relative, resolve } from "node:path";

@@ -52,7 +52,7 @@ export function reproductionRows(m, campaign, kinematic = null) {
   row(`d kept in [${b.band_m[0]}, ${b.band_m[1]}] m +/- ${f(100 * b.tolerance_m, 0)} cm after ${f(fid.definitions.after_s, 0)} s, outside task-1 episodes and the ${f(settleS, 0)} s after each (summary.json fidelity.distance_band)`,
     "kept in the band (the vehicles correct their separation only when it is outside)",
     b.fraction_inside === null ? "no samples in the window" : `${f(100 * b.fraction_inside, 1)} % of ${b.samples} samples inside; d in [${db.d_range_in_window_m?.map((x) => f(x)).join(", ")}] m, at most ${f(db.max_outside_band_in_window_m, 3)} m outside [${b.band_m.join(", ")}]`,
-    ">= 95 % inside (issue 15)", bandOk,
+    ">= 95 % inside", bandOk,
     bandOk ? "" : "the dead-band distance task does not hold d with no obstacle near (vehicle dynamics, cable swing or wind)");
   const st = db.strict_after_20_s;
   const dr = m.distance_d_m_after_20_s;
@@ -70,7 +70,7 @@ export function reproductionRows(m, campaign, kinematic = null) {
     const settle = ph.settle_s === null ? "never settles" : `settles ${f(ph.settle_s, 1)} s into the phase${ph.law_min_settle_s !== null ? ` (the law's bound for its gamma1 change of ${f(ph.gamma1_change_to_settle_rad, 3)} rad: ${f(ph.law_min_settle_s, 1)} s)` : ""}`;
     row(`load share f1/(f1+f2) of the cable forces (tandem/load_force; Fig. 9 plots the controller's filtered norms) follows rho = ${f(ph.rho, 3)} in calm air, ${f(ph.t_start_s, 0)}-${f(ph.t_end_s, 0)} s (summary.json fidelity.load_share_calm; ${calmText})`,
       `${f(ph.rho, 3)}`, ph.mean_share_f1 === null ? `no calm samples after the settling (${settle})` : `mean ${f(ph.mean_share_f1, 3)} (error ${f(ph.mean_error, 3)}, RMS error ${f(ph.rms_error, 3)}, ${ph.calm_samples} samples, ${f(100 * ph.fraction_within_tolerance, 1)} % of them within ${fid.definitions.share_tolerance}); ${settle}`,
-      "mean within +/- 0.03 of rho (issue 15)", ok,
+      "mean within +/- 0.03 of rho", ok,
       ok ? "" : ph.mean_share_f1 === null ? "the share never came within the tolerance of rho in calm air in this phase" : "the share drifts off rho in calm air after settling");
   }
   const ph0 = fid.load_share_calm[0], pw0 = (m.load_share_in_wind ?? [])[0];
@@ -108,7 +108,7 @@ export function reproductionRows(m, campaign, kinematic = null) {
       row(`recovery after the wind is removed at ${f(rec.t_wind_stop_s, 1)} s: payload x-y RMS error in the ${f(fid.definitions.recovery_window_s, 0)} s after (summary.json fidelity.wind_recovery)`,
         "an oscillation, then recovery (Fig. 8)",
         rec.payload_xy_rms_m === null ? "no samples after the wind's end" : `${f(rec.payload_xy_rms_m, 3)} m (${rec.samples} samples)${kin !== null ? `; kinematic vehicles ${f(kin, 3)} m (${f(rec.payload_xy_rms_m / kin, 2)} x)` : ""}`,
-        "<= 1.5 x the kinematic vehicles' (issue 15)", recOk,
+        "<= 1.5 x the kinematic vehicles'", recOk,
         recOk ? "" : kin === null ? "not judged: no kinematic run given (tandem report --kinematic SUMMARY.json)" : "the helicopters recover more slowly than 1.5 x the ideal vehicles");
     }
     row("time to recover after the wind is removed (this report's own measure)", "an oscillation, then recovery (Fig. 8)",

@@ -2,10 +2,10 @@
 //
 // Consumes: nothing.
 // Produces: tandem/wind_field once, at step 0 (transient-local: late joiners still get it).
-#include "tandem/shells/shells.hpp"
-#include "tandem/scenario/scenario.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
+#include "tandem/scenario/shell_params.hpp"
+#include "tandem/shells/shells.hpp"
 
 namespace tandem::shells {
 
@@ -13,8 +13,7 @@ namespace {
 
 class WindComponent final : public runtime::Component {
  public:
-  explicit WindComponent(const runtime::ComponentContext& ctx)
-      : field_(scenario::parse_scenario(ctx.scenario, "effective configuration").wind) {}
+  explicit WindComponent(scenario::WindShellParams p) : field_(std::move(p.field)) {}
 
   void declare_ports(runtime::PortSet& ports) override {
     out_ = ports.output<msg::WindField>("tandem/wind_field", runtime::Schedule::once_at(0));
@@ -53,7 +52,9 @@ physics::WindField wind_from_msg(const msg::WindField& m) {
 }
 
 void register_wind_component(runtime::ComponentRegistry& reg) {
-  reg.add("wind", [](const runtime::ComponentContext& ctx) { return std::make_unique<WindComponent>(ctx); });
+  reg.add("wind", [](const runtime::ComponentContext& ctx) {
+    return std::make_unique<WindComponent>(scenario::wind_shell_params(ctx.scenario));
+  });
 }
 
 }  // namespace tandem::shells

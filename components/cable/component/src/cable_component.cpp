@@ -5,15 +5,15 @@
 //           t_{k+1}, which the vehicles publish in the same iteration); tandem/wind_field, once
 //           at step 0.
 // Produces: tandem/hook_state key 1, 2 (node 1 of each cable), tandem/load_force key 1, 2 and
-//           tandem/payload_state at every step; tandem/cable_shape at 20 Hz.
+//           tandem/payload_state at every step; tandem/cable_shape at its rate in the topic table
+//           (idl/topics.json, 20 Hz): a view for viewers and the monitor, not part of the coupling.
 #include <cmath>
 
-#include "tandem/shells/shells.hpp"
-#include "tandem/scenario/scenario.hpp"
 #include "tandem/cable/cable_initial_states.hpp"
 #include "tandem/cable/cable_model.hpp"
-#include "tandem/helicopter/params.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
+#include "tandem/scenario/shell_params.hpp"
+#include "tandem/shells/shells.hpp"
 
 namespace tandem::shells {
 
@@ -24,29 +24,32 @@ using runtime::to_eigen;
 
 class CableComponent final : public runtime::Component {
  public:
-  explicit CableComponent(const runtime::ComponentContext& ctx)
-      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
-        model_(load_cable(ctx.scenario)) {}
+  explicit CableComponent(scenario::CableShellParams p)
+      : params_(std::move(p)), model_(params_.cable), shape_frames_(runtime::table_schedule("tandem/cable_shape")) {}
 
   void declare_ports(runtime::PortSet& ports) override {
+    const runtime::Schedule vehicle_frames = runtime::table_schedule("tandem/vehicle_state");
     for (uint32_t id = 1; id <= 2; ++id) {
-      vehicle_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id});
-      if (sequential()) vehicle_next_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id, .latency_steps = -1});
+      vehicle_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id, .frames = vehicle_frames});
+      if (sequential()) {
+        vehicle_next_[id - 1] =
+            ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id, .frames = vehicle_frames, .latency_steps = -1});
+      }
     }
     wind_in_ = ports.input<msg::WindField>("tandem/wind_field", {.frames = runtime::Schedule::once_at(0)});
-    hook_out_ = ports.output<msg::HookState>("tandem/hook_state", runtime::Schedule::every_step());
-    force_out_ = ports.output<msg::LoadForce>("tandem/load_force", runtime::Schedule::every_step());
-    payload_out_ = ports.output<msg::PayloadState>("tandem/payload_state", runtime::Schedule::every_step());
-    shape_out_ = ports.output<msg::CableShape>("tandem/cable_shape", runtime::Schedule::at_rate(kShapeRateHz));
+    hook_out_ = ports.output<msg::HookState>("tandem/hook_state", runtime::table_schedule("tandem/hook_state"));
+    force_out_ = ports.output<msg::LoadForce>("tandem/load_force", runtime::table_schedule("tandem/load_force"));
+    payload_out_ = ports.output<msg::PayloadState>("tandem/payload_state", runtime::table_schedule("tandem/payload_state"));
+    shape_out_ = ports.output<msg::CableShape>("tandem/cable_shape", shape_frames_);
   }
 
   void initialize(runtime::StepIO& io) override {
     cable::JointStates joints = initial_joints();
-    if (scenario_.cable_initial == "hanging") {
+    if (params_.cable_initial == "hanging") {
       state_ = cable::hanging_equilibrium(model_, {joints[0].p_world_m, joints[1].p_world_m});
     } else {
       state_ = cable::resting_on_ground(model_, {joints[0].p_world_m, joints[1].p_world_m},
-                                        scenario_.payload_initial_world_m.head<2>());
+                                        params_.payload_initial_world_m.head<2>());
     }
     cable::StepOutputs out;
     out.t_ns = 0;
@@ -73,16 +76,7 @@ class CableComponent final : public runtime::Component {
   uint64_t digest() const override { return cable::digest(state_); }
 
  private:
-  static constexpr uint32_t kShapeRateHz = 20;
-
-  static cable::CableModel load_cable(const nlohmann::json& eff) {
-    nlohmann::json block = eff.at("cable");
-    block["gravity_m_s2"] = eff.at("environment").at("gravity_m_s2");
-    block["air_density_kg_m3"] = eff.at("environment").at("air_density_kg_m3");
-    return cable::CableModel(cable::load_cable_params(block, "effective configuration: $.cable"));
-  }
-
-  bool sequential() const { return scenario_.coupling == "gauss_seidel"; }
+  bool sequential() const { return params_.coupling == "gauss_seidel"; }
 
   /// The joints from the vehicles' frames; async runs hold the last known state of a missing one.
   static cable::JointStates read_joints(runtime::StepIO& io, const runtime::InputHandle<msg::VehicleState> (&in)[2],
@@ -93,13 +87,11 @@ class CableComponent final : public runtime::Component {
     return last;
   }
 
-  /// The joints at t = 0: 0.2 m (the helicopter's l_joint) below each level CG.
+  /// The joints at t = 0: l_joint (the helicopter's) below each level CG.
   cable::JointStates initial_joints() {
-    const double l_joint =
-        helicopter::params_from_json(scenario_.effective.at("helicopter").at("params"), "effective configuration").l_joint_m;
     cable::JointStates j;
     for (int c = 0; c < 2; ++c) {
-      j[c].p_world_m = scenario_.vehicles[c].p_world_m - Eigen::Vector3d(0, 0, l_joint);
+      j[c].p_world_m = params_.vehicles[c].p_world_m - Eigen::Vector3d(0, 0, params_.l_joint_m);
       last_joints_[c] = last_joints_next_[c] = j[c];
     }
     return j;
@@ -124,7 +116,7 @@ class CableComponent final : public runtime::Component {
     p.on_ground = out.payload_on_ground;
     io.publish(payload_out_, p);
     const runtime::Step frame_step = io.initializing() ? 0 : io.k() + 1;
-    if (runtime::Schedule::at_rate(kShapeRateHz).contains(frame_step)) {
+    if (shape_frames_.contains(frame_step)) {
       msg::CableShape s;
       const auto lines = cable::viewing_polylines(state_, joints);
       s.cable_count = 2;
@@ -135,8 +127,9 @@ class CableComponent final : public runtime::Component {
     }
   }
 
-  scenario::Scenario scenario_;
+  scenario::CableShellParams params_;
   cable::CableModel model_;
+  runtime::Schedule shape_frames_;
   cable::CableState state_;
   physics::WindField wind_;
   cable::JointStates last_joints_, last_joints_next_;
@@ -151,7 +144,9 @@ class CableComponent final : public runtime::Component {
 }  // namespace
 
 void register_cable_component(runtime::ComponentRegistry& reg) {
-  reg.add("cable", [](const runtime::ComponentContext& ctx) { return std::make_unique<CableComponent>(ctx); });
+  reg.add("cable", [](const runtime::ComponentContext& ctx) {
+    return std::make_unique<CableComponent>(scenario::cable_shell_params(ctx.scenario));
+  });
 }
 
 }  // namespace tandem::shells

@@ -177,6 +177,24 @@ Eigen::VectorXd static_forces(const CableModel& model, const CableState& state, 
   return a;
 }
 
+namespace {
+
+/// Zeroes the payload's rows and columns of a stiffness matrix: a pinned payload does not move.
+void freeze_payload(Eigen::SparseMatrix<double>& h, int payload) {
+  for (int k_outer = 0; k_outer < h.outerSize(); ++k_outer)
+    for (Eigen::SparseMatrix<double>::InnerIterator e(h, k_outer); e; ++e)
+      if (e.row() / 3 == payload || e.col() / 3 == payload) e.valueRef() = 0.0;
+}
+
+[[noreturn]] void fail_to_converge(double res, int it, const EquilibriumOptions& opt) {
+  std::ostringstream os;
+  os << "static equilibrium did not converge: largest net force " << res << " N after " << it
+     << " iterations (tolerance " << opt.force_tolerance_n << " N)";
+  throw std::runtime_error(os.str());
+}
+
+}  // namespace
+
 CableState solve_static(const CableModel& model, CableState s, const Joints3& joints_world_m,
                         const EquilibriumOptions& opt, EquilibriumReport* report) {
   if (s.masses_per_cable != model.masses_per_cable()) {
@@ -218,12 +236,7 @@ CableState solve_static(const CableModel& model, CableState s, const Joints3& jo
     const Eigen::VectorXd f_wind = wind_forces(s);
     const double phi0 = merit(model, s, js, f_wind);
     Eigen::SparseMatrix<double> h = stiffness(model, s, joints_world_m);
-    if (pinned) {
-      // Freeze the payload's rows and columns.
-      for (int k_outer = 0; k_outer < h.outerSize(); ++k_outer)
-        for (Eigen::SparseMatrix<double>::InnerIterator e(h, k_outer); e; ++e)
-          if (e.row() / 3 == payload || e.col() / 3 == payload) e.valueRef() = 0.0;
-    }
+    if (pinned) freeze_payload(h, payload);
     bool accepted = false;
     for (int tries = 0; tries < 40 && !accepted; ++tries) {
       Eigen::SparseMatrix<double> a = h;
@@ -255,12 +268,7 @@ CableState solve_static(const CableModel& model, CableState s, const Joints3& jo
     report->iterations = it;
     report->max_residual_n = res;
   }
-  if (!(res < opt.force_tolerance_n)) {
-    std::ostringstream os;
-    os << "static equilibrium did not converge: largest net force " << res << " N after " << it
-       << " iterations (tolerance " << opt.force_tolerance_n << " N)";
-    throw std::runtime_error(os.str());
-  }
+  if (!(res < opt.force_tolerance_n)) fail_to_converge(res, it, opt);
   return s;
 }
 

@@ -1,26 +1,24 @@
-// controller component: the NSB formation controller (tandem::controller core) at 60 Hz.
+// controller component: the NSB formation controller (tandem::controller core), ticking at the
+// rate of its commands in the topic table (idl/topics.json tandem/velocity_command, 60 Hz).
 //
-// Consumes, at the ticks k_j = floor(j * 1000 / 60), latency 0: tandem/vehicle_state key 1, 2;
-//   tandem/payload_state; tandem/load_force key 1, 2; tandem/reference (60 Hz frames); and
-//   tandem/obstacle_tracks of every obstacle source of the scenario (its own rate; the latest
-//   frame at or before k_j) and, in lock-step, of every external source a roster member plays
-//   (a track_player named "tracks-<id>", 60 Hz sets). Async runs instead read both obstacle
-//   topics whole, every sample, from anyone: tandem/obstacle_tracks sets and
-//   tandem/obstacle_track single updates, without run id or lock-step headers (external
-//   sources cannot know them). Every track is validated and fused by (source_id, track_id)
-//   (controller/track_fusion.hpp); the obstacles enter sorted by (source_id, track_id),
-//   extrapolated to t_{k_j}, and only while valid.
+// Consumes, at the ticks k_j = floor(j * 1000 / rate), latency 0: tandem/vehicle_state key 1, 2;
+//   tandem/payload_state; tandem/load_force key 1, 2; tandem/reference (frames at the same
+//   ticks); and the obstacle tracks of every source the scenario declares (TrackInputs,
+//   shells/track_inputs.hpp: in lock-step the latest frame of each source at or before k_j, in
+//   async runs every sample from anyone). Every track is validated and fused by (source_id,
+//   track_id) (controller/track_fusion.hpp); the obstacles enter sorted by (source_id,
+//   track_id), extrapolated to t_{k_j}, and only while valid.
 // Produces, tagged k_j + 1: tandem/velocity_command key 1, 2 (valid from k_j + 1 + latency) and
 //   tandem/formation_telemetry.
 #include <algorithm>
 #include <cmath>
 
-#include "tandem/shells/shells.hpp"
-#include "tandem/scenario/scenario.hpp"
 #include "tandem/controller/formation_controller.hpp"
-#include "tandem/shells/track_inputs.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
+#include "tandem/scenario/shell_params.hpp"
+#include "tandem/shells/shells.hpp"
+#include "tandem/shells/track_inputs.hpp"
 
 namespace tandem::shells {
 
@@ -28,57 +26,49 @@ namespace {
 
 using runtime::to_eigen;
 
-constexpr uint32_t kRateHz = 60;
+/// The controller's ticks: the steps of its command stream (published one step later).
+runtime::Schedule ticks() { return runtime::table_schedule("tandem/velocity_command"); }
 
 class ControllerComponent final : public runtime::Component {
  public:
-  explicit ControllerComponent(const runtime::ComponentContext& ctx)
-      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
-        controller_(controller::ControllerParams::from_json(ctx.scenario.at("controller"),
-                                                            "effective configuration: $.controller")),
-        fusion_(make_track_fusion(scenario_, ctx.mode)) {
-    for (const auto& src : scenario_.obstacles) source_rates_.emplace_back(src.source_id, src.rate_hz);
-    for (uint32_t id : played_external_sources(scenario_, ctx.roster)) source_rates_.emplace_back(id, kTrackPlayerRateHz);
-    std::sort(source_rates_.begin(), source_rates_.end());
-  }
+  ControllerComponent(const scenario::ControllerShellParams& p, const runtime::ComponentContext& ctx)
+      : command_latency_steps_(p.command_latency_steps),
+        controller_(p.controller),
+        tracks_(p.obstacles, p.external_sources, ctx.mode, ctx.roster),
+        ticks_(ticks()) {}
 
   void declare_ports(runtime::PortSet& ports) override {
-    const runtime::Schedule ticks = runtime::Schedule::at_rate(kRateHz);
+    // Frames published during iteration k carry step k + 1: the outputs' schedules are the
+    // ticks shifted by one step.
     for (uint32_t id = 1; id <= 2; ++id) {
-      vehicle_[id - 1] = ports.input<msg::VehicleState>("tandem/vehicle_state", {.key = id, .needed_at = ticks});
-      force_[id - 1] = ports.input<msg::LoadForce>("tandem/load_force", {.key = id, .needed_at = ticks});
-      command_out_[id - 1] = ports.output<msg::VelocityCommand>("tandem/velocity_command", runtime::Schedule::at_rate(kRateHz, 1));
+      vehicle_[id - 1] = ports.input<msg::VehicleState>(
+          "tandem/vehicle_state", {.key = id, .frames = runtime::table_schedule("tandem/vehicle_state"), .needed_at = ticks_});
+      force_[id - 1] = ports.input<msg::LoadForce>(
+          "tandem/load_force", {.key = id, .frames = runtime::table_schedule("tandem/load_force"), .needed_at = ticks_});
+      command_out_[id - 1] =
+          ports.output<msg::VelocityCommand>("tandem/velocity_command", runtime::table_schedule("tandem/velocity_command", 1));
     }
-    payload_ = ports.input<msg::PayloadState>("tandem/payload_state", {.needed_at = ticks});
-    reference_ = ports.input<msg::Reference>("tandem/reference", {.frames = ticks, .needed_at = ticks});
-    if (ports.mode() == runtime::RunMode::Lockstep) {
-      for (const auto& [id, rate] : source_rates_) {
-        tracks_.push_back(ports.input<msg::ObstacleTrackSet>(
-            "tandem/obstacle_tracks", {.key = id, .frames = runtime::Schedule::at_rate(rate), .needed_at = ticks}));
-      }
-    } else {
-      all_sets_ = ports.input<msg::ObstacleTrackSet>("tandem/obstacle_tracks", {.external = true, .every_sample = true});
-      all_singles_ = ports.input<msg::ObstacleTrack>("tandem/obstacle_track", {.external = true, .every_sample = true});
-    }
-    telemetry_out_ = ports.output<msg::FormationTelemetry>("tandem/formation_telemetry", runtime::Schedule::at_rate(kRateHz, 1));
+    payload_ = ports.input<msg::PayloadState>(
+        "tandem/payload_state", {.frames = runtime::table_schedule("tandem/payload_state"), .needed_at = ticks_});
+    reference_ = ports.input<msg::Reference>("tandem/reference",
+                                             {.frames = runtime::table_schedule("tandem/reference"), .needed_at = ticks_});
+    tracks_.declare(ports, ticks_);
+    telemetry_out_ = ports.output<msg::FormationTelemetry>("tandem/formation_telemetry",
+                                                           runtime::table_schedule("tandem/formation_telemetry", 1));
   }
 
   void initialize(runtime::StepIO&) override { digest_ = state_digest(); }
 
   void step(runtime::StepIO& io) override {
-    if (io.mode() == runtime::RunMode::Async) {
-      // Every sample that arrived since the last iteration, ticks or not.
-      ingest_track_sets(fusion_, io.get_all(all_sets_), io.t_ns(), io.stamp_now_ns(), scratch_);
-      ingest_single_tracks(fusion_, io.get_all(all_singles_), io.t_ns(), io.stamp_now_ns());
-    }
-    if (!runtime::Schedule::at_rate(kRateHz).contains(io.k())) return;
+    tracks_.take_arrivals(io);  // async: every sample since the last iteration, ticks or not
+    if (!ticks_.contains(io.k())) return;
     const msg::VehicleState* v1 = io.get(vehicle_[0]);
     const msg::VehicleState* v2 = io.get(vehicle_[1]);
     const msg::PayloadState* pl = io.get(payload_);
     const msg::LoadForce* f1 = io.get(force_[0]);
     const msg::LoadForce* f2 = io.get(force_[1]);
     const msg::Reference* ref = io.get(reference_);
-    const uint64_t sample = *runtime::Schedule::at_rate(kRateHz).last_index_at_or_before(static_cast<int64_t>(io.k()));
+    const uint64_t sample = *ticks_.last_index_at_or_before(static_cast<int64_t>(io.k()));
     controller::Vector8 v_c = controller::Vector8::Zero();
     msg::FormationTelemetry tm;
     const bool commanding = v1 && v2 && pl && f1 && f2 && ref;
@@ -97,13 +87,8 @@ class ControllerComponent final : public runtime::Component {
       in.reference.a_m_s2 = to_eigen(ref->a_m_s2);
       in.reference.j_m_s3 = to_eigen(ref->j_m_s3);
       in.reference.rho = ref->rho;
-      if (io.mode() == runtime::RunMode::Lockstep) {
-        std::vector<const msg::ObstacleTrackSet*> sets;  // sources in ascending source_id
-        for (const auto& h : tracks_)
-          if (const auto* set = io.get(h)) sets.push_back(set);
-        ingest_track_sets(fusion_, sets, io.t_ns(), io.t_ns(), scratch_);
-      }
-      fusion_.obstacles_at(io.t_ns(), io.stamp_now_ns(), obstacles_);
+      tracks_.take_frames(io);  // lock-step: each source's frame for this tick
+      tracks_.fusion().obstacles_at(io.t_ns(), io.stamp_now_ns(), obstacles_);
       in.obstacles = obstacles_;
       const controller::ControllerOutput out = controller_.tick(in);
       v_c = out.v_c;
@@ -117,7 +102,7 @@ class ControllerComponent final : public runtime::Component {
     }
     tm.sample = sample;
     tm.tracks_used = static_cast<uint32_t>(obstacles_.size());
-    for (std::size_t c = 0; c < tm.tracks_rejected.size(); ++c) tm.tracks_rejected[c] = fusion_.rejected()[c];
+    for (std::size_t c = 0; c < tm.tracks_rejected.size(); ++c) tm.tracks_rejected[c] = tracks_.fusion().rejected()[c];
     tm.ticks_inputs_missing = ticks_inputs_missing_;
     for (uint32_t id = 1; id <= 2 && commanding; ++id) {
       msg::VelocityCommand c;
@@ -125,7 +110,7 @@ class ControllerComponent final : public runtime::Component {
       const int o = static_cast<int>(id - 1) * 4;
       c.v_world_m_s = {v_c[o], v_c[o + 1], v_c[o + 2]};
       c.psi_dot_rad_s = v_c[o + 3];
-      c.valid_from_step = io.k() + 1 + scenario_.command_latency_steps;
+      c.valid_from_step = io.k() + 1 + command_latency_steps_;
       c.sample = sample;
       io.publish(command_out_[id - 1], c);
     }
@@ -158,21 +143,17 @@ class ControllerComponent final : public runtime::Component {
     m.flags = t.flags;
   }
 
-  scenario::Scenario scenario_;
+  uint32_t command_latency_steps_;
   controller::FormationController controller_;
   uint64_t digest_ = 0;  // of controller_ after the last initialize() or tick
-  std::vector<std::pair<uint32_t, uint32_t>> source_rates_;  // (source_id, rate_hz), ascending
-  controller::TrackFusion fusion_;
+  TrackInputs tracks_;
+  runtime::Schedule ticks_;
   std::vector<controller::ObstacleInput> obstacles_;
-  std::vector<controller::TrackObservation> scratch_;
   uint64_t ticks_inputs_missing_ = 0;
   runtime::InputHandle<msg::VehicleState> vehicle_[2];
   runtime::InputHandle<msg::LoadForce> force_[2];
   runtime::InputHandle<msg::PayloadState> payload_;
   runtime::InputHandle<msg::Reference> reference_;
-  std::vector<runtime::InputHandle<msg::ObstacleTrackSet>> tracks_;  // lock-step: one per source
-  runtime::InputHandle<msg::ObstacleTrackSet> all_sets_;              // async: every set, from anyone
-  runtime::InputHandle<msg::ObstacleTrack> all_singles_;              // async: every single update
   runtime::OutputHandle<msg::VelocityCommand> command_out_[2];
   runtime::OutputHandle<msg::FormationTelemetry> telemetry_out_;
 };
@@ -180,7 +161,9 @@ class ControllerComponent final : public runtime::Component {
 }  // namespace
 
 void register_controller_component(runtime::ComponentRegistry& reg) {
-  reg.add("controller", [](const runtime::ComponentContext& ctx) { return std::make_unique<ControllerComponent>(ctx); });
+  reg.add("controller", [](const runtime::ComponentContext& ctx) {
+    return std::make_unique<ControllerComponent>(scenario::controller_shell_params(ctx.scenario), ctx);
+  });
 }
 
 }  // namespace tandem::shells

@@ -123,14 +123,7 @@ void FormationController::validate_input(const ControllerInput& in) const {
 
 ControllerOutput FormationController::tick(const ControllerInput& in) { return tick(in, nullptr); }
 
-ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* tasks_out) {
-  validate_input(in);
-  const ControllerParams& P = params_;
-  ControllerOutput out;
-  ControllerTelemetry& tm = out.telemetry;
-  uint32_t flags = 0;
-  tm.sample = sample_;
-
+std::array<double, 2> FormationController::filter_forces(const ControllerInput& in, uint32_t& flags) {
   // Sliding-window means of the load-force norms (Section 4.1, 60 samples).
   f1_window_[static_cast<std::size_t>(window_head_)] = in.f1_n;
   f2_window_[static_cast<std::size_t>(window_head_)] = in.f2_n;
@@ -139,26 +132,14 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
   const double f1c = window_mean(f1_window_);
   const double f2c = window_mean(f2_window_);
   if (window_count_ < window_) flags |= kFlagForceWindowFilling;
+  return {f1c, f2c};
+}
 
-  // Formation variables, swing and payload model (Section 3.1, 3.2).
+void FormationController::obstacle_task(const ControllerInput& in, const PayloadModel& pm, const Vector3& A_l,
+                                        TaskSet& ts, ControllerTelemetry& tm) {
+  // Task 1: obstacle avoidance (Section 3.3, eq. 6-9).
   const Vector8& q = in.q;
-  const FormationVariables fv = formation_variables(q, limits_);
-  if (fv.coincident) flags |= kFlagVehiclesCoincident;
-  if (fv.d_m < P.d_small_m) flags |= kFlagDistanceSmall;
-  if (fv.stretch_limited) flags |= kFlagStretchLimit;
-  if (fv.vertical_stack) flags |= kFlagVerticalStack;
-  const SwingMeasurement sw =
-      measure_swing(q, in.q_dot, in.payload_p_world_m, in.payload_v_world_m_s, fv, limits_);
-  if (sw.undefined) flags |= kFlagSwingUndefined;
-  const PayloadModel pm = payload_model(q, fv, sw.alpha_rad, sw.alpha_rate_rad_s);
-  // A_l of eq. (5), or zero when the swing feed-forward is switched off.
-  const Vector3 A_l = P.swing_feedforward ? pm.A_l_m_s : Vector3::Zero();
-  const Vector3& xi_l = in.payload_p_world_m;  // task errors use the measured payload
-  const ReferenceSample& ref = in.reference;
-
-  TaskSet ts;
-
-  // ---- Task 1: obstacle avoidance (Section 3.3, eq. 6-9).
+  const Vector3& xi_l = in.payload_p_world_m;
   const Vector3 xi_c = (vehicle_position(q, 1) + vehicle_position(q, 2) + xi_l) / 3.0;
   double V = 0.0, V_max = 0.0, a_dot_vo = 0.0;
   Vector3 a_sum = Vector3::Zero();
@@ -185,10 +166,20 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
   const Eigen::Matrix<double, 3, 8> J_c = (pm.J_l + vehicle_sum_matrix()) / 3.0;
   ts.J1 = -(a_sum.transpose() * J_c);
   const double A_V = a_dot_vo - a_sum.dot(A_l) / 3.0;
-  ts.u1 = -P.k_V * V - A_V;  // eq. (9)
-  if (n_active > 0) flags |= kFlagObstacleActive;
+  ts.u1 = -params_.k_V * V - A_V;  // eq. (9)
+  tm.potential_V = V;
+  tm.potential_max_Vi = V_max;
+  tm.active_obstacles = n_active;
+  tm.A_V = A_V;
+}
 
-  // ---- Task 2: [d; gamma1; z_l] (eq. 11-13).
+namespace {
+
+/// Task 2: [d; gamma1; z_l] (eq. 11-13), from the filtered force norms f1c, f2c.
+void distance_task(const ControllerParams& P, const ControllerInput& in, const FormationVariables& fv,
+                   const PayloadModel& pm, const Vector3& A_l, double f1c, double f2c, TaskSet& ts,
+                   ControllerTelemetry& tm) {
+  const ReferenceSample& ref = in.reference;
   double d_tilde = 0.0;  // eq. (11)
   if (fv.d_m < P.d_min_m)
     d_tilde = -P.k_d1 * std::tanh(P.k_d2 * (fv.d_m - P.d_min_m));
@@ -197,19 +188,37 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
   // Erratum 5: the row commands the gamma1 rate itself.
   const double rho = ref.rho;
   const double gamma1_rate = P.k_gamma1_1 * std::tanh(P.k_gamma1_2 * (f1c / rho - f2c / (1.0 - rho)));
-  const double e_z = xi_l.z() - ref.p_m.z();
+  const double e_z = in.payload_p_world_m.z() - ref.p_m.z();
   ts.J2.row(0) = fv.J_d;
   ts.J2.row(1) = fv.J_gamma1;
   ts.J2.row(2) = pm.J_l.row(2);
   ts.u2 = Vector3(d_tilde, gamma1_rate, ref.v_m_s.z() - P.k_z1 * std::tanh(P.k_z2 * e_z) - A_l.z());
+  tm.distance_band_error_m = fv.d_m - std::clamp(fv.d_m, P.d_min_m, P.d_max_m);
+  tm.d_tilde_m_s = d_tilde;
+  tm.gamma1_rate_cmd_rad_s = gamma1_rate;
+  tm.altitude_error_m = e_z;
+}
 
-  // ---- Task 3: payload x-y (eq. 15-16).
+/// Task 3: payload x-y (eq. 15-16).
+void xy_task(const ControllerParams& P, const ControllerInput& in, const PayloadModel& pm, const Vector3& A_l,
+             TaskSet& ts, ControllerTelemetry& tm) {
+  const Vector3& xi_l = in.payload_p_world_m;
+  const ReferenceSample& ref = in.reference;
   const double e_x = xi_l.x() - ref.p_m.x(), e_y = xi_l.y() - ref.p_m.y();
   ts.J3 = pm.J_l.topRows<2>();
   ts.u3 = Vector2(ref.v_m_s.x() - P.k_x1 * std::tanh(P.k_x2 * e_x) - A_l.x(),
                   ref.v_m_s.y() - P.k_y1 * std::tanh(P.k_y2 * e_y) - A_l.y());
+  tm.xy_error_m = {e_x, e_y};
+}
 
-  // ---- Task 4: gamma2 and headings (eq. 17, errata 3, 4, 9).
+}  // namespace
+
+void FormationController::heading_task(const ControllerInput& in, const FormationVariables& fv, TaskSet& ts,
+                                       ControllerTelemetry& tm, uint32_t& flags) {
+  // Task 4: gamma2 and headings (eq. 17, errata 3, 4, 9).
+  const ControllerParams& P = params_;
+  const Vector8& q = in.q;
+  const ReferenceSample& ref = in.reference;
   const HeadingReference hr =
       heading_reference(ref.v_m_s, ref.a_m_s2, ref.j_m_s3, 0.25 * (P.d_min_m + P.d_max_m), P.v_ref_min_m_s);
   double gamma2_ref = 0.0, gamma2_ref_rate = 0.0;
@@ -256,8 +265,15 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
   ts.u4 = Vector3(gamma2_ref_rate - P.k_gamma2_1 * std::tanh(P.k_gamma2_2 * e_g2),  // erratum 3
                   psi_ref_rate[0] - P.k_psi1_1 * std::tanh(P.k_psi1_2 * e_psi1),
                   psi_ref_rate[1] - P.k_psi2_1 * std::tanh(P.k_psi2_2 * e_psi2));
+  tm.gamma2_error_rad = e_g2;
+  tm.psi_error_rad = {e_psi1, e_psi2};
+  tm.gamma2_ref_rad = gamma2_ref;
+  tm.psi_ref_rad = {psi_ref[0], psi_ref[1]};
+}
 
-  // ---- Minimum-norm task velocities and their combination (eq. 9, 13, 16, 17, 18).
+Vector8 FormationController::combine_tasks(TaskSet& ts, ControllerTelemetry& tm, uint32_t& flags) const {
+  // Minimum-norm task velocities and their combination (eq. 9, 13, 16, 17, 18).
+  const ControllerParams& P = params_;
   const auto P1 = pseudo_inverse<1>(ts.J1, P.pinv);
   const auto P2 = pseudo_inverse<3>(ts.J2, P.pinv);
   const auto P3 = pseudo_inverse<2>(ts.J3, P.pinv);
@@ -269,16 +285,17 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
   ts.N1 = P1.projector;
   ts.N2 = P2.projector;
   ts.N3 = P3.projector;
-  if (n_active > 0 && P1.rank == 0) flags |= kFlagObstacleGradientZero;
+  if (tm.active_obstacles > 0 && P1.rank == 0) flags |= kFlagObstacleGradientZero;
   if (P2.rank < 3) flags |= kFlagTask2RankDeficient;
   if (P3.rank < 2) flags |= kFlagTask3RankDeficient;
   if (P4.rank < 3) flags |= kFlagTask4RankDeficient;
 
+  Vector8 v_c;
   if (P.combination == Combination::kNested) {
     // eq. (18)
     const Vector8 inner3 = v3 + ts.N3 * v4;
     const Vector8 inner2 = v2 + ts.N2 * inner3;
-    out.v_c = v1 + ts.N1 * inner2;
+    v_c = v1 + ts.N1 * inner2;
   } else {
     // Strict priorities: each lower task is projected onto the null space of all higher ones.
     Eigen::Matrix<double, 4, 8> J12;
@@ -287,23 +304,47 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
     J123 << ts.J1, ts.J2, ts.J3;
     ts.N12 = pseudo_inverse<4>(J12, P.pinv).projector;
     ts.N123 = pseudo_inverse<6>(J123, P.pinv).projector;
-    out.v_c = v1 + ts.N1 * v2 + ts.N12 * v3 + ts.N123 * v4;
+    v_c = v1 + ts.N1 * v2 + ts.N12 * v3 + ts.N123 * v4;
   }
+  // Section 4.2: the printed shapes (C_12 is 3 x 1, C_34 is 3 x 2) are those of J_j J_i^+.
+  tm.conflict_norm = {(ts.J2 * P1.pinv).norm(), (ts.J3 * P1.pinv).norm(), (ts.J4 * P1.pinv).norm(),
+                      (ts.J3 * P2.pinv).norm(), (ts.J4 * P2.pinv).norm(), (ts.J4 * P3.pinv).norm()};
+  tm.task_rank = {P1.rank, P2.rank, P3.rank, P4.rank};
+  tm.v_task = {v1, v2, v3, v4};
+  return v_c;
+}
 
-  // ---- Telemetry.
-  tm.potential_V = V;
-  tm.potential_max_Vi = V_max;
-  tm.active_obstacles = n_active;
-  tm.A_V = A_V;
-  tm.distance_band_error_m = fv.d_m - std::clamp(fv.d_m, P.d_min_m, P.d_max_m);
-  tm.d_tilde_m_s = d_tilde;
-  tm.gamma1_rate_cmd_rad_s = gamma1_rate;
-  tm.altitude_error_m = e_z;
-  tm.xy_error_m = {e_x, e_y};
-  tm.gamma2_error_rad = e_g2;
-  tm.psi_error_rad = {e_psi1, e_psi2};
-  tm.gamma2_ref_rad = gamma2_ref;
-  tm.psi_ref_rad = {psi_ref[0], psi_ref[1]};
+ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* tasks_out) {
+  validate_input(in);
+  ControllerOutput out;
+  ControllerTelemetry& tm = out.telemetry;
+  uint32_t flags = 0;
+  tm.sample = sample_;
+  const auto [f1c, f2c] = filter_forces(in, flags);
+
+  // Formation variables, swing and payload model (Section 3.1, 3.2).
+  const Vector8& q = in.q;
+  const FormationVariables fv = formation_variables(q, limits_);
+  if (fv.coincident) flags |= kFlagVehiclesCoincident;
+  if (fv.d_m < params_.d_small_m) flags |= kFlagDistanceSmall;
+  if (fv.stretch_limited) flags |= kFlagStretchLimit;
+  if (fv.vertical_stack) flags |= kFlagVerticalStack;
+  const SwingMeasurement sw =
+      measure_swing(q, in.q_dot, in.payload_p_world_m, in.payload_v_world_m_s, fv, limits_);
+  if (sw.undefined) flags |= kFlagSwingUndefined;
+  const PayloadModel pm = payload_model(q, fv, sw.alpha_rad, sw.alpha_rate_rad_s);
+  // A_l of eq. (5), or zero when the swing feed-forward is switched off. The task errors use
+  // the measured payload.
+  const Vector3 A_l = params_.swing_feedforward ? pm.A_l_m_s : Vector3::Zero();
+
+  TaskSet ts;
+  obstacle_task(in, pm, A_l, ts, tm);
+  if (tm.active_obstacles > 0) flags |= kFlagObstacleActive;
+  distance_task(params_, in, fv, pm, A_l, f1c, f2c, ts, tm);
+  xy_task(params_, in, pm, A_l, ts, tm);
+  heading_task(in, fv, ts, tm, flags);
+  out.v_c = combine_tasks(ts, tm, flags);
+
   tm.f_filtered_n = {f1c, f2c};
   tm.d_m = fv.d_m;
   tm.gamma1_rad = fv.gamma1_rad;
@@ -311,11 +352,6 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
   tm.alpha_rad = sw.alpha_rad;
   tm.alpha_rate_rad_s = sw.alpha_rate_rad_s;
   tm.h_m = fv.h_m;
-  // Section 4.2: the printed shapes (C_12 is 3 x 1, C_34 is 3 x 2) are those of J_j J_i^+.
-  tm.conflict_norm = {(ts.J2 * P1.pinv).norm(), (ts.J3 * P1.pinv).norm(), (ts.J4 * P1.pinv).norm(),
-                      (ts.J3 * P2.pinv).norm(), (ts.J4 * P2.pinv).norm(), (ts.J4 * P3.pinv).norm()};
-  tm.task_rank = {P1.rank, P2.rank, P3.rank, P4.rank};
-  tm.v_task = {v1, v2, v3, v4};
   tm.flags = flags;
 
   if (tasks_out) *tasks_out = ts;

@@ -3,19 +3,19 @@
 //
 // Consumes: tandem/hook_state key vehicle_id, every step, latency 0 (Jacobi coupling: node 1 of
 //           its cable at t_k, extrapolated inside the core's RK4 stages — never a held force);
-//           tandem/velocity_command key vehicle_id, frames at the controller's 60 Hz ticks + 1,
-//           latency lockstep.command_latency_steps; tandem/wind_field once at step 0.
+//           tandem/velocity_command key vehicle_id, frames at the controller's ticks + 1 (the
+//           topic table's rate), latency lockstep.command_latency_steps; tandem/wind_field once
+//           at step 0.
 // Produces: tandem/vehicle_state key vehicle_id every step.
 // The adaptation stage runs on even steps (integer parity of k), as the core specifies.
-#include "tandem/shells/shells.hpp"
-#include "tandem/scenario/scenario.hpp"
-#include "tandem/cable/cable_params.hpp"
 #include "tandem/helicopter/adaptation.hpp"
 #include "tandem/helicopter/model.hpp"
 #include "tandem/helicopter/position_hold.hpp"
 #include "tandem/helicopter/trim.hpp"
 #include "tandem/runtime/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
+#include "tandem/scenario/shell_params.hpp"
+#include "tandem/shells/shells.hpp"
 
 namespace tandem::shells {
 
@@ -24,45 +24,40 @@ namespace {
 using runtime::to_array;
 using runtime::to_eigen;
 
-helicopter::Params load_params(const nlohmann::json& eff) {
-  return helicopter::params_from_json(eff.at("helicopter").at("params"), "effective configuration: $.helicopter.params");
-}
-
 constexpr double kStep_s = 1e-3;  // the plant step (1 kHz)
 
 class HelicopterComponent final : public runtime::Component {
  public:
-  explicit HelicopterComponent(const runtime::ComponentContext& ctx)
-      : scenario_(scenario::parse_scenario(ctx.scenario, "effective configuration")),
+  HelicopterComponent(scenario::HelicopterShellParams p, const runtime::ComponentContext& ctx)
+      : config_(std::move(p)),
         vehicle_id_(ctx.settings.value("vehicle_id", 0u)),
-        params_(load_params(ctx.scenario)),
-        env_{scenario_.air_density_kg_m3, scenario_.gravity_m_s2, Eigen::Vector3d::Zero()},
-        adaptation_(params_,
-                    helicopter::adaptation_gains_from_json(ctx.scenario.at("helicopter").at("adaptation_gains"),
-                                                           "effective configuration: $.helicopter.adaptation_gains"),
+        params_(config_.vehicle),
+        env_{config_.air_density_kg_m3, config_.gravity_m_s2, Eigen::Vector3d::Zero()},
+        adaptation_(params_, config_.adaptation_gains,
                     helicopter::feedforward_from_trim(helicopter::solve_trim(params_, env_), env_.g_m_s2)) {
     if (vehicle_id_ != 1 && vehicle_id_ != 2)
       throw runtime::RunError("component " + ctx.name + ": settings.vehicle_id must be 1 or 2");
-    nlohmann::json cable_block = ctx.scenario.at("cable");
-    cable_block["gravity_m_s2"] = scenario_.gravity_m_s2;
-    cable_block["air_density_kg_m3"] = scenario_.air_density_kg_m3;
     hook_.attached = true;
-    hook_.spring = cable::spring_params(cable::load_cable_params(cable_block, "effective configuration: $.cable"));
+    hook_.spring = config_.cable_spring;
   }
 
   void declare_ports(runtime::PortSet& ports) override {
-    hook_in_ = ports.input<msg::HookState>("tandem/hook_state", {.key = vehicle_id_});
-    command_in_ = ports.input<msg::VelocityCommand>(
-        "tandem/velocity_command",
-        {.key = vehicle_id_, .frames = runtime::Schedule::at_rate(60, 1), .latency_steps = scenario_.command_latency_steps});
+    hook_in_ = ports.input<msg::HookState>("tandem/hook_state",
+                                           {.key = vehicle_id_, .frames = runtime::table_schedule("tandem/hook_state")});
+    // The controller publishes during its tick k_j, so the frames carry steps k_j + 1.
+    command_in_ = ports.input<msg::VelocityCommand>("tandem/velocity_command",
+                                                    {.key = vehicle_id_,
+                                                     .frames = runtime::table_schedule("tandem/velocity_command", 1),
+                                                     .latency_steps = config_.command_latency_steps});
     wind_in_ = ports.input<msg::WindField>("tandem/wind_field", {.frames = runtime::Schedule::once_at(0)});
     // Written in partition vehicle-<id> only (idl/topics.json partition_by_key): in a secured run
     // this identity may publish vehicle states nowhere else.
-    state_out_ = ports.output<msg::VehicleState>("tandem/vehicle_state", runtime::Schedule::every_step(), vehicle_id_);
+    state_out_ = ports.output<msg::VehicleState>("tandem/vehicle_state", runtime::table_schedule("tandem/vehicle_state"),
+                                                 vehicle_id_);
   }
 
   void initialize(runtime::StepIO& io) override {
-    const scenario::VehicleInit& init = scenario_.vehicles[vehicle_id_ - 1];
+    const scenario::VehicleInit& init = config_.vehicles[vehicle_id_ - 1];
     const helicopter::InitialCondition ic =
         init.start == "hover" ? helicopter::initial_state_hover_trim(params_, env_, init.p_world_m, init.psi_rad)
                               : helicopter::initial_state_on_ground(params_, env_, init.p_world_m.x(), init.p_world_m.y(),
@@ -120,7 +115,7 @@ class HelicopterComponent final : public runtime::Component {
     io.publish(state_out_, m);
   }
 
-  scenario::Scenario scenario_;
+  scenario::HelicopterShellParams config_;
   uint32_t vehicle_id_;
   helicopter::Params params_;
   helicopter::Environment env_;
@@ -141,7 +136,9 @@ class HelicopterComponent final : public runtime::Component {
 }  // namespace
 
 void register_helicopter_component(runtime::ComponentRegistry& reg) {
-  reg.add("helicopter", [](const runtime::ComponentContext& ctx) { return std::make_unique<HelicopterComponent>(ctx); });
+  reg.add("helicopter", [](const runtime::ComponentContext& ctx) {
+    return std::make_unique<HelicopterComponent>(scenario::helicopter_shell_params(ctx.scenario), ctx);
+  });
 }
 
 }  // namespace tandem::shells

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "number_sections.hpp"
 #include "tandem/common/json_reader.hpp"
 #include "tandem/helicopter/frames.hpp"
 
@@ -43,47 +44,32 @@ AdaptationGains read_adaptation_gains(config::JsonReader& root) {
     k.att_max_rad = s.number_in("att_max_deg", 1, 60) * kPi / 180.0;
     s.done();
   }
-  {
-    config::JsonReader s = root.child("vertical");
-    k.Kz_1_s = s.number_in("Kz_1_s", 0, 50);
-    k.Kzi_1_s2 = s.number_in("Kzi_1_s2", 0, 50);
-    k.Z_col_m_s2_rad = s.number_in("Z_col_m_s2_rad", 1, 1e4);
-    k.cos_floor = s.number_in("cos_floor", 0.1, 1);
-    s.done();
-  }
-  {
-    config::JsonReader s = root.child("attitude");
-    k.Kphi_1_s = s.number_in("Kphi_1_s", 0, 200);
-    k.Ktheta_1_s = s.number_in("Ktheta_1_s", 0, 200);
-    k.rate_max_rad_s = s.number_in("rate_max_rad_s", 0.01, 20);
-    k.r_max_rad_s = s.number_in("r_max_rad_s", 0.01, 20);
-    s.done();
-  }
-  {
-    config::JsonReader s = root.child("rate");
-    k.Kpp = s.number_in("Kpp_rad_per_rad_s", 0, 1);
-    k.Kip = s.number_in("Kip_rad_per_rad", 0, 10);
-    k.Kpq = s.number_in("Kpq_rad_per_rad_s", 0, 1);
-    k.Kiq = s.number_in("Kiq_rad_per_rad", 0, 10);
-    k.Kpr = s.number_in("Kpr_rad_per_rad_s", 0, 10);
-    k.Kir = s.number_in("Kir_rad_per_rad", 0, 100);
-    k.k_cr = s.number_in("k_cr_rad_rad", -10, 10);
-    s.done();
-  }
-  {
-    config::JsonReader s = root.child("governor");
-    k.Omega_c_rad_s = s.number_in("Omega_c_rad_s", 10, 1000);
-    k.Kgp_s_rad = s.number_in("Kgp_s_rad", 0, 10);
-    k.Kgi_1_rad = s.number_in("Kgi_1_rad", 0, 10);
-    k.k_ct_1_rad = s.number_in("k_ct_1_rad", -100, 100);
-    s.done();
-  }
-  {
-    config::JsonReader s = root.child("ground");
-    k.takeoff_climb_rate_m_s = s.number_in("takeoff_climb_rate_m_s", 0, 5);
-    k.d_col_landed_rad = s.number_in("d_col_landed_rad", -0.2, 0.2);
-    s.done();
-  }
+  detail::read_numbers(root, "vertical",
+                       {{"Kz_1_s", &k.Kz_1_s, 0, 50},
+                        {"Kzi_1_s2", &k.Kzi_1_s2, 0, 50},
+                        {"Z_col_m_s2_rad", &k.Z_col_m_s2_rad, 1, 1e4},
+                        {"cos_floor", &k.cos_floor, 0.1, 1}});
+  detail::read_numbers(root, "attitude",
+                       {{"Kphi_1_s", &k.Kphi_1_s, 0, 200},
+                        {"Ktheta_1_s", &k.Ktheta_1_s, 0, 200},
+                        {"rate_max_rad_s", &k.rate_max_rad_s, 0.01, 20},
+                        {"r_max_rad_s", &k.r_max_rad_s, 0.01, 20}});
+  detail::read_numbers(root, "rate",
+                       {{"Kpp_rad_per_rad_s", &k.Kpp, 0, 1},
+                        {"Kip_rad_per_rad", &k.Kip, 0, 10},
+                        {"Kpq_rad_per_rad_s", &k.Kpq, 0, 1},
+                        {"Kiq_rad_per_rad", &k.Kiq, 0, 10},
+                        {"Kpr_rad_per_rad_s", &k.Kpr, 0, 10},
+                        {"Kir_rad_per_rad", &k.Kir, 0, 100},
+                        {"k_cr_rad_rad", &k.k_cr, -10, 10}});
+  detail::read_numbers(root, "governor",
+                       {{"Omega_c_rad_s", &k.Omega_c_rad_s, 10, 1000},
+                        {"Kgp_s_rad", &k.Kgp_s_rad, 0, 10},
+                        {"Kgi_1_rad", &k.Kgi_1_rad, 0, 10},
+                        {"k_ct_1_rad", &k.k_ct_1_rad, -100, 100}});
+  detail::read_numbers(root, "ground",
+                       {{"takeoff_climb_rate_m_s", &k.takeoff_climb_rate_m_s, 0, 5},
+                        {"d_col_landed_rad", &k.d_col_landed_rad, -0.2, 0.2}});
   {
     config::JsonReader s = root.child("load_feedforward");
     k.load_ff_enabled = s.boolean("enabled");
@@ -212,6 +198,9 @@ void AdaptationStage::update_observer(const Outputs& y, const Eigen::Vector2d& a
   dob_d_ = ((v - dob_v_f_) / tau_d - dob_w_f_).cwiseMax(-k_.dob_a_max_m_s2).cwiseMin(k_.dob_a_max_m_s2);
 }
 
+// One piece: it follows the cascade of helicopter-model.md Section 8 in its order (the
+// feed-forwards, loops 1-5 from velocity to throttle, then the observer and integrator updates
+// after the outputs, 8.5), and the integrator updates need the loops' saturation states.
 ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y) {
   const double dt = k_.controller_period_s;
   const double g = ff_.g_m_s2;

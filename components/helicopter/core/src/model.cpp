@@ -116,6 +116,10 @@ void set_servos_at_rest(const Params& p, const ServoInputs& c, StateVector& x) {
 }
 
 // --------------------------------------------------------------------------------------------
+// One piece: it follows the evaluation order of helicopter-model.md Section 3.14 (Sections
+// 3.1-3.13 and 6.1: air-relative velocity, main rotor and inflow, flapping, fuselage, wake and
+// stabilizer, tail rotor and fin, engine, load and skids, rigid body, servos), each numbered
+// step below naming its section; the later steps use many of the intermediate values before them.
 StateVector state_derivative(const Params& P, const StateVector& x, double lambda_start, const ServoInputs& cmd,
                              const Environment& env, const HookInput& hook, double tau_s,
                              const Eigen::Vector3d& extra_force_world_n, ModelDiagnostics* diag) {

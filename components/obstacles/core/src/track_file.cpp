@@ -25,6 +25,103 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
+TrackFileError field_error(const std::string& where, const std::string& field, const std::string& what) {
+  return TrackFileError(where + ": field " + field + ": " + what);
+}
+
+/// A row's times in seconds as written: the row's time, its stamp and how long it stays valid.
+struct RowTimes {
+  double t_s = 0, stamp_s = 0, valid_s = 1.0;
+};
+
+/// A JSON-lines row ({"t_s": ..., "source_id": ..., ...}).
+RowTimes read_json_row(const std::string& text, const std::string& where, TrackRow& row) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw TrackFileError(where + ": invalid JSON: " + e.what());
+  }
+  try {
+    config::JsonReader r(j, where);
+    auto vec = [&](const std::string& key, bool required) {
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      if (!required && !r.has(key)) return v;
+      auto a = r.child(key);
+      if (a.array_size() != 3) a.fail("expected 3 numbers");
+      for (std::size_t i = 0; i < 3; ++i) v[static_cast<Eigen::Index>(i)] = a.element(i).as_number_in(-1e300, 1e300);
+      return v;
+    };
+    RowTimes t;
+    t.t_s = r.number_in("t_s", 0.0, 1e7);
+    row.source_id = static_cast<uint32_t>(r.integer_in("source_id", 0, 4294967295LL));
+    row.track_id = static_cast<uint32_t>(r.integer_in("track_id", 0, 4294967295LL));
+    row.p_world_m = vec("p_world_m", true);
+    row.v_world_m_s = vec("v_world_m_s", false);
+    row.extent_m = vec("extent_m", false);
+    t.stamp_s = r.number_in("stamp_s", -1e7, 1e7, t.t_s);
+    t.valid_s = r.number_in("valid_s", 0.0, 1e7, 1.0);
+    r.done();
+    return t;
+  } catch (const config::ConfigError& e) {
+    throw TrackFileError(e.what());
+  }
+}
+
+/// A CSV row in the columns kColumns; nullopt for the header line, which must name the columns
+/// in their order.
+std::optional<RowTimes> read_csv_row(const std::string& text, const std::string& where, TrackRow& row) {
+  std::vector<std::string> cells;
+  std::stringstream ss(text);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) cells.push_back(trim(cell));
+  if (!text.empty() && text.back() == ',') cells.emplace_back();
+  if (cells[0] == "t_s") {
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i >= kAll || cells[i] != kColumns[i])
+        throw field_error(where, std::to_string(i + 1),
+                          "header column '" + cells[i] + "', expected '" + (i < kAll ? kColumns[i] : "(none)") + "'");
+    return std::nullopt;
+  }
+  if (cells.size() < kRequired || cells.size() > kAll)
+    throw TrackFileError(where + ": " + std::to_string(cells.size()) + " fields, expected " + std::to_string(kRequired) +
+                         " to " + std::to_string(kAll) + " (" + kColumns[0] + ",...)");
+  auto number = [&](std::size_t i) {
+    const std::string& c = cells[i];
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(c.c_str(), &end);
+    if (c.empty() || end != c.c_str() + c.size()) throw field_error(where, kColumns[i], "'" + c + "' is not a number");
+    return v;
+  };
+  auto integer = [&](std::size_t i) {
+    const std::string& c = cells[i];
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(c.c_str(), &end, 10);
+    if (c.empty() || c[0] == '-' || end != c.c_str() + c.size() || errno == ERANGE || v > 0xffffffffULL)
+      throw field_error(where, kColumns[i], "'" + c + "' is not an unsigned 32-bit integer");
+    return static_cast<uint32_t>(v);
+  };
+  RowTimes t;
+  t.t_s = number(0);
+  if (!std::isfinite(t.t_s) || t.t_s < 0) throw field_error(where, "t_s", "must be a finite time >= 0");
+  row.source_id = integer(1);
+  row.track_id = integer(2);
+  for (int a = 0; a < 3; ++a) {
+    row.p_world_m[a] = number(3 + a);
+    row.v_world_m_s[a] = number(6 + a);
+    row.extent_m[a] = number(9 + a);
+  }
+  t.stamp_s = cells.size() > 12 ? number(12) : t.t_s;
+  if (!std::isfinite(t.stamp_s)) throw field_error(where, "stamp_s", "must be finite");
+  if (cells.size() > 13) {
+    t.valid_s = number(13);
+    if (!std::isfinite(t.valid_s) || t.valid_s < 0) throw field_error(where, "valid_s", "must be a finite duration >= 0");
+  }
+  return t;
+}
+
 }  // namespace
 
 std::optional<TrackRow> TrackReader::next() {
@@ -34,98 +131,17 @@ std::optional<TrackRow> TrackReader::next() {
     const std::string text = trim(raw);
     if (text.empty() || text[0] == '#') continue;
     const std::string where = name_ + ":" + std::to_string(line_);
-    auto fail = [&](const std::string& field, const std::string& what) -> TrackFileError {
-      return TrackFileError(where + ": field " + field + ": " + what);
-    };
     TrackRow row;
     row.line = line_;
-    double t_s = 0, stamp_s = 0, valid_s = 1.0;
-    bool has_stamp = false;
-    if (text[0] == '{') {
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error& e) {
-        throw TrackFileError(where + ": invalid JSON: " + e.what());
-      }
-      try {
-        config::JsonReader r(j, where);
-        auto vec = [&](const std::string& key, bool required) {
-          Eigen::Vector3d v = Eigen::Vector3d::Zero();
-          if (!required && !r.has(key)) return v;
-          auto a = r.child(key);
-          if (a.array_size() != 3) a.fail("expected 3 numbers");
-          for (std::size_t i = 0; i < 3; ++i) v[static_cast<Eigen::Index>(i)] = a.element(i).as_number_in(-1e300, 1e300);
-          return v;
-        };
-        t_s = r.number_in("t_s", 0.0, 1e7);
-        row.source_id = static_cast<uint32_t>(r.integer_in("source_id", 0, 4294967295LL));
-        row.track_id = static_cast<uint32_t>(r.integer_in("track_id", 0, 4294967295LL));
-        row.p_world_m = vec("p_world_m", true);
-        row.v_world_m_s = vec("v_world_m_s", false);
-        row.extent_m = vec("extent_m", false);
-        has_stamp = r.has("stamp_s");
-        stamp_s = r.number_in("stamp_s", -1e7, 1e7, t_s);
-        valid_s = r.number_in("valid_s", 0.0, 1e7, 1.0);
-        r.done();
-      } catch (const config::ConfigError& e) {
-        throw TrackFileError(e.what());
-      }
-    } else {
-      std::vector<std::string> cells;
-      std::stringstream ss(text);
-      std::string cell;
-      while (std::getline(ss, cell, ',')) cells.push_back(trim(cell));
-      if (!text.empty() && text.back() == ',') cells.emplace_back();
-      if (cells[0] == "t_s") {  // a header: it must name the columns in their order
-        for (std::size_t i = 0; i < cells.size(); ++i)
-          if (i >= kAll || cells[i] != kColumns[i])
-            throw fail(std::to_string(i + 1), "header column '" + cells[i] + "', expected '" + (i < kAll ? kColumns[i] : "(none)") + "'");
-        continue;
-      }
-      if (cells.size() < kRequired || cells.size() > kAll)
-        throw TrackFileError(where + ": " + std::to_string(cells.size()) + " fields, expected " +
-                             std::to_string(kRequired) + " to " + std::to_string(kAll) + " (" + kColumns[0] + ",...)");
-      auto number = [&](std::size_t i) {
-        const std::string& c = cells[i];
-        char* end = nullptr;
-        errno = 0;
-        const double v = std::strtod(c.c_str(), &end);
-        if (c.empty() || end != c.c_str() + c.size()) throw fail(kColumns[i], "'" + c + "' is not a number");
-        return v;
-      };
-      auto integer = [&](std::size_t i) {
-        const std::string& c = cells[i];
-        char* end = nullptr;
-        errno = 0;
-        const unsigned long long v = std::strtoull(c.c_str(), &end, 10);
-        if (c.empty() || c[0] == '-' || end != c.c_str() + c.size() || errno == ERANGE || v > 0xffffffffULL)
-          throw fail(kColumns[i], "'" + c + "' is not an unsigned 32-bit integer");
-        return static_cast<uint32_t>(v);
-      };
-      t_s = number(0);
-      if (!std::isfinite(t_s) || t_s < 0) throw fail("t_s", "must be a finite time >= 0");
-      row.source_id = integer(1);
-      row.track_id = integer(2);
-      for (int a = 0; a < 3; ++a) {
-        row.p_world_m[a] = number(3 + a);
-        row.v_world_m_s[a] = number(6 + a);
-        row.extent_m[a] = number(9 + a);
-      }
-      has_stamp = cells.size() > 12;
-      stamp_s = has_stamp ? number(12) : t_s;
-      if (!std::isfinite(stamp_s)) throw fail("stamp_s", "must be finite");
-      if (cells.size() > 13) {
-        valid_s = number(13);
-        if (!std::isfinite(valid_s) || valid_s < 0) throw fail("valid_s", "must be a finite duration >= 0");
-      }
-    }
-    row.t_ns = seconds_to_ns(t_s);
+    const std::optional<RowTimes> t = text[0] == '{' ? read_json_row(text, where, row) : read_csv_row(text, where, row);
+    if (!t) continue;  // the CSV header
+    row.t_ns = seconds_to_ns(t->t_s);
     if (row.t_ns < last_t_ns_)
-      throw fail("t_s", "goes back in time (" + std::to_string(t_s) + " s after " + std::to_string(last_t_ns_ * 1e-9) + " s)");
+      throw field_error(where, "t_s",
+                        "goes back in time (" + std::to_string(t->t_s) + " s after " + std::to_string(last_t_ns_ * 1e-9) + " s)");
     last_t_ns_ = row.t_ns;
-    row.stamp_ns = seconds_to_ns(stamp_s);
-    row.valid_ns = seconds_to_ns(valid_s);
+    row.stamp_ns = seconds_to_ns(t->stamp_s);
+    row.valid_ns = seconds_to_ns(t->valid_s);
     return row;
   }
   return std::nullopt;

@@ -1,9 +1,11 @@
 #include "tandem/recorder/recorder_component.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 #include "tandem/runtime/digest.hpp"
 #include "tandem/transport/qos_loader.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace tandem::recorder {
 
@@ -13,27 +15,27 @@ constexpr uint32_t kVehicles = 2;
 
 RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
   const auto& s = ctx.settings;
-  const std::string run_dir = s.value("run_dir", std::string("."));
-  config_.path = s.value("file", (std::filesystem::path(run_dir) / "run.mcap").string());
+  const runtime::HostInfo& h = ctx.host;
+  run_dir_ = h.run_dir.empty() ? std::string(".") : h.run_dir;
+  config_.path = s.value("file", (std::filesystem::path(run_dir_) / "run.mcap").string());
   const std::string comp = s.value("compression", std::string("zstd"));
   const auto c = parse_compression(comp);
   if (!c) throw runtime::RunError("recorder " + ctx.name + ": settings.compression '" + comp + "' is not zstd, lz4 or none");
   config_.writer.compression = *c;
   config_.mode = ctx.mode;
   if (s.contains("topics")) config_.topics = s.at("topics").get<std::vector<std::string>>();
-  if (s.contains("recording")) {
-    for (const auto& [k, v] : s.at("recording").items()) {
-      if (k == "vendor") config_.vendor = transport::parse_vendor(v.get<std::string>()).value_or(transport::Vendor::Local);
-      else if (k == "domain_id") config_.domain_id = v.get<uint32_t>();
-      else config_.metadata[k] = v.is_string() ? v.get<std::string>() : v.dump();
-    }
-  }
-  config_.metadata["component"] = ctx.name;
+  config_.vendor = transport::parse_vendor(h.vendor).value_or(transport::Vendor::Local);
+  config_.domain_id = h.domain_id;
+  config_.metadata = {{"deployment", h.deployment},        {"deployment_file", h.deployment_file},
+                      {"process", h.process},              {"scenario", h.scenario},
+                      {"scenario_file", h.scenario_file},  {"run_id", std::to_string(h.run_id)},
+                      {"session_id", std::to_string(h.run_id)}, {"dds_version", h.vendor_version},
+                      {"component", ctx.name}};
   config_.extra_metadata.push_back({"run_config", {{"effective_config", ctx.scenario.dump()}}});
-  if (s.contains("qos_file")) config_.extra_metadata.push_back({"qos", {{"file", s.at("qos_file").get<std::string>()},
-                                                                       {"hash64", s.value("qos_hash", std::string())}}});
+  if (!h.qos_file.empty())
+    config_.extra_metadata.push_back({"qos", {{"file", h.qos_file}, {"hash64", std::to_string(h.qos_hash)}}});
   for (const auto& m : ctx.roster) {
-    has_vehicles_ = has_vehicles_ || m.kind == "helicopter" || m.kind == "kinematic";
+    has_vehicles_ = has_vehicles_ || m.kind == "helicopter" || m.kind == "kinematic_vehicle";
     has_cable_ = has_cable_ || m.kind == "cable";
   }
   std::filesystem::create_directories(std::filesystem::path(config_.path).parent_path().empty()
@@ -119,6 +121,66 @@ void RecorderComponent::close_now(const std::string& why) {
   if (finished_) return;
   finished_ = true;
   recorder_->close({{"end_time_ns", std::to_string(real_now_ns())}, {"run", why.substr(0, 500)}});
+}
+
+runtime::EndReport RecorderComponent::end_run(const runtime::RunEnd& end) {
+  runtime::EndReport r;
+  try {
+    if (end.result.status != runtime::RunStatus::Done) {
+      close_now("aborted: " + end.result.message);
+      return r;
+    }
+    const TopicKeyCounts written = topic_key_counts(end.result.written);
+    // Lock-step: drain until the counts are equal; async: until nothing new arrives.
+    finish(end.whole_run_here && config_.mode == transport::RunMode::Lockstep ? &written : nullptr);
+    std::filesystem::create_directories(std::filesystem::path(run_dir_) / "counts");
+    write_counts((std::filesystem::path(run_dir_) / "counts" / "recorded.json").string(), recording().counts());
+    r.log.push_back("recorded " + std::to_string(recording().messages()) + " messages, " +
+                    std::to_string(std::filesystem::file_size(path())) + " bytes: " + path());
+    // With producers in other processes, tandem launch checks once every process has ended.
+    if (end.whole_run_here) {
+      runtime::EndReport check = check_recording_counts(written, recording().counts(), topic_names(), config_.mode);
+      r.log.insert(r.log.end(), check.log.begin(), check.log.end());
+      r.failure = check.failure;
+    }
+  } catch (const std::exception& e) {
+    r.failure = std::string("recorder: ") + e.what();
+  }
+  return r;
+}
+
+TopicKeyCounts topic_key_counts(const runtime::WrittenCounts& written) {
+  TopicKeyCounts c;
+  const auto& table = transport::default_topic_table();
+  for (const auto& [tk, n] : written) {
+    const transport::TopicInfo* info = table.find(tk.first);
+    c[{tk.first, key_text(info && info->keyed(), tk.second)}] += n;
+  }
+  return c;
+}
+
+runtime::EndReport check_recording_counts(const TopicKeyCounts& written, const TopicKeyCounts& recorded,
+                                          const std::vector<std::string>& topics, transport::RunMode mode) {
+  runtime::EndReport r;
+  const std::vector<std::string> diffs = compare_counts(written, recorded, topics);
+  if (diffs.empty()) {
+    r.log.push_back("recording complete: every producer's count per topic and key recorded");
+    return r;
+  }
+  if (mode == transport::RunMode::Lockstep) {
+    for (const auto& d : diffs) r.log.push_back("RECORDING INCOMPLETE: " + d);
+    r.failure = "the lock-step recording misses " + std::to_string(diffs.size()) + " producer counts";
+    return r;
+  }
+  const CountTotals t = count_totals(written, recorded, topics);
+  for (const auto& d : diffs) r.log.push_back("async recording: " + d);
+  const double pct =
+      t.written ? 100.0 * static_cast<double>(t.recorded_of_written) / static_cast<double>(t.written) : 100.0;
+  std::ostringstream line;
+  line << "async recording: " << t.recorded_of_written << " of the " << t.written << " samples the producers wrote ("
+       << pct << " %); an async run does not hold its writers for the recorder";
+  r.log.push_back(line.str());
+  return r;
 }
 
 void register_recorder_component(runtime::ComponentRegistry& reg) {

@@ -49,6 +49,26 @@ bool same(const ChannelInfo& a, const ChannelInfo& b) {
   return a.schema_id == b.schema_id && a.topic == b.topic && a.message_encoding == b.message_encoding && a.metadata == b.metadata;
 }
 
+Statistics parse_statistics(In& in) {
+  Statistics s;
+  s.message_count = in.u64();
+  s.schema_count = in.u16();
+  s.channel_count = in.u32();
+  s.attachment_count = in.u32();
+  s.metadata_count = in.u32();
+  s.chunk_count = in.u32();
+  s.message_start_time = in.u64();
+  s.message_end_time = in.u64();
+  const uint32_t n = in.u32();
+  in.need(n);
+  if (n % 10 != 0) in.fail("channel_message_counts length is not a multiple of 10");
+  for (uint32_t i = 0; i < n / 10; ++i) {
+    const uint16_t id = in.u16();
+    s.channel_message_counts[id] = in.u64();
+  }
+  return s;
+}
+
 }  // namespace
 
 // Walks the data section front to back. `f` (may be empty) receives every message. Records
@@ -289,23 +309,7 @@ void McapReader::read_summary(uint64_t summary_start, uint64_t summary_offset_st
       s_channels[c.id] = c;
     } else if (op == fmt::kStatistics) {
       if (s_stats) in.fail("second Statistics record");
-      Statistics s;
-      s.message_count = in.u64();
-      s.schema_count = in.u16();
-      s.channel_count = in.u32();
-      s.attachment_count = in.u32();
-      s.metadata_count = in.u32();
-      s.chunk_count = in.u32();
-      s.message_start_time = in.u64();
-      s.message_end_time = in.u64();
-      const uint32_t n = in.u32();
-      in.need(n);
-      if (n % 10 != 0) in.fail("channel_message_counts length is not a multiple of 10");
-      for (uint32_t i = 0; i < n / 10; ++i) {
-        const uint16_t id = in.u16();
-        s.channel_message_counts[id] = in.u64();
-      }
-      s_stats = s;
+      s_stats = parse_statistics(in);
     } else if (op == fmt::kChunkIndex) {
       ++chunk_indexes;
     } else if (op == fmt::kHeader || op == fmt::kFooter || op == fmt::kMessage || op == fmt::kChunk ||

@@ -61,6 +61,28 @@ std::string channel_record(const ChannelInfo& c) {
   return b;
 }
 
+/// The summary's Statistics record (no attachments).
+std::string statistics_record(const Statistics& st) {
+  std::string statistics;
+  Out s{statistics};
+  const auto at = s.begin_record(fmt::kStatistics);
+  s.u64(st.message_count);
+  s.u16(st.schema_count);
+  s.u32(st.channel_count);
+  s.u32(0);
+  s.u32(st.metadata_count);
+  s.u32(st.chunk_count);
+  s.u64(st.message_count ? st.message_start_time : 0);
+  s.u64(st.message_end_time);
+  s.u32(static_cast<uint32_t>(st.channel_message_counts.size() * 10));
+  for (const auto& [id, n] : st.channel_message_counts) {
+    s.u16(id);
+    s.u64(n);
+  }
+  s.end_record(at);
+  return statistics;
+}
+
 }  // namespace
 
 McapWriter::McapWriter(std::string path, WriterOptions options)
@@ -329,25 +351,7 @@ void McapWriter::finish(bool rename_after) {
     }
   stats_.schema_count = schema_count;
   stats_.channel_count = channel_count;
-  std::string statistics;
-  {
-    Out s{statistics};
-    const auto at = s.begin_record(fmt::kStatistics);
-    s.u64(stats_.message_count);
-    s.u16(stats_.schema_count);
-    s.u32(stats_.channel_count);
-    s.u32(0);
-    s.u32(stats_.metadata_count);
-    s.u32(stats_.chunk_count);
-    s.u64(stats_.message_count ? stats_.message_start_time : 0);
-    s.u64(stats_.message_end_time);
-    s.u32(static_cast<uint32_t>(stats_.channel_message_counts.size() * 10));
-    for (const auto& [id, n] : stats_.channel_message_counts) {
-      s.u16(id);
-      s.u64(n);
-    }
-    s.end_record(at);
-  }
+  const std::string statistics = statistics_record(stats_);
   group(fmt::kSchema, schemas);
   group(fmt::kChannel, channels);  // before Statistics (recording.md 2.5)
   group(fmt::kStatistics, statistics);

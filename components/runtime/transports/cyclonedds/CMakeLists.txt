@@ -44,7 +44,7 @@ target_include_directories(tandem_transport_cyclonedds
   PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/src
     ${cyc_gen_dir}
-    ${CMAKE_CURRENT_SOURCE_DIR}/../../src)  # backends.hpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/../../transport/src)  # backends.hpp
 # tandem_cyclonedds_idl brings tandem_msgs.c (compiled here, once) and its include directory.
 target_link_libraries(tandem_transport_cyclonedds
   PUBLIC tandem_transport_api CycloneDDS::ddsc
@@ -68,7 +68,7 @@ if(TANDEM_BUILD_TESTS AND cyc_tests_selected)
   # White-box access for the backend's own tests: its internal headers and generated types.
   add_library(tandem_transport_cyclonedds_internal INTERFACE)
   target_include_directories(tandem_transport_cyclonedds_internal INTERFACE
-    ${CMAKE_CURRENT_SOURCE_DIR}/src ${cyc_gen_dir} ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../../src)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src ${cyc_gen_dir} ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../../transport/src)
   target_link_libraries(tandem_transport_cyclonedds_internal INTERFACE tandem_transport_cyclonedds)
 
   # A helper process for the multi-process tests (pub/sub of every topic, discovery mesh).

@@ -42,7 +42,8 @@ add_custom_command(
   VERBATIM)
 
 add_library(tandem_transport_fastdds STATIC
-  src/fastdds_backend.cpp
+  src/fastdds_participant.cpp
+  src/fastdds_endpoints.cpp
   src/fastdds_qos.cpp
   src/fastdds_security.cpp
   ${fdds_glue_dir}/tandem_fastdds_registry.cpp
@@ -54,7 +55,7 @@ target_include_directories(tandem_transport_fastdds PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${fdds_glue_dir}
   ${fdds_fastddsgen_dir}
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../src)
+  ${CMAKE_CURRENT_SOURCE_DIR}/../../transport/src)
 target_compile_definitions(tandem_transport_fastdds PRIVATE TANDEM_HAVE_FASTDDS)
 target_link_libraries(tandem_transport_fastdds PUBLIC tandem_transport_api PRIVATE fastrtps fastcdr)
 

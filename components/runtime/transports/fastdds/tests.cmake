@@ -15,7 +15,7 @@ set(fdds_test_src ${fdds_repo_root}/tests/transport)
 # Internal access for the tests: converters, registry, vendor QoS (never for components).
 add_library(tandem_transport_fastdds_internal INTERFACE)
 target_include_directories(tandem_transport_fastdds_internal INTERFACE
-  ${CMAKE_CURRENT_SOURCE_DIR}/src ${fdds_glue_dir} ${fdds_fastddsgen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/../../src)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src ${fdds_glue_dir} ${fdds_fastddsgen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/../../transport/src)
 target_compile_definitions(tandem_transport_fastdds_internal INTERFACE TANDEM_HAVE_FASTDDS)
 target_link_libraries(tandem_transport_fastdds_internal INTERFACE tandem_transport_fastdds fastrtps fastcdr)
 

@@ -52,12 +52,16 @@ const std::string& vendor_config_xml() {
 std::string network_config_xml(const NetworkConfig& net) {
   check_address("interface_address", net.interface_address);
   for (const std::string& p : net.peers) check_address("peer", p);
+  // Linux lo has no IFF_MULTICAST flag, so Cyclone disables multicast there by itself and a
+  // participant pinned to 127.0.0.1 never hears Fast DDS's multicast SPDP (discovery then waits
+  // for Cyclone's own unicast SPDP, repeated only every few seconds). multicast="true" makes it
+  // use multicast on the pinned interface regardless (dds-runtime.md A.2.2, fix A).
   const char* mc = net.multicast_on_interface ? "true" : "false";
   std::string x = "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><General><Interfaces>";
   x += "<NetworkInterface address=\"" + net.interface_address + "\" multicast=\"" + mc + "\"/>";
-  // Multicast (when allowed) carries participant discovery only; endpoints and data go unicast.
-  // Advertising multicast data locators made Fast DDS 2.9.1 peers hit an assertion in their
-  // statistics traffic manager (OutputTrafficManager.hpp:87) in mixed-vendor runs.
+  // Multicast (when allowed) carries participant discovery only; endpoints and data go unicast:
+  // Fast DDS 2.9.1 peers fail an assertion in their statistics traffic manager
+  // (OutputTrafficManager.hpp:87) when a Cyclone participant advertises multicast data locators.
   const char* allow = net.multicast_on_interface ? "spdp" : "false";
   x += "</Interfaces><AllowMulticast>" + std::string(allow) + "</AllowMulticast></General>";
   x += "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +

@@ -15,7 +15,6 @@
 //   the caller's thread.
 #include <atomic>
 #include <cstring>
-#include <ctime>
 #include <vector>
 #include <map>
 #include <mutex>
@@ -29,6 +28,7 @@
 #include "dds/dds.h"
 #include "dds/ddsi/ddsi_serdata.h"
 #include "dds/version.h"
+#include "tandem/transport/wall_clock.hpp"
 
 namespace tandem::transport {
 
@@ -184,8 +184,8 @@ class CycloneWriter final : public ErasedWriter {
   // dds_assert_liveliness renews the MANUAL_BY_TOPIC lease and sends a liveliness heartbeat.
   // Cyclone 0.10 limitation: once the lease has expired, a heartbeat only renews the lease and
   // does not make the writer alive again (q_receive.c handle_Heartbeat; the data path calls
-  // proxy_writer_set_alive_may_unlock); only the writer's next write does. Measured in-process
-  // and across processes (cyclonedds_qos_test, DeadlineMissesAndLivelinessChangesAreCounted).
+  // proxy_writer_set_alive_may_unlock); only the writer's next write does, in-process and across
+  // processes (cyclonedds_qos_test, DeadlineMissesAndLivelinessChangesAreCounted).
   void assert_liveliness() override {
     const dds_return_t rc = dds_assert_liveliness(writer_);
     if (rc != DDS_RETCODE_OK) fail_rc(where(spec_), "dds_assert_liveliness", rc);
@@ -269,8 +269,7 @@ class CycloneReader final : public ErasedReader {
           for (int32_t i = 0; i < n; ++i) ddsi_serdata_unref(d[i]);
         }
       } guard{serdata, n};
-      timespec now{};
-      clock_gettime(CLOCK_REALTIME, &now);
+      const int64_t now_ns = realtime_ns();
       for (int32_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
         const uint32_t size = ddsi_serdata_size(serdata[i]);
@@ -280,7 +279,7 @@ class CycloneReader final : public ErasedReader {
         r.data = raw_buffer_.data();
         r.size = size;
         r.source_timestamp_ns = infos[i].source_timestamp;
-        r.reception_timestamp_ns = int64_t{now.tv_sec} * 1'000'000'000 + now.tv_nsec;
+        r.reception_timestamp_ns = now_ns;
         ++taken;
         sink(r);
       }

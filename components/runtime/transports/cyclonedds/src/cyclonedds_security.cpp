@@ -2,9 +2,25 @@
 
 #include <string>
 
+#include "backends.hpp"
+
+namespace tandem::transport {
+
+// Cyclone DDS 0.10 as packaged by Debian 12 fails as the replier of a handshake that Fast DDS
+// 2.9.1 starts ("Failed to convert octet sequence to ASN1 integer": Fast writes its DH public
+// key as raw bytes where Cyclone expects ASN.1), and succeeds as initiator. A mixed secured run
+// therefore gives Cyclone the identities that sort lower (dds-runtime.md B.4.3, experiment E3).
+VendorCapabilities cyclonedds_capabilities() {
+  VendorCapabilities c;
+  c.must_initiate_mixed_secure_handshakes = true;
+  return c;
+}
+
+}  // namespace tandem::transport
+
 namespace tandem::transport::cyclonedds {
 
-void set_security_properties(dds_qos_t* qos, const security::IdentityFiles& f) {
+void set_security_properties(dds_qos_t* qos, const IdentityFiles& f) {
   auto set = [qos](const char* name, const std::string& value) { dds_qset_prop(qos, name, value.c_str()); };
   const auto uri = [](const std::string& path) { return "file:" + path; };
   set("dds.sec.auth.library.path", "dds_security_auth");

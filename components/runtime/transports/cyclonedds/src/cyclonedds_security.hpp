@@ -4,12 +4,12 @@
 // Internal to the Cyclone backend.
 #pragma once
 #include "dds/dds.h"
-#include "tandem/security/identity_files.hpp"
+#include "tandem/transport/security.hpp"
 
 namespace tandem::transport::cyclonedds {
 
 /// Sets dds.sec.{auth,access,crypto}.* on `qos` (file: URIs). Debian's libddsc finds the
 /// plugins (libdds_security_{auth,ac,crypto}.so in libddsc0debian/) by their plain names.
-void set_security_properties(dds_qos_t* qos, const security::IdentityFiles& files);
+void set_security_properties(dds_qos_t* qos, const IdentityFiles& files);
 
 }  // namespace tandem::transport::cyclonedds

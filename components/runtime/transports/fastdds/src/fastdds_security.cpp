@@ -1,8 +1,18 @@
 #include "fastdds_security.hpp"
 
+#include "backends.hpp"
+
+namespace tandem::transport {
+
+// Fast DDS 2.9.1 replies to the handshakes Cyclone DDS 0.10 starts; the other way round fails
+// on Cyclone's side, so the Cyclone backend is the one that must initiate (dds-runtime.md B.4.3).
+VendorCapabilities fastdds_capabilities() { return {}; }
+
+}  // namespace tandem::transport
+
 namespace tandem::transport::fastdds_detail {
 
-void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& pq, const security::IdentityFiles& f) {
+void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& pq, const IdentityFiles& f) {
   auto& props = pq.properties().properties();
   auto set = [&](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
   const auto uri = [](const std::string& path) { return "file://" + path; };

@@ -3,12 +3,12 @@
 #pragma once
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
-#include "tandem/security/identity_files.hpp"
+#include "tandem/transport/security.hpp"
 
 namespace tandem::transport::fastdds_detail {
 
 /// Adds dds.sec.{auth,access,crypto}.* properties to `pq` (file:// URIs). Note the 2.9 docs
 /// error B.4.2 names: the access plugin is selected by dds.sec.access.plugin.
-void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& pq, const security::IdentityFiles& files);
+void add_security_properties(eprosima::fastdds::dds::DomainParticipantQos& pq, const IdentityFiles& files);
 
 }  // namespace tandem::transport::fastdds_detail

@@ -1,7 +1,8 @@
 // Scenarios (scenarios/*.json): everything a run needs besides placement. Loading is strict:
 // an unknown key, a missing key, a wrong type or a bad value is an error naming the file and
 // the JSON path. The effective configuration (every default written out, overrides applied)
-// is what components read and what the run saves; its hash identifies the run's inputs.
+// is what components read (shell_params.hpp) and what the run saves; its hash identifies the
+// run's inputs.
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
@@ -81,6 +82,9 @@ struct RhoStep {
   double rho = 0.5;
 };
 
+/// The load share rho of a schedule at t: the last entry at or before t (the first at t = 0).
+double rho_at(const std::vector<RhoStep>& schedule, double t_s);
+
 struct Scenario {
   std::string file;
   std::string name;
@@ -120,7 +124,9 @@ struct Scenario {
 /// "lockstep.window_steps=32"; the value is JSON, or a bare string) and an optional duration.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
                        std::optional<double> duration_s = std::nullopt);
-/// Parses an effective configuration (as components receive it in ComponentContext::scenario).
+/// Parses and validates a whole configuration, e.g. an effective one written by a run (as the
+/// host hands it to components in ComponentContext::scenario). Each component shell reads only
+/// its own blocks of it (shell_params.hpp).
 Scenario parse_scenario(const nlohmann::json& j, const std::string& source);
 
 /// Wall sample points of a building (deterministic order: walls y-, x+, y+, x-; bottom to top).

@@ -17,9 +17,12 @@
 #include <string>
 #include <vector>
 
-#include "tandem/security/identity_files.hpp"
+#include "tandem/transport/security.hpp"
 
 namespace tandem::security {
+
+/// check_identity's result: the transport API's files of one secured participant.
+using transport::IdentityFiles;
 
 class SecurityError : public std::runtime_error {
  public:

@@ -164,6 +164,14 @@ class FormationController {
  private:
   void validate_input(const ControllerInput& in) const;
   double window_mean(const std::array<double, kMaxForceWindowSamples>& w) const;
+  // The steps of tick(), in its order: the force filter, then the four tasks (each fills its
+  // rows of the TaskSet and its telemetry), then their combination.
+  std::array<double, 2> filter_forces(const ControllerInput& in, uint32_t& flags);
+  void obstacle_task(const ControllerInput& in, const PayloadModel& pm, const Vector3& A_l, TaskSet& ts,
+                     ControllerTelemetry& tm);
+  void heading_task(const ControllerInput& in, const FormationVariables& fv, TaskSet& ts, ControllerTelemetry& tm,
+                    uint32_t& flags);
+  Vector8 combine_tasks(TaskSet& ts, ControllerTelemetry& tm, uint32_t& flags) const;
 
   ControllerParams params_;
   GeometryLimits limits_;

@@ -16,6 +16,7 @@
 #include "tandem/recorder/recording.hpp"
 #include "tandem/transport/topics.hpp"
 #include "tandem/transport/transport.hpp"
+#include "tandem/transport/vendor.hpp"
 
 namespace tandem::recorder {
 

@@ -10,9 +10,11 @@
 // step k (vehicle states; hook states, load forces and the payload when a cable is in the run)
 // and completes k only then, so the flow-control window holds every writer at most
 // window_steps ahead of what it has recorded: nothing is overwritten before it is taken. Its
-// digest covers the steps of those frames (deterministic). After the run, finish() takes what
-// is still in flight (the last step's frames, the DONE Progress) until the recorded counts equal
-// the producers' (single process) or nothing new arrived for 0.5 s, then closes the file.
+// digest covers the steps of those frames (deterministic). After the run (end_run), finish()
+// takes what is still in flight (the last step's frames, the DONE Progress) until the recorded
+// counts equal the producers' (single process) or nothing new arrived for 0.5 s, then closes
+// the file, and writes <run_dir>/counts/recorded.json; an aborted run closes it at once.
+// The recording's metadata names where the run was hosted (ComponentContext::host).
 //
 // Async: no gate (nothing waits for the recorder); every topic has a reader of its own, 1,000
 // samples deep per instance and without lifespan (transport::recording_reader_qos), so that a
@@ -33,6 +35,10 @@ class RecorderComponent final : public runtime::Component {
   void initialize(runtime::StepIO& io) override;
   void step(runtime::StepIO& io) override;
   uint64_t digest() const override { return digest_; }
+  /// Done: finish() (the lock-step counts check when the whole run is here: a difference fails
+  /// the run), recorded.json, and what was recorded. Aborted: close_now(), no draining (an abort
+  /// must end within the lease).
+  runtime::EndReport end_run(const runtime::RunEnd& end) override;
 
   /// Takes the samples still in flight, then closes the file (see the header comment).
   /// `expected`: the producers' counts when they are all known here; returns the differences
@@ -46,6 +52,7 @@ class RecorderComponent final : public runtime::Component {
 
  private:
   RecorderConfig config_;
+  std::string run_dir_;
   std::unique_ptr<RawRecorder> recorder_;
   runtime::PortSet* ports_ = nullptr;
   std::vector<runtime::InputHandle<msg::VehicleState>> vehicles_;
@@ -58,5 +65,18 @@ class RecorderComponent final : public runtime::Component {
 };
 
 void register_recorder_component(runtime::ComponentRegistry& reg);
+
+/// The executor's written counts (per topic and numeric key) as the recording counts them (per
+/// topic and key text).
+TopicKeyCounts topic_key_counts(const runtime::WrittenCounts& written);
+
+/// The recording's counts against the producers' (topics: those the recorder records).
+/// Lock-step: the flow-control window holds every writer for the recorder, so the file must hold
+/// every sample, and a difference is a failure. Async: nothing holds a writer for the recorder,
+/// and the streams are volatile and mostly best effort, so what was sent before its readers
+/// matched, or lost on the way, is missing: the differences and the share recorded are reported,
+/// and the run stands. Log lines carry no prefix.
+runtime::EndReport check_recording_counts(const TopicKeyCounts& written, const TopicKeyCounts& recorded,
+                                          const std::vector<std::string>& topics, transport::RunMode mode);
 
 }  // namespace tandem::recorder

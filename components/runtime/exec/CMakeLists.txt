@@ -1,5 +1,0 @@
-# The component contract and the lock-step / asynchronous executors. Vendor-free: it talks to
-# the transport API only.
-add_library(tandem_runtime STATIC src/executor.cpp src/process_probe.cpp src/registry.cpp)
-target_include_directories(tandem_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tandem_runtime PUBLIC tandem_transport_api tandem_common)
