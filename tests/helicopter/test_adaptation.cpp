@@ -185,8 +185,8 @@ TEST(HeliAdaptation, AntiWindupFreezesOnlyTheSaturatedHeadingAxis) {
 }
 
 namespace {
-/// The shipped gains with the pure load-force feed-forward of README item 10 only: the attitude
-/// corrections, the command feed-forward and the disturbance observer (item 13) off.
+/// The shipped gains with the pure load-force feed-forward of README "Load-force feed-forward" only: the attitude
+/// corrections, the command feed-forward and the disturbance observer (README "Flight fidelity") off.
 AdaptationGains load_ff_gains(bool enabled, double gain, double tau_s) {
   AdaptationGains g = gains();
   g.load_ff_tilt_uses_load = false;
@@ -289,7 +289,7 @@ TEST(HeliAdaptation, LoadForceFilterStateIsDigestedAndReset) {
 }
 
 TEST(HeliAdaptation, LoadAttitudeCorrectionsChannels) {
-  // README item 13, one unfiltered sample at the hover trim: with the load feed-forward's two
+  // README "Flight fidelity", one unfiltered sample at the hover trim: with the load feed-forward's two
   // attitude corrections the attitude targets move from theta_d = -atan(a_f / g),
   // phi_d = atan(-a_l / g) + phi_0 to the ones with the vertical specific force the rotor carries,
   // g - F_z / m, and the flapping that balances the joint force's moment about the CG:

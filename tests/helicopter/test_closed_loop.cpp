@@ -589,13 +589,13 @@ TEST(HeliClosedLoop, LoadForceFeedforwardCutsTheDriftUnderASuddenLoad) {
     }
     if (F.z() < 0) {
       // 2 kg load: the spec's 8.6 band (sink < 2.5 m) with and without; measured 2.470 m off,
-      // 0.2003 m on (shipped gains of README item 13: the observer acts on the horizontal only).
+      // 0.2003 m on (shipped gains of README "Flight fidelity": the observer acts on the horizontal only).
       EXPECT_LT(off.max_sink_m, 2.5) << name;
       EXPECT_LT(on.max_sink_m, 0.3) << name;
       EXPECT_LT(on.max_sink_m, 0.15 * off.max_sink_m) << name;
     } else {
       // 3 N pull: measured 0.183 m off, 0.049 m on with the shipped gains (the disturbance
-      // observer rejects the unmeasured pull too); 4.435 m and 0.809 m with the pure PI of item 10.
+      // observer rejects the unmeasured pull too); 4.435 m and 0.809 m with the pure PI of README "Load-force feed-forward".
       EXPECT_LT(on.max_horizontal_m, 1.2) << name;
       EXPECT_LT(on.max_horizontal_m, 0.3 * off.max_horizontal_m) << name;
     }
@@ -603,7 +603,7 @@ TEST(HeliClosedLoop, LoadForceFeedforwardCutsTheDriftUnderASuddenLoad) {
 }
 
 TEST(HeliClosedLoop, DisturbanceObserverEstimatesAnUnmeasuredPull) {
-  // README item 13. The 3 N pull along -y_W of the test above, with the load feed-forward off so
+  // README "Flight fidelity". The 3 N pull along -y_W of the test above, with the load feed-forward off so
   // that nothing measures it: the observer's estimate converges to what the pull costs the
   // loop, F / m times (1 + T l_joint / hub): the force itself, and the thrust lost to the flapping
   // (K_beta + T h_mr) b1 = l_joint F that balances its moment about the CG (the joint hangs
@@ -625,7 +625,7 @@ TEST(HeliClosedLoop, DisturbanceObserverEstimatesAnUnmeasuredPull) {
 }
 
 TEST(HeliClosedLoop, CommandFeedforwardRemovesTheRampLag) {
-  // README item 13. A forward velocity ramp of 0.2 m/s^2 from hover (the order of the formation
+  // README "Flight fidelity". A forward velocity ramp of 0.2 m/s^2 from hover (the order of the formation
   // commands' rates): P feedback alone lags it by a / Kv once the integral has not caught up;
   // the command's filtered rate fed forward removes most of that lag.
   const Environment env = project_env();

@@ -157,7 +157,7 @@ TEST(HeliParams, FileErrorsNameTheFile) {
 
 TEST(HeliParams, AdaptationGainsFileAndValidation) {
   const AdaptationGains& g = gains();
-  EXPECT_EQ(g.Kv_1_s, 0.9);  // README item 13: 0.9 / 0.05 with the disturbance observer (spec 8.4: 0.7 / 0.1)
+  EXPECT_EQ(g.Kv_1_s, 0.9);  // README "Flight fidelity": 0.9 / 0.05 with the disturbance observer (spec 8.4: 0.7 / 0.1)
   EXPECT_EQ(g.Kvi_1_s2, 0.05);
   EXPECT_EQ(g.Kphi_1_s, 16);
   EXPECT_EQ(g.Kpq, 0.006);
@@ -197,7 +197,7 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
     EXPECT_NE(gains_error_of(j).find("gains.json: $.load_feedforward." + std::string(key) + ": missing"), std::string::npos)
         << gains_error_of(j);
   }
-  // disturbance_observer and command_feedforward blocks (README item 13): the same strictness
+  // disturbance_observer and command_feedforward blocks (README "Flight fidelity"): the same strictness
   for (const auto& [block, keys] : std::vector<std::pair<std::string, std::vector<std::string>>>{
            {"disturbance_observer", {"enabled", "filter_time_constant_s", "model_time_constant_s", "a_max_m_s2"}},
            {"command_feedforward", {"enabled", "filter_time_constant_s", "a_max_m_s2"}}}) {

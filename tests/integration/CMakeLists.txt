@@ -83,7 +83,7 @@ if(TANDEM_WITH_CYCLONEDDS)
   # Failsafes: stale commands -> hover and resume; stale vehicle and payload states -> the
   # controller stops commanding and says so; a restarted controller rejoins and the run goes on.
   # The physics (both helicopters and the cable) in one process, as an async deployment should
-  # keep it (deploy/physics-process.json, README "Asynchronous runs").
+  # keep it (deploy/physics-process.json, docs/async-and-external-tracks.md).
   tandem_add_it(async.failsafe_physics_process_cyclonedds TIMEOUT 180
                 COMMAND ${it_dir}/async_failsafe.sh cyclonedds physics)
   # Both run under SCHED_RR (raise_priority, tests/integration/lib.sh): an async run is a

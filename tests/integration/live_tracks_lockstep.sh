@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # live_tracks_lockstep.sh DDS: a lock-step run does not read live tracks, and says so.
 #
-# Live tracks are async-only by design (README, "which inputs break determinism"): a live
+# Live tracks are async-only by design (docs/async-and-external-tracks.md, "what breaks determinism"): a live
 # single update on tandem/obstacle_track has no step, so a lock-step run that read it would
 # depend on when it arrived. Two lock-step runs of scenarios/figure-eight-external.json (5 s, one
 # process): a clean one, and one during which `tandem inject` publishes, live, a valid track of

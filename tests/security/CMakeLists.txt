@@ -28,7 +28,7 @@ endforeach()
 # on every vendor and mixed, and two processes (physics | control) on Fast DDS and mixed.
 # Fast DDS 2.9.1 secured one process per component gets past start-up because SPDP goes by
 # unicast only when there are peers (fastdds_participant.cpp, pin_discovery). The measured
-# stability of these runs is in README, "Security".
+# stability of these runs is in docs/security.md.
 set(it_dir ${PROJECT_SOURCE_DIR}/tests/integration)
 set(here ../tests/security)  # digest_run.sh takes deployments relative to deploy/
 set(secured_runs "")

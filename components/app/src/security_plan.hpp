@@ -27,7 +27,7 @@ namespace tandem::app {
 /// The one governance variant: authentication, access control, discovery, liveliness,
 /// submessages and payloads encrypted, on either vendor and mixed. Mixed-vendor runs need no other
 /// governance, only identities in the right handshake half (identity_name); a SIGN payload
-/// variant was measured not to deliver between the vendors (README, "Security").
+/// variant was measured not to deliver between the vendors (docs/known-limitations.md).
 inline constexpr const char* kGovernance = "encrypt";
 
 /// The identity file stem of `base` ("tandem-heli1") on `vendor`: base + ".lower" or ".upper".

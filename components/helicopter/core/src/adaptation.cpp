@@ -169,7 +169,7 @@ void AdaptationStage::integrate_horizontal(double c, double s, double e_f, doubl
   }
 }
 
-// Disturbance observer (README item 13). a_cmd_w: the clamped horizontal acceleration command of
+// Disturbance observer (README "Flight fidelity"). a_cmd_w: the clamped horizontal acceleration command of
 // this sample in W. With tau_d the filter and tau_m the attitude-response model, all first order
 // and discretised exactly at the controller period:
 //   u_m  <- the achieved acceleration the model expects:     tau_m u_m' = a_cmd - u_m
@@ -239,7 +239,7 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
                             ? std::fmax(g - k_.load_ff_gain * F_lp_.z() / plant_.m_kg, 0.5 * g)
                             : g;
 
-  // Flapping that balances the load's moment (project addition, README item 13). In steady flight
+  // Flapping that balances the load's moment (project addition, README "Flight fidelity"). In steady flight
   // the hub moment (K_beta + T h_mr) [b1, a1] cancels the moment of the joint force about the CG,
   // l_joint [-F_y, F_x] (FRD, paper eq. 20); the disc is then tilted by [b1, a1] against the
   // fuselage and the thrust by the same angles, so the fuselage attitude that gives the wanted
@@ -256,7 +256,7 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
     dphi_flap = -plant_.l_joint_m * F_y_frd / hub;
   }
 
-  // Command feed-forward (project addition, README item 13): the dirty derivative of the held
+  // Command feed-forward (project addition, README "Flight fidelity"): the dirty derivative of the held
   // 60 Hz command. The filter starts at the first command (no derivative of the jump from the
   // zero initial state), runs in landed mode too, and is clamped per axis.
   if (k_.cmd_ff_enabled) {

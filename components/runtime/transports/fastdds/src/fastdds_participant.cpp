@@ -143,7 +143,7 @@ void pin_discovery(dds::DomainParticipantQos& pq, const ParticipantOptions& o) {
   // announcement reaches a participant twice, on its multicast and on its unicast receive
   // thread, and when many participants authenticate each other at once (one process per
   // component) Fast DDS 2.9.1 can leave endpoint pairs half matched for good: the reader reports
-  // the writer matched, the writer's samples never arrive (README, "Security").
+  // the writer matched, the writer's samples never arrive (docs/known-limitations.md).
   const bool spdp_multicast = net.multicast_on_interface && !(o.security && !net.peers.empty());
   // Metatraffic: unicast on the pinned interface, and SPDP multicast (239.255.0.1) joined and
   // sent on that interface only. Port 0 = Fast's well-known port for the participant id.

@@ -50,13 +50,13 @@ struct AdaptationGains {
   double load_ff_gain = 1.0, load_ff_filter_time_constant_s = 0.0;
   // With the load feed-forward on: the horizontal acceleration is turned into an attitude with
   // the vertical specific force the rotor actually carries, g - gain F_z / m (the load's weight
-  // included), instead of g (project addition, README item 13).
+  // included), instead of g (project addition, README "Flight fidelity").
   bool load_ff_tilt_uses_load = false;
   // With the load feed-forward on: the attitude command is shifted by the flapping that balances
   // the load's moment about the CG (the joint is l_joint below it), so that the rotor disc, not
-  // the fuselage, points where the acceleration needs it (project addition, README item 13).
+  // the fuselage, points where the acceleration needs it (project addition, README "Flight fidelity").
   bool load_ff_flap_correction = false;
-  // Command feed-forward (project addition, README item 13): the rate of the world-frame
+  // Command feed-forward (project addition, README "Flight fidelity"): the rate of the world-frame
   // velocity command, a dirty derivative (v_cmd - v_f) / tau of a first-order low-pass v_f of the
   // command (time constant tau), clamped per axis to +/- a_max, added to the horizontal
   // acceleration (before the a_max clamp of the loop) and to the vertical acceleration of the
@@ -65,7 +65,7 @@ struct AdaptationGains {
   // leaves a step's response to the feedback loop.
   bool cmd_ff_enabled = false;
   double cmd_ff_filter_time_constant_s = 0.1, cmd_ff_a_max_m_s2 = 0.5;
-  // Horizontal disturbance observer (project addition, README item 13): the measured horizontal
+  // Horizontal disturbance observer (project addition, README "Flight fidelity"): the measured horizontal
   // acceleration (filtered derivative of the measured velocity, time constant tau_d) minus what
   // the loop asked for (its clamped acceleration command through a first-order model of the
   // attitude response, time constant tau_m, then the same tau_d filter) minus the measured load's

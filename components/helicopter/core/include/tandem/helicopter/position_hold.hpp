@@ -5,7 +5,7 @@
 // Consumes, every plant step (1 kHz): the fresh command if there is one (none while stale) and
 // the vehicle's measured Outputs. Produces the VelocityCommand for the adaptation stage.
 //
-// Why it is shaped like this (core README, item 14, with the measurements):
+// Why it is shaped like this (core README, "Position hold (the async failsafe)", with the measurements):
 // - The vehicle is moving when the commands stop (the formation climbs at ~0.6 m/s and turns).
 //   Holding the point of engagement made it overshoot by its stopping distance and swing back
 //   through the stage's slow velocity loop (Kv 0.9 1/s); the swing was still going at the end
@@ -39,7 +39,7 @@
 namespace tandem::helicopter {
 
 /// Chosen on the core (tests/helicopter/test_position_hold.cpp) and checked in the DDS
-/// failsafe test; the sweep is in the core README, item 14.
+/// failsafe test; the sweep is in the core README, "Position hold (the async failsafe)".
 struct PositionHoldParams {
   double braking_m_s2 = 1.2;          // peak deceleration of the braking reference
   double gain_1_s = 1.0;              // horizontal: commanded velocity per metre of position error

@@ -2,7 +2,7 @@
 // topic table (or a chosen subset), the MCAP timestamps of the run mode, and the instance key
 // of each sample for the per-key counts. Shared by the recorder component and `tandem record`.
 //
-// Timestamps (README "Recording"): in lock-step runs log_time is the simulated time of the
+// Timestamps (docs/recording.md): in lock-step runs log_time is the simulated time of the
 // frame (header.step x 1 ms; ObstacleTrack: its stamp_ns), so a recording of a run is the same
 // on every placement and vendor up to the publish times; in async runs log_time is the
 // reception time (CLOCK_REALTIME). publish_time is the writer's DDS source timestamp, or
