@@ -45,6 +45,10 @@ endif()
 
 add_subdirectory(idl)
 add_subdirectory(components)
+# The install rules need the tandem executable (not configured when TANDEM_ONLY leaves out app).
+if(TARGET tandem)
+  include(cmake/TandemInstall.cmake)
+endif()
 
 if(TANDEM_BUILD_TESTS)
   add_subdirectory(tests)

@@ -14,6 +14,7 @@ set(tandem_test_dirs
   recorder
   security
   report
+  install
   house
 )
 foreach(dir IN LISTS tandem_test_dirs)

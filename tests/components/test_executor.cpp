@@ -13,7 +13,7 @@
 #include <optional>
 #include <thread>
 
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/lockstep_executor.hpp"
 #include "sleeping_child.hpp"
 #include "tandem/runtime/process_probe.hpp"
@@ -85,7 +85,7 @@ class Consumer : public rt::Component {
  private:
   int64_t latency_;
   rt::InputHandle<msg::Reference> in_;
-  rt::Digest d_;
+  tandem::common::Digest d_;
 };
 
 struct Rig {

@@ -11,7 +11,7 @@
 #include "tandem/app/builtin_components.hpp"
 #include "tandem/recorder/raw_recorder.hpp"
 #include "tandem/recorder/recorder_component.hpp"
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/scenario/scenario.hpp"
 
 namespace {
@@ -62,7 +62,7 @@ TEST(RunPlan, SingleProcessHostsEveryComponentWithItsHostInfo) {
   EXPECT_EQ(h.scenario, s.name);
   EXPECT_EQ(h.run_id, p.run_id);
   EXPECT_EQ(h.qos_file, "qos/test.xml");
-  EXPECT_EQ(h.qos_hash, tandem::runtime::hash64("<profiles/>"));
+  EXPECT_EQ(h.qos_hash, tandem::common::text_hash64("<profiles/>"));
   // Lock-step with digests: one file per hosted component; the duties of a whole run here.
   EXPECT_EQ(p.digest_files.size(), p.components.size());
   EXPECT_EQ(p.digest_files.at(1), p.run_dir / "digests" / (d.components.front().name + ".u64"));
@@ -158,7 +158,9 @@ TEST(LaunchPlan, OneChildPerProcessWithTheRunsOptions) {
     EXPECT_EQ(c.args.log_prefix, "[" + c.process + "] ");
     EXPECT_EQ(c.args.overrides, a.overrides);
     progress += c.args.progress ? 1 : 0;
-    if (c.args.progress) EXPECT_EQ(c.process, "monitor");
+    if (c.args.progress) {
+      EXPECT_EQ(c.process, "monitor");
+    }
   }
   EXPECT_EQ(progress, 1);  // only the monitor's process shows progress
   a.run_id = 77;

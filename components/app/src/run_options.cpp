@@ -46,7 +46,7 @@ void add_run_options(CLI::App& cmd, RunArgs& a) {
 }
 
 void add_run_process_options(CLI::App& cmd, RunArgs& a) {
-  cmd.add_option("--deploy", a.deploy_path, "deployment file (default: deploy/single-process.json)")
+  cmd.add_option("--deploy", a.deploy_path, "deployment file (default: deploy/single-process.json of the data directory)")
       ->check(CLI::ExistingFile);
   cmd.add_option("--process", a.process, "which process of the deployment to host");
   cmd.add_option("--log-prefix", a.log_prefix, "prefix for messages (set by tandem launch)");

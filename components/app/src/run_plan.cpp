@@ -4,7 +4,7 @@
 #include <iterator>
 
 #include "tandem/common/json_reader.hpp"
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/vendor.hpp"
 
@@ -44,7 +44,7 @@ runtime::HostInfo host_info(const Scenario& s, const Deployment& d, const QosSou
   h.scenario_file = s.file;
   h.run_id = p.run_id;
   h.qos_file = qos.file;
-  h.qos_hash = runtime::hash64(qos.text);
+  h.qos_hash = common::text_hash64(qos.text);
   return h;
 }
 
@@ -63,7 +63,7 @@ HostedComponent hosted(const ComponentSpec& c, const RunArgs& a, const Scenario&
   if (c.kind_id == ComponentKind::Recorder && a.record) ctx.settings["file"] = recording_file(a, host.run_dir).string();
   ctx.roster = d.roster();
   ctx.mode = mode;
-  ctx.seed = runtime::Digest().u64(s.seed).u64(c.component_id).value();
+  ctx.seed = common::Digest().u64(s.seed).u64(c.component_id).value();
   ctx.host = host;
   return h;
 }

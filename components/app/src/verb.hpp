@@ -7,15 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "data_dir.hpp"  // self_exe_path, default_data_file
+
 namespace tandem::app {
 
 struct Verb {
   CLI::App* command = nullptr;
   std::function<int()> run;  // called once, after parsing, if `command` was given
 };
-
-/// The path of the running executable (for verbs that start child processes of their own).
-std::string self_exe_path();
 
 Verb add_run_verb(CLI::App& app);
 Verb add_launch_verb(CLI::App& app);

@@ -1,6 +1,7 @@
 // `tandem report RUN.mcap -o DIR`: the paper's figures, metrics.json and REPRODUCTION.md from
 // a recording. The work is done by the project's Node program components/report (the official
-// MCAP readers and a plotting library are npm packages); this verb only finds it and runs it.
+// MCAP readers and a plotting library are npm packages); this verb only finds it (in the data
+// directory, data_dir.hpp; TANDEM_REPORT_DIR replaces it) and runs it.
 // The report reads the recording alone: it never links or runs the simulation.
 #include <unistd.h>
 
@@ -12,10 +13,6 @@
 
 #include "verb.hpp"
 
-#ifndef TANDEM_REPORT_DIR
-#error "TANDEM_REPORT_DIR must name components/report (set by components/app/CMakeLists.txt)"
-#endif
-
 namespace tandem::app {
 
 namespace fs = std::filesystem;
@@ -24,10 +21,16 @@ namespace {
 
 int run_report(const std::vector<std::string>& args) {
   const char* env = std::getenv("TANDEM_REPORT_DIR");
-  const fs::path dir = env ? fs::path(env) : fs::path(TANDEM_REPORT_DIR);
+  fs::path dir;
+  try {
+    dir = env ? fs::path(env) : data_dir().report;
+  } catch (const std::exception& e) {
+    std::cerr << "report: error: " << e.what() << "\n";
+    return 1;
+  }
   const fs::path main = dir / "src" / "main.mjs";
   if (!fs::is_regular_file(main)) {
-    std::cerr << "report: error: no report program at " << main.string() << " (TANDEM_REPORT_DIR)\n";
+    std::cerr << "report: error: no report program at " << main.string() << "\n";
     return 1;
   }
   if (!fs::is_directory(dir / "node_modules")) {

@@ -13,7 +13,7 @@ namespace tandem::app {
 Verb add_security_verb(CLI::App& app) {
   struct State {
     std::string dir;
-    std::string deploy = "deploy/per-component.json";
+    std::string deploy;  // empty: deploy/per-component.json of the data directory
     std::vector<std::string> obstacle_sources;
     int days = 3650;
   };
@@ -24,13 +24,14 @@ Verb add_security_verb(CLI::App& app) {
       "init", "create a CA, one identity per process of a deployment (per vendor), the recorder's and external "
               "sources' identities, governance and signed permissions in DIR");
   init->add_option("dir", s->dir, "output directory (created; files of the same names are replaced)")->required();
-  init->add_option("--deploy", s->deploy, "deployment whose processes get identities (default: deploy/per-component.json)")
+  init->add_option("--deploy", s->deploy, "deployment whose processes get identities (default: deploy/per-component.json of the data directory)")
       ->check(CLI::ExistingFile);
   init->add_option("--obstacle-source", s->obstacle_sources,
                    "also make an identity NAME that may write obstacle tracks (an external source; repeatable)");
   init->add_option("--days", s->days, "validity of every certificate and permission, in days")->check(CLI::Range(1, 36500));
   return {security, [s] {
             try {
+              if (s->deploy.empty()) s->deploy = default_data_file("deploy/per-component.json");
               const Deployment d = load_deployment(s->deploy);
               security::PkiSpec spec = security_plan(d, transport::default_topic_table(), s->obstacle_sources);
               spec.validity_days = s->days;

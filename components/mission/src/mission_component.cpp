@@ -7,7 +7,7 @@
 //           acceleration, jerk and rho.
 #include "tandem/controller/reference_trajectory.hpp"
 #include "tandem/mission/waypoint_reference.hpp"
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 #include "tandem/scenario/shell_params.hpp"
 #include "tandem/shells/shells.hpp"
@@ -58,7 +58,7 @@ class MissionComponent final : public runtime::Component {
     }
     m.rho = scenario::rho_at(config_.rho_schedule, t_s);
     io.publish(out_, m);
-    digest_ = runtime::Digest().u64(digest_).u64(step).bytes(m.p_m.data(), 24).f64(m.rho).value();
+    digest_ = common::Digest().u64(digest_).u64(step).bytes(m.p_m.data(), 24).f64(m.rho).value();
   }
 
   scenario::MissionShellParams config_;

@@ -5,7 +5,7 @@
 #include <iomanip>
 
 #include "tandem/shells/shells.hpp"
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 
 namespace tandem::shells {
@@ -179,7 +179,7 @@ void Monitor::step(runtime::StepIO& io) {
     csv_ << ',' << last_fidelity_.v_cmd[i][0] << ',' << last_fidelity_.v_cmd[i][1] << ',' << last_fidelity_.v_cmd[i][2]
          << ',' << last_fidelity_.v_cmd[i][3] << ',' << last_fidelity_.v_actual[i][3];
   csv_ << '\n';
-  digest_ = runtime::Digest().u64(digest_).f64(err.x()).f64(err.y()).f64(err.z()).f64(d).f64(share).value();
+  digest_ = common::Digest().u64(digest_).f64(err.x()).f64(err.y()).f64(err.z()).f64(d).f64(share).value();
 }
 
 void Monitor::observe_fidelity(runtime::StepIO& io, double t, double d, double share, const Eigen::Vector3d& err,

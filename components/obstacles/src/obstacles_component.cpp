@@ -7,7 +7,7 @@
 //           from "late". External trackers publish on the same topic with their own source_id.
 #include <cmath>
 
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 #include "tandem/scenario/shell_params.hpp"
 #include "tandem/shells/shells.hpp"
@@ -77,7 +77,7 @@ class ObstaclesComponent final : public runtime::Component {
     }
     for (const auto& p : walls_) add(p, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0);
     io.publish(out_, set);
-    runtime::Digest d;
+    common::Digest d;
     d.u64(digest_).u64(step);
     for (const auto& t : set.tracks) d.f64(t.p_world_m.x).f64(t.p_world_m.y).f64(t.p_world_m.z);
     digest_ = d.value();

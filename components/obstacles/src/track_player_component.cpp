@@ -12,7 +12,7 @@
 //           as it is in the file (malformed values included: the consumers validate them).
 //           Stamps are on the run's time axis in lock-step, on the wall clock in async runs.
 #include "tandem/obstacles/track_file.hpp"
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 #include "tandem/scenario/shell_params.hpp"
 #include "tandem/shells/shells.hpp"
@@ -62,7 +62,7 @@ class TrackPlayer final : public runtime::Component {
     const int64_t offset_ns = io.mode() == runtime::RunMode::Async ? io.stamp_now_ns() - io.t_ns() : 0;
     msg::ObstacleTrackSet set;
     set.source_id = source_id_;
-    runtime::Digest d;
+    common::Digest d;
     d.u64(digest_).u64(step);
     for (; next_ < rows_.size() && rows_[next_].t_ns <= t_ns && set.tracks.size() < 2048; ++next_) {
       const obstacles::TrackRow& r = rows_[next_];

@@ -8,7 +8,7 @@
 #include "tandem/controller/controller_params.hpp"
 #include "tandem/helicopter/adaptation.hpp"
 #include "tandem/helicopter/params.hpp"
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "blocks.hpp"
 
 namespace tandem::scenario {
@@ -446,7 +446,7 @@ Scenario parse_scenario(const nlohmann::json& j, const std::string& source) {
   read_monitor(r.child("monitor"), s, eff);
   r.done();
   s.effective = eff;
-  s.config_hash = runtime::hash64(eff.dump());
+  s.config_hash = common::text_hash64(eff.dump());
   return s;
 }
 

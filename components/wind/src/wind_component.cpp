@@ -2,7 +2,7 @@
 //
 // Consumes: nothing.
 // Produces: tandem/wind_field once, at step 0 (transient-local: late joiners still get it).
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 #include "tandem/scenario/shell_params.hpp"
 #include "tandem/shells/shells.hpp"
@@ -25,7 +25,7 @@ class WindComponent final : public runtime::Component {
     for (const auto& b : field_.shelters)
       m.shelters.push_back({runtime::to_array(b.min_world_m), runtime::to_array(b.max_world_m), b.factor});
     io.publish(out_, m);
-    runtime::Digest d;
+    common::Digest d;
     for (const auto& w : m.windows) d.u64(static_cast<uint64_t>(w.t_start_ns)).u64(static_cast<uint64_t>(w.t_end_ns)).bytes(w.v_world_m_s.data(), 24);
     for (const auto& b : m.shelters) d.bytes(b.min_world_m.data(), 24).bytes(b.max_world_m.data(), 24).f64(b.factor);
     digest_ = d.value();

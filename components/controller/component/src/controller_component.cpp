@@ -14,7 +14,7 @@
 #include <cmath>
 
 #include "tandem/controller/formation_controller.hpp"
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 #include "tandem/scenario/shell_params.hpp"
 #include "tandem/shells/shells.hpp"
@@ -122,7 +122,7 @@ class ControllerComponent final : public runtime::Component {
   uint64_t digest() const override { return digest_; }
 
  private:
-  uint64_t state_digest() const { return runtime::Digest().doubles(controller_.state_vector()).value(); }
+  uint64_t state_digest() const { return common::Digest().doubles(controller_.state_vector()).value(); }
 
   static void fill_telemetry(const controller::ControllerTelemetry& t, msg::FormationTelemetry& m) {
     m.potential_V = t.potential_V;

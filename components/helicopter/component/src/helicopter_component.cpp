@@ -12,7 +12,7 @@
 #include "tandem/helicopter/model.hpp"
 #include "tandem/helicopter/position_hold.hpp"
 #include "tandem/helicopter/trim.hpp"
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 #include "tandem/scenario/shell_params.hpp"
 #include "tandem/shells/shells.hpp"
@@ -95,7 +95,7 @@ class HelicopterComponent final : public runtime::Component {
   }
 
   uint64_t digest() const override {
-    return runtime::Digest().doubles(state_.to_vector()).doubles(adaptation_.to_vector()).value();
+    return common::Digest().doubles(state_.to_vector()).doubles(adaptation_.to_vector()).value();
   }
 
  private:

@@ -9,7 +9,7 @@
 //           CG (the helicopter's parameter, so the cable attaches identically).
 #include <cmath>
 
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/msg_eigen.hpp"
 #include "tandem/scenario/shell_params.hpp"
 #include "tandem/shells/shells.hpp"
@@ -60,7 +60,7 @@ class KinematicVehicleComponent final : public runtime::Component {
   }
 
   uint64_t digest() const override {
-    return runtime::Digest().bytes(p_world_m_.data(), 24).f64(psi_rad_).bytes(v_world_m_s_.data(), 24).f64(psi_dot_rad_s_).value();
+    return common::Digest().bytes(p_world_m_.data(), 24).f64(psi_rad_).bytes(v_world_m_s_.data(), 24).f64(psi_dot_rad_s_).value();
   }
 
  private:

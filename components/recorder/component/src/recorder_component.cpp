@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/vendor.hpp"
 
@@ -71,10 +71,10 @@ void RecorderComponent::declare_ports(runtime::PortSet& ports) {
   }
 }
 
-void RecorderComponent::initialize(runtime::StepIO&) { digest_ = runtime::Digest().u64(0).value(); }
+void RecorderComponent::initialize(runtime::StepIO&) { digest_ = common::Digest().u64(0).value(); }
 
 void RecorderComponent::step(runtime::StepIO& io) {
-  runtime::Digest d;
+  common::Digest d;
   d.u64(digest_).u64(io.k());
   auto frame_step = [&](const auto* m) { d.u64(m ? m->header.step : ~0ull); };
   for (const auto& h : vehicles_) frame_step(io.get(h));

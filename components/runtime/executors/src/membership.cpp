@@ -6,7 +6,7 @@
 #include <optional>
 #include <sstream>
 
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 #include "tandem/runtime/process_probe.hpp"
 #include "tandem/transport/wall_clock.hpp"
 
@@ -189,7 +189,7 @@ std::vector<MemberStatus> Membership::statuses() const {
 }
 
 uint64_t Membership::final_digest() const {
-  Digest all;
+  common::Digest all;
   for (const auto& m : roster_) all.u64(members_.at(m.component_id).status.digest);
   return all.value();
 }

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string>
 
-#include "tandem/runtime/digest.hpp"
+#include "tandem/common/digest.hpp"
 
 namespace tandem::runtime {
 
@@ -14,7 +14,7 @@ uint64_t this_host_tag() {
   std::string boot_id;
   struct stat ns {};
   if (!(boot >> boot_id) || boot_id.empty() || stat("/proc/self/ns/pid", &ns) != 0) return 0;
-  const uint64_t h = hash64(boot_id + "/" + std::to_string(ns.st_dev) + ":" + std::to_string(ns.st_ino));
+  const uint64_t h = common::text_hash64(boot_id + "/" + std::to_string(ns.st_dev) + ":" + std::to_string(ns.st_ino));
   return h == 0 ? 1 : h;
 }
 

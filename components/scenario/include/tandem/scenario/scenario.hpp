@@ -115,7 +115,7 @@ struct Scenario {
   uint32_t csv_rate_hz = 60;
 
   nlohmann::json effective;                   // what components read
-  uint64_t config_hash = 0;                   // runtime::hash64 of effective.dump()
+  uint64_t config_hash = 0;                   // common::text_hash64 of effective.dump()
 
   double rho_at(double t_s) const;
 };

@@ -1,5 +1,5 @@
-// 64-bit state digests for the lock-step Progress stream: XXH3-64 over the exact bytes, part
-// by part (tandem/common/hash64.hpp), so two runs agree only if every bit of the state agrees.
+// 64-bit digests of exact bytes, part by part (XXH3-64, tandem/common/hash64.hpp): the state
+// digests of the components and the configuration hash. Two agree only if every bit agrees.
 #pragma once
 #include <cstdint>
 #include <cstring>
@@ -8,12 +8,12 @@
 
 #include "tandem/common/hash64.hpp"
 
-namespace tandem::runtime {
+namespace tandem::common {
 
 class Digest {
  public:
   Digest& bytes(const void* data, std::size_t n) {
-    h_ = common::hash64(data, n, h_);
+    h_ = hash64(data, n, h_);
     return *this;
   }
   Digest& f64(double v) { return bytes(&v, sizeof v); }
@@ -27,6 +27,6 @@ class Digest {
 };
 
 /// The digest of one string (e.g. the effective configuration's hash).
-inline uint64_t hash64(std::string_view s) { return Digest().text(s).value(); }
+inline uint64_t text_hash64(std::string_view s) { return Digest().text(s).value(); }
 
-}  // namespace tandem::runtime
+}  // namespace tandem::common

@@ -1,0 +1,14 @@
+# The installed program on its own (tests/install/install.sh): `cmake --install` into a
+# temporary prefix, then runs, `tandem info` and `tandem report` with the checkout hidden.
+set(install_vendors "")
+if(TANDEM_WITH_CYCLONEDDS)
+  list(APPEND install_vendors cyclonedds)
+endif()
+if(TANDEM_WITH_FASTDDS)
+  list(APPEND install_vendors fastdds)
+endif()
+string(REPLACE ";" " " install_vendors "${install_vendors}")
+add_test(NAME install.prefix_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh)
+# The install step copies the tandem executable: the test needs it built (as every test here).
+set_tests_properties(install.prefix_run PROPERTIES LABELS "install" TIMEOUT 600 RUN_SERIAL TRUE
+  ENVIRONMENT "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND};TANDEM_VENDORS=${install_vendors}")
