@@ -18,14 +18,14 @@
 #pragma once
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <deque>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "tandem/msg/messages.hpp"
-#include "tandem/runtime/component.hpp"
+#include "tandem/runtime/ports.hpp"
 #include "tandem/runtime/run_result.hpp"
 
 namespace tandem::runtime {
