@@ -9,6 +9,9 @@
 # The installed tandem finds share/tandem from its own path (components/app/src/data_dir.hpp).
 # Tests, benchmarks, static libraries and headers are not installed.
 include(GNUInstallDirs)
+# Installing (and packaging: cpack runs the install) needs only what is installed, built first
+# (deploy/package.sh builds the tandem target), not every test and benchmark of the tree.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 
 set(tandem_data_dest ${CMAKE_INSTALL_DATADIR}/tandem)
 
@@ -37,6 +40,9 @@ install(CODE "
     message(FATAL_ERROR \"${tandem_report_src}/node_modules is missing: run 'npm ci' in ${tandem_report_src} (deploy/build.sh does) before installing\")
   endif()")
 install(DIRECTORY ${tandem_report_src}/src ${tandem_report_src}/node_modules DESTINATION ${tandem_data_dest}/report
-        USE_SOURCE_PERMISSIONS)
+        USE_SOURCE_PERMISSIONS PATTERN .npmignore EXCLUDE)
 install(FILES ${tandem_report_src}/package.json ${tandem_report_src}/package-lock.json
         DESTINATION ${tandem_data_dest}/report)
+
+# The Debian package of these rules (deploy/package.sh).
+include(${CMAKE_CURRENT_LIST_DIR}/TandemPackage.cmake)

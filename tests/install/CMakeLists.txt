@@ -12,3 +12,11 @@ add_test(NAME install.prefix_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install.sh)
 # The install step copies the tandem executable: the test needs it built (as every test here).
 set_tests_properties(install.prefix_run PROPERTIES LABELS "install" TIMEOUT 600 RUN_SERIAL TRUE
   ENVIRONMENT "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND};TANDEM_VENDORS=${install_vendors}")
+
+# The Debian package (tests/install/package.sh): cpack, apt-get install, the three-host
+# lock-step run from the installed files on network-namespace hosts, digests equal to the
+# installed program's in-process run, then dpkg -r leaves nothing behind. Skipped (exit 77,
+# with the reason) where it cannot install packages or make namespaces.
+add_test(NAME install.deb_three_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package.sh)
+set_tests_properties(install.deb_three_hosts PROPERTIES LABELS "install" TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+  ENVIRONMENT "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};CPACK_COMMAND=${CMAKE_CPACK_COMMAND};TANDEM_VENDORS=${install_vendors}")

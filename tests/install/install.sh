@@ -19,18 +19,7 @@ start_ns=$(date +%s%N)
 "$CMAKE" --install "$BUILD" --prefix "$prefix" >"$WORK/install.log" 2>&1 || { tail -20 "$WORK/install.log"; fail "cmake --install failed"; }
 echo "install: $(( ($(date +%s%N) - start_ns) / 1000000 )) ms, $(du -sh "$prefix" | cut -f1) in $prefix"
 
-# Root may mount in a new mount namespace; anyone else gets one inside a user namespace.
-unshare_args=(--mount --propagation private)
-[ "$(id -u)" -eq 0 ] || unshare_args=(--user --map-root-user "${unshare_args[@]}")
-
-# isolated CMD ARGS...: CMD run in $cwd with the build and source trees hidden.
-isolated() {
-  unshare "${unshare_args[@]}" -- /bin/sh -c '
-    build="$1" src="$2" cwd="$3"; shift 3
-    mount -t tmpfs tandem-hidden "$build" && mount -t tmpfs tandem-hidden "$src" || exit 97
-    if [ -e "$src/idl/topics.json" ] || [ -e "$build/CMakeCache.txt" ]; then echo "the checkout is still visible" >&2; exit 97; fi
-    cd "$cwd" && exec "$@"' sh "$BUILD" "$SRC" "$cwd" "$@"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/hide_checkout.sh"
 
 tandem="$prefix/bin/tandem"
 isolated "$tandem" --version >"$WORK/version.txt" 2>&1 || { cat "$WORK/version.txt"; fail "tandem --version failed"; }

@@ -14,6 +14,10 @@
 #   cli               launch's errors for a multi-host deployment, outside any namespace
 #
 # DURATION (default 5) simulated seconds, against digest_run.sh's reference of that duration.
+# The files default to the checkout's; another program's run sets them (tests/install/package.sh
+# runs the installed package): TANDEM the executable, THREE_HOSTS_DEPLOY the deployment,
+# THREE_HOSTS_SCENARIO the scenario, THREE_HOSTS_REFERENCE the reference run's directory (its
+# digests/ are compared).
 # SECURE=1: every host runs secured (DDS Security, a PKI from `tandem security init` for the
 # deployment, shared by the hosts as if copied to each).
 source "$(dirname "$0")/lib.sh"
@@ -21,9 +25,9 @@ source "$(dirname "$0")/netns_hosts.sh"
 case_name="$1"
 shift
 duration="${DURATION:-5}"
-deploy="$SRC/deploy/three-hosts.json"
-scenario="$SRC/scenarios/figure-eight.json"
-ref_dir="${TANDEM_BINARY_DIR:?}/integration-runs/reference-local-jacobi-${duration}s"
+deploy="${THREE_HOSTS_DEPLOY:-$SRC/deploy/three-hosts.json}"
+scenario="${THREE_HOSTS_SCENARIO:-$SRC/scenarios/figure-eight.json}"
+ref_dir="${THREE_HOSTS_REFERENCE:-${TANDEM_BINARY_DIR:?}/integration-runs/reference-local-jacobi-${duration}s}"
 
 if [ "$case_name" = cli ]; then
   # Outside the namespaces: the file's addresses are not this machine's.
