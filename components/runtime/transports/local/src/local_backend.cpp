@@ -315,6 +315,21 @@ void check_qos(const char* what, const TopicSpec& topic, const TypeOps& ops, con
   }
 }
 
+// Puts a writer's or reader's entity on its topic (the mirror of leave_topic): checked,
+// listed, and matched with every peer already there (`match_all`, bus lock held).
+template <class Ent, class MatchAll>
+void join_topic(Ent& e, const char* what, uint32_t domain, const TopicSpec& topic, const TypeOps& ops,
+                const QosProfile& qos, std::shared_ptr<Notifier> notifier, std::vector<Ent*> TopicEnt::*list,
+                const MatchAll& match_all) {
+  check_qos(what, topic, ops, qos);
+  static_cast<EndpointEnt&>(e) = EndpointEnt{domain, topic, qos, ops, std::move(notifier)};
+  Bus& bus = Bus::instance();
+  std::lock_guard<std::mutex> lock(bus.mutex);
+  TopicEnt& t = bus.topic_for(domain, topic, what);
+  (t.*list).push_back(&e);
+  match_all(t);
+}
+
 // Takes a writer's or reader's entity off its topic: unmatched from every peer (`unmatch_first`
 // drops e.matched.front()), out of the topic's list, and the topic released when unused.
 template <class Ent, class Unmatch>
@@ -335,14 +350,10 @@ class LocalWriter final : public ErasedWriter {
  public:
   LocalWriter(uint32_t domain, const TopicSpec& topic, const TypeOps& ops, const QosProfile& qos,
               std::shared_ptr<Notifier> notifier) {
-    check_qos("writer", topic, ops, qos);
-    static_cast<EndpointEnt&>(e_) = EndpointEnt{domain, topic, qos, ops, std::move(notifier)};
-    Bus& bus = Bus::instance();
-    std::lock_guard<std::mutex> lock(bus.mutex);
-    TopicEnt& t = bus.topic_for(domain, topic, "writer");
-    t.writers.push_back(&e_);
-    renew_lease(e_, Clock::now());
-    for (ReaderEnt* r : t.readers) connect(e_, *r);
+    join_topic(e_, "writer", domain, topic, ops, qos, std::move(notifier), &TopicEnt::writers, [this](TopicEnt& t) {
+      renew_lease(e_, Clock::now());
+      for (ReaderEnt* r : t.readers) connect(e_, *r);
+    });
   }
 
   ~LocalWriter() override {
@@ -448,13 +459,9 @@ class LocalReader final : public ErasedReader {
  public:
   LocalReader(uint32_t domain, const TopicSpec& topic, const TypeOps& ops, const QosProfile& qos,
               std::shared_ptr<Notifier> notifier) {
-    check_qos("reader", topic, ops, qos);
-    static_cast<EndpointEnt&>(e_) = EndpointEnt{domain, topic, qos, ops, std::move(notifier)};
-    Bus& bus = Bus::instance();
-    std::lock_guard<std::mutex> lock(bus.mutex);
-    TopicEnt& t = bus.topic_for(domain, topic, "reader");
-    t.readers.push_back(&e_);
-    for (WriterEnt* w : t.writers) connect(*w, e_);
+    join_topic(e_, "reader", domain, topic, ops, qos, std::move(notifier), &TopicEnt::readers, [this](TopicEnt& t) {
+      for (WriterEnt* w : t.writers) connect(*w, e_);
+    });
   }
 
   ~LocalReader() override {
