@@ -202,8 +202,8 @@ TEST(LockstepExecutor, EveryComponentHearsTheEndOfTheRunOnceWithWhatItsProcessWr
   EXPECT_EQ(r.end_reports[0].component, "producer");
   EXPECT_EQ(r.end_reports[0].report.log, std::vector<std::string>{"producer wrote " + std::to_string(frames)});
   EXPECT_TRUE(r.end_reports[1].report.log.empty());
-  ASSERT_NE(r.first_component_failure(), nullptr);
-  EXPECT_EQ(r.first_component_failure()->component, "producer");
+  EXPECT_EQ(r.end_reports[0].report.failure, "the producer's own check failed");
+  EXPECT_FALSE(r.end_reports[1].report.failure.has_value());
 }
 
 TEST(LockstepExecutor, AnAbortedRunStillCallsTheEndOfRunHookWithItsStatus) {
@@ -213,7 +213,7 @@ TEST(LockstepExecutor, AnAbortedRunStillCallsTheEndOfRunHookWithItsStatus) {
   ASSERT_EQ(r.status, rt::RunStatus::Aborted);
   EXPECT_EQ(p->calls, 1);
   EXPECT_EQ(p->status, rt::RunStatus::Aborted);
-  EXPECT_EQ(r.first_component_failure(), nullptr);
+  for (const auto& e : r.end_reports) EXPECT_FALSE(e.report.failure.has_value()) << e.component;
 }
 
 TEST(LockstepExecutor, AMemberInAnotherProcessMeansTheRunIsNotWholeHere) {

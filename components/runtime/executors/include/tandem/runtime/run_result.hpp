@@ -24,9 +24,6 @@ enum class RunStatus {
   Aborted,  // a member, the protocol or a timeout ended the run; RunResult::message names why
 };
 
-/// The process exit code of a run that ended with `s`: 0 done, 2 aborted.
-inline int exit_code_of(RunStatus s) { return s == RunStatus::Done ? 0 : 2; }
-
 struct MemberStatus {
   RosterMember member;
   int64_t last_completed_step = -2;  // -2 = never heard, -1 = ready
@@ -85,13 +82,8 @@ struct RunResult {
   /// What each local component reported at the end, in the order they were added.
   std::vector<ComponentEndReport> end_reports;
 
-  int exit_code() const { return exit_code_of(status); }
-  /// The first component failure of end_reports, if any.
-  const ComponentEndReport* first_component_failure() const {
-    for (const auto& r : end_reports)
-      if (r.report.failure) return &r;
-    return nullptr;
-  }
+  /// The process exit code of the run: 0 done, 2 aborted.
+  int exit_code() const { return status == RunStatus::Done ? 0 : 2; }
 };
 
 }  // namespace tandem::runtime
