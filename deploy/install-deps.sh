@@ -13,6 +13,7 @@ packages=(
   libxxhash-dev
   libddsc0debian openssl libssl-dev   # DDS Security: Cyclone's libdds_security_* plugins; the test PKI
   iproute2 procps nftables
+  gdb                         # the stacks of a hung run in the integration tests (tests/integration/lib.sh bounded)
   nodejs chromium
 )
 

@@ -7,7 +7,7 @@ tandem_add_gtest(test_executors
 
 tandem_add_gtest(test_components
   SOURCES test_scenario_errors.cpp test_deployment_errors.cpp test_track_file.cpp test_shells.cpp test_monitor.cpp test_campaign.cpp test_async_counts.cpp
-    test_run_plan.cpp test_data_dir.cpp
+    test_run_plan.cpp test_data_dir.cpp test_bounded_close.cpp
   LIBS tandem_app
   LABELS components
   TIMEOUT 300)

@@ -15,14 +15,16 @@ if [ "${SECURE:-0}" = 1 ]; then
   "$TANDEM" security init "$WORK/pki" --deploy "$SRC/deploy/$deploy" >/dev/null || fail "security init"
   secure_args=(--secure "$WORK/pki")
 fi
+# A run that has not ended after RUN_BOUND_S (default 600; a 20 s run takes 2-70 s on 2 cores,
+# 290 s at a load average of 24) is a hang: its stacks are printed and the test fails.
 run() {
   local runs_dir="$1"
   if [ "$how" = run ]; then
-    "$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --deploy "$SRC/deploy/$deploy" --dds "$dds" \
+    bounded "${RUN_BOUND_S:-600}" "$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --deploy "$SRC/deploy/$deploy" --dds "$dds" \
       --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress \
       --set "lockstep.coupling=$coupling" "${secure_args[@]}"
   else
-    "$TANDEM" launch "$SRC/deploy/$deploy" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" \
+    bounded "${RUN_BOUND_S:-600}" "$TANDEM" launch "$SRC/deploy/$deploy" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" \
       --domain "$DOMAIN" --duration-s "$duration" --runs-dir "$runs_dir" --name run --no-progress \
       --set "lockstep.coupling=$coupling" "${secure_args[@]}"
   fi

@@ -47,6 +47,41 @@ fail() {
   exit 1
 }
 
+# bounded SECONDS COMMAND...: runs COMMAND; if it has not ended after SECONDS, prints every
+# thread's backtrace of it and of every process below it (gdb attaches to each, when present),
+# kills them and returns 124. A hang then fails the test with the stacks that show where,
+# long before ctest's own timeout kills it without a word.
+bounded() {
+  local limit="$1" start pid
+  shift
+  "$@" &
+  pid=$!
+  start=$SECONDS
+  while kill -0 "$pid" 2>/dev/null; do
+    if ((SECONDS - start >= limit)); then
+      echo "HUNG: still running after $limit s: $*" >&2
+      local tree=("$pid") i=0
+      while ((i < ${#tree[@]})); do
+        local c
+        for c in $(pgrep -P "${tree[$i]}" || true); do tree+=("$c"); done
+        i=$((i + 1))
+      done
+      for c in "${tree[@]}"; do
+        echo "--- process $c: $(tr '\0' ' ' <"/proc/$c/cmdline" 2>/dev/null | cut -c1-200)" >&2
+        if command -v gdb >/dev/null; then
+          timeout 60 gdb -p "$c" -batch -nx -ex "set pagination off" -ex "thread apply all bt" 2>/dev/null |
+            grep -E '^(Thread |#)' >&2 || true
+        fi
+      done
+      for c in "${tree[@]}"; do kill -9 "$c" 2>/dev/null || true; done
+      wait "$pid" 2>/dev/null || true
+      return 124
+    fi
+    sleep 1
+  done
+  wait "$pid"
+}
+
 # compare_digests DIR_A DIR_B: every component's per-step digest stream must be identical.
 compare_digests() {
   local a="$1" b="$2" n=0

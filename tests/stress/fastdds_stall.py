@@ -3,7 +3,7 @@
 and reports what the stalled streams' writers and readers hold, from the wire.
 
   tests/stress/fastdds_stall.py [--runs 50] [--seconds 20] [--load 2] [--deploy per-component.json]
-                                [--dds fastdds] [--secure] [--stop-at-first] [--json FILE] [--tandem PATH]
+                                [--dds fastdds] [--secure] [--stop-at-first] [--stacks] [--json FILE] [--tandem PATH]
 
 Not a test (ctest does not run it): a tool to study the Fast DDS 2.9.1 reliable-stream stall
 (../shared/specs/fastdds-stall-notes.md, docs/known-limitations.md).
@@ -277,6 +277,16 @@ class SchedSampler:
                     "over_s": round(last[n][0] - first[n][0], 2)} for n in first if n in last}
 
 
+def thread_stacks(pid):
+    """Every thread's backtrace of a live process (gdb attaches and detaches; the process goes on)."""
+    try:
+        out = subprocess.run(["gdb", "-p", str(pid), "-batch", "-nx", "-ex", "set pagination off",
+                              "-ex", "thread apply all bt"], capture_output=True, text=True, timeout=60).stdout
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return f"gdb failed: {e}"
+    return [l for l in out.splitlines() if l.startswith(("Thread ", "#"))]
+
+
 def digest_sizes(run_dir):
     d = run_dir / "digests"
     return {p.name: p.stat().st_size for p in d.glob("*.u64")} if d.is_dir() else {}
@@ -324,6 +334,8 @@ def one_run(a, domain, work, i):
                 snap = {"silent_since_s": round(last_change - t0, 1),
                         "digest_steps": {k: v // 8 for k, v in sizes.items()},
                         "wire": cap.summary(SILENT_S) if cap and cap.sock else None}
+                if a.stacks:
+                    snap["stacks"] = {name: thread_stacks(pid) for pid, name in sched.children().items()}
         proc.wait()
     finally:
         for p in loads:
@@ -367,6 +379,8 @@ def main():
     ap.add_argument("--tandem", default=str(Path(os.environ.get("TANDEM_BUILD_DIR", REPO / "build")) / "components/app/tandem"))
     ap.add_argument("--stop-at-first", action="store_true", help="stop at the first stall")
     ap.add_argument("--no-capture", action="store_true")
+    ap.add_argument("--stacks", action="store_true",
+                    help="at a silence, every process's thread backtraces (needs gdb and ptrace rights)")
     ap.add_argument("--secure", action="store_true", help="secured runs (tandem security init for --deploy)")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()

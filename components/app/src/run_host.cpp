@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "async_counts.hpp"
+#include "bounded_close.hpp"
 #include "deployment.hpp"
 #include "progress_display.hpp"
 #include "run_plan.hpp"
@@ -34,6 +35,9 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+/// How long a finished run's teardown may take (it takes milliseconds unless the vendor hangs).
+constexpr std::chrono::seconds kTeardownBound{20};
 
 /// One write per line: the processes of a launch share stderr, and std::cerr writes each <<
 /// on its own, so pieces of lines of different processes would interleave.
@@ -276,7 +280,15 @@ int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& dep
        << result.final_digest;
   log_line(pfx, done.str());
   // Last, so that the human summary (the monitor's report) ends the process's log.
-  return finish_done_run(plan, deploy, result, pfx);
+  const int code = finish_done_run(plan, deploy, result, pfx);
+  close_bounded(std::string("the ") + transport::to_string(plan.vendor) + " participant", kTeardownBound, code,
+                [&](const std::string& warning) { log_line(pfx, warning); }, [&] {
+    exec.reset();
+    ignored_live_tracks.reset();
+    run_config_writer = {};
+    participant.reset();
+  });
+  return code;
 }
 
 }  // namespace
