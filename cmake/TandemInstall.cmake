@@ -6,8 +6,10 @@
 #   share/tandem/deploy     the shipped deployments
 #   share/tandem/components/<area>/core/params  the parameter files the scenarios name
 #   share/tandem/report     the report program with its npm packages (offline `tandem report`)
+#   include/tandem, lib/libtandem_*.a, lib/cmake/tandem  find_package(tandem) for outside
+#                           applications (cmake/TandemExport.cmake)
 # The installed tandem finds share/tandem from its own path (components/app/src/data_dir.hpp).
-# Tests, benchmarks, static libraries and headers are not installed.
+# Tests, benchmarks and the libraries of tandem's own components are not installed.
 include(GNUInstallDirs)
 # Installing (and packaging: cpack runs the install) needs only what is installed, built first
 # (deploy/package.sh builds the tandem target), not every test and benchmark of the tree.
@@ -43,6 +45,9 @@ install(DIRECTORY ${tandem_report_src}/src ${tandem_report_src}/node_modules DES
         USE_SOURCE_PERMISSIONS PATTERN .npmignore EXCLUDE)
 install(FILES ${tandem_report_src}/package.json ${tandem_report_src}/package-lock.json
         DESTINATION ${tandem_data_dest}/report)
+
+# The transport API and the vendor types for outside applications: find_package(tandem).
+include(${CMAKE_CURRENT_LIST_DIR}/TandemExport.cmake)
 
 # The Debian package of these rules (deploy/package.sh).
 include(${CMAKE_CURRENT_LIST_DIR}/TandemPackage.cmake)

@@ -2,15 +2,16 @@
 # Builds the Debian package tandem_<version>_amd64.deb (cmake/TandemPackage.cmake) and prints
 # its path.
 #   package.sh [OUTPUT_DIR]
-# Builds only the tandem target into build/ (TANDEM_BUILD_DIR overrides) with deploy/build.sh,
-# which also installs the report program's npm packages that the package carries, then runs
-# cpack there. The package is written to OUTPUT_DIR (default: the build directory).
+# Builds only the tandem target and the libraries find_package(tandem) exports
+# (tandem_exported) into build/ (TANDEM_BUILD_DIR overrides) with deploy/build.sh, which also
+# installs the report program's npm packages that the package carries, then runs cpack there.
+# The package is written to OUTPUT_DIR (default: the build directory).
 # Install it with: apt-get install ./tandem_<version>_amd64.deb
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TANDEM_BUILD_DIR:-$repo/build}"
 out="${1:-$build}"
-"$repo/deploy/build.sh" --target tandem
+"$repo/deploy/build.sh" --target tandem --target tandem_exported
 command -v dpkg-shlibdeps >/dev/null || { echo "package.sh: dpkg-shlibdeps is missing (apt-get install dpkg-dev)" >&2; exit 1; }
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"

@@ -13,4 +13,7 @@ add_custom_command(
 add_custom_target(tandem_msgs_gen DEPENDS ${msgs_hpp})
 add_library(tandem_msgs INTERFACE)
 add_dependencies(tandem_msgs tandem_msgs_gen)
-target_include_directories(tandem_msgs INTERFACE ${gen_dir})
+# Installed for outside applications (cmake/TandemExport.cmake): include/tandem/msg/messages.hpp.
+target_include_directories(tandem_msgs INTERFACE $<BUILD_INTERFACE:${gen_dir}> $<INSTALL_INTERFACE:include>)
+# The structs use defaulted comparison operators.
+target_compile_features(tandem_msgs INTERFACE cxx_std_20)

@@ -20,3 +20,11 @@ set_tests_properties(install.prefix_run PROPERTIES LABELS "install" TIMEOUT 600 
 add_test(NAME install.deb_three_hosts COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package.sh)
 set_tests_properties(install.deb_three_hosts PROPERTIES LABELS "install" TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
   ENVIRONMENT "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};CPACK_COMMAND=${CMAKE_CPACK_COMMAND};TANDEM_VENDORS=${install_vendors}")
+
+# An outside application (tests/install/find_package.sh): examples/obstacle_source and a check
+# of every installed header built with find_package(tandem) against a `cmake --install` prefix,
+# the checkout hidden; the example injects a track into the installed tandem's async run on
+# each vendor, whose summary names the detection of the example's source.
+add_test(NAME install.find_package_obstacle_source COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package.sh)
+set_tests_properties(install.find_package_obstacle_source PROPERTIES LABELS "install" TIMEOUT 600 RUN_SERIAL TRUE
+  ENVIRONMENT "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND};TANDEM_VENDORS=${install_vendors}")

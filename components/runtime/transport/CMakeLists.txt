@@ -1,6 +1,8 @@
 # The transport API (headers only, no vendor code) that components, executors and backends use.
 add_library(tandem_transport_api INTERFACE)
-target_include_directories(tandem_transport_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Installed for outside applications (cmake/TandemExport.cmake): include/tandem/transport.
+target_include_directories(tandem_transport_api INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:include>)
 target_link_libraries(tandem_transport_api INTERFACE tandem_msgs)
 
 # The DDS rules over QosProfile (qos_rules.hpp), on their own so that the backends that apply
@@ -38,11 +40,11 @@ add_library(tandem_transport STATIC
   ${tandem_runtime_gen}/embedded_resources.cpp)
 add_dependencies(tandem_transport tandem_transport_embed)
 target_include_directories(tandem_transport
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${tandem_runtime_gen}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${tandem_runtime_gen}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_transport
   PUBLIC tandem_transport_api tandem_transport_qos_rules
-  PRIVATE tinyxml2::tinyxml2 nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE tinyxml2::tinyxml2 $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> Threads::Threads)
 target_link_libraries(tandem_transport PRIVATE tandem_transport_local)
 if(TANDEM_WITH_FASTDDS)
   target_link_libraries(tandem_transport PRIVATE tandem_transport_fastdds)

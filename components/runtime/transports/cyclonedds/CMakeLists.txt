@@ -45,10 +45,11 @@ target_include_directories(tandem_transport_cyclonedds
     ${CMAKE_CURRENT_SOURCE_DIR}/src
     ${cyc_gen_dir}
     ${CMAKE_CURRENT_SOURCE_DIR}/../../transport/src)  # backends.hpp
-# tandem_cyclonedds_idl brings tandem_msgs.c (compiled here, once) and its include directory.
+# tandem_cyclonedds_idl brings tandem_msgs.c (compiled here, once) and its include directory;
+# the installed archive holds it, so the installed target does not name it.
 target_link_libraries(tandem_transport_cyclonedds
   PUBLIC tandem_transport_api CycloneDDS::ddsc
-  PRIVATE tandem_cyclonedds_idl)
+  PRIVATE $<BUILD_INTERFACE:tandem_cyclonedds_idl>)
 # Consumers (tandem_transport) see make_cyclonedds_participant in backends.hpp.
 target_compile_definitions(tandem_transport_cyclonedds PUBLIC TANDEM_HAVE_CYCLONEDDS)
 
