@@ -41,8 +41,12 @@ install(CODE "
   if(NOT IS_DIRECTORY \"${tandem_report_src}/node_modules\")
     message(FATAL_ERROR \"${tandem_report_src}/node_modules is missing: run 'npm ci' in ${tandem_report_src} (deploy/build.sh does) before installing\")
   endif()")
+# The packages' own modes are kept, bar the executable bit some ship on WebAssembly modules
+# (data that node loads; lintian: executable-not-elf-or-script); main.mjs is a node script.
 install(DIRECTORY ${tandem_report_src}/src ${tandem_report_src}/node_modules DESTINATION ${tandem_data_dest}/report
-        USE_SOURCE_PERMISSIONS PATTERN .npmignore EXCLUDE)
+        USE_SOURCE_PERMISSIONS PATTERN .npmignore EXCLUDE
+        PATTERN "*.wasm" PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
+        PATTERN "main.mjs" PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 install(FILES ${tandem_report_src}/package.json ${tandem_report_src}/package-lock.json
         DESTINATION ${tandem_data_dest}/report)
 

@@ -47,11 +47,12 @@ for dep in libfastrtps libddsc nodejs openssl; do
   [[ "$depends" == *"$dep"* ]] || fail "Depends names no $dep"
 done
 dpkg-deb --fsys-tarfile "$deb" | tar -t | sed 's|^\./|/|; s|/$||' | grep -v '^$' | sort -u >"$WORK/deb-paths.txt"
-# The program and its data, and find_package(tandem)'s headers, archives and package files.
-outside=$(grep -Ev '^/usr(/bin(/tandem)?|/share(/tandem(/.*)?|/doc(/tandem(/.*)?)?)?|/include(/tandem(/.*)?)?|/lib(/libtandem_[a-z_]+\.a|/cmake(/tandem(/.*)?)?)?)?$' \
+# The program, its data, documentation and manual page, and find_package(tandem)'s headers,
+# archives and package files.
+outside=$(grep -Ev '^/usr(/bin(/tandem)?|/share(/tandem(/.*)?|/doc(/tandem(/.*)?)?|/man(/man1(/tandem\.1\.gz)?)?)?|/include(/tandem(/.*)?)?|/lib(/libtandem_[a-z_]+\.a|/cmake(/tandem(/.*)?)?)?)?$' \
   "$WORK/deb-paths.txt" || true)
-[ -z "$outside" ] || fail "the package holds paths outside /usr/bin/tandem, /usr/share/tandem, /usr/include/tandem," \
-  "/usr/lib/libtandem_*.a and /usr/lib/cmake/tandem: $outside"
+[ -z "$outside" ] || fail "the package holds paths outside /usr/bin/tandem, /usr/share/tandem, /usr/share/doc/tandem," \
+  "/usr/share/man/man1/tandem.1.gz, /usr/include/tandem, /usr/lib/libtandem_*.a and /usr/lib/cmake/tandem: $outside"
 grep -qx /usr/lib/cmake/tandem/tandemConfig.cmake "$WORK/deb-paths.txt" || fail "the package holds no tandemConfig.cmake"
 while read -r p; do
   if [ -e "$p" ]; then echo "$p"; fi
