@@ -1,8 +1,9 @@
 // An outside obstacle source on tandem's transport API (find_package(tandem), CMakeLists.txt):
 // publishes one track of a declared external source on tandem/obstacle_tracks with the QoS the
 // topic table names, on either vendor, pinned to loopback like every tandem participant.
-//   obstacle_source VENDOR DOMAIN SOURCE_ID SECONDS X Y Z     (VENDOR: fastdds | cyclonedds)
-// Track 1 stays at (X, Y, Z) [m, world], written at 20 Hz for SECONDS, each valid for 0.5 s.
+//   obstacle_source VENDOR DOMAIN SOURCE_ID SECONDS X Y Z VX VY VZ   (VENDOR: fastdds | cyclonedds)
+// Track 1 starts at (X, Y, Z) [m, world] and moves at (VX, VY, VZ) [m/s]; written at 20 Hz for
+// SECONDS, each sample valid for 0.5 s.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,8 +17,8 @@
 namespace tt = tandem::transport;
 
 int main(int argc, char** argv) {
-  const auto vendor = argc == 8 ? tt::parse_vendor(argv[1]) : std::nullopt;
-  if (!vendor) return std::fprintf(stderr, "usage: %s fastdds|cyclonedds DOMAIN SOURCE_ID SECONDS X Y Z\n", argv[0]), 2;
+  const auto vendor = argc == 11 ? tt::parse_vendor(argv[1]) : std::nullopt;
+  if (!vendor) return std::fprintf(stderr, "usage: %s fastdds|cyclonedds DOMAIN SOURCE_ID SECONDS X Y Z VX VY VZ\n", argv[0]), 2;
   tt::ParticipantOptions options{.vendor = *vendor, .domain_id = static_cast<uint32_t>(std::atoi(argv[2])),
                                  .name = "obstacle-source"};
   auto participant = tt::make_participant(options);
@@ -29,12 +30,15 @@ int main(int argc, char** argv) {
   qos.partitions = topic.writer_partitions(set.source_id);
   auto writer = participant->create_writer<tandem::msg::ObstacleTrackSet>(topic.name, qos);
   set.tracks.push_back({.source_id = set.source_id, .track_id = 1,
-                        .p_world_m = {std::atof(argv[5]), std::atof(argv[6]), std::atof(argv[7])},
+                        .v_world_m_s = {std::atof(argv[8]), std::atof(argv[9]), std::atof(argv[10])},
                         .source = "obstacle-source"});
-  const int64_t end_ns = tt::realtime_ns() + static_cast<int64_t>(std::atof(argv[4]) * 1e9);
+  const tandem::msg::Vec3 p0{std::atof(argv[5]), std::atof(argv[6]), std::atof(argv[7])}, v = set.tracks[0].v_world_m_s;
+  const int64_t t0_ns = tt::realtime_ns(), end_ns = t0_ns + static_cast<int64_t>(std::atof(argv[4]) * 1e9);
   long written = 0;
-  for (int64_t now = tt::realtime_ns(); now < end_ns; now = tt::realtime_ns(), ++written) {
+  for (int64_t now = t0_ns; now < end_ns; now = tt::realtime_ns(), ++written) {
     auto& track = set.tracks[0];
+    const double t_s = static_cast<double>(now - t0_ns) * 1e-9;
+    track.p_world_m = {p0.x + v.x * t_s, p0.y + v.y * t_s, p0.z + v.z * t_s};
     track.stamp_ns = track.valid_from_ns = now;
     track.valid_until_ns = now + 500'000'000;
     writer.write(set);

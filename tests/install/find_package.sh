@@ -13,7 +13,7 @@
 #      object still needs every header it was made from, at the same place).
 #   3. On each vendor, the installed tandem runs scenarios/figure-eight-external.json
 #      asynchronously (external source 7 declared) while the example publishes a track of
-#      source 7 beside the formation on the same vendor; the run's summary must name a
+#      source 7 moving towards the formation on the same vendor; the run's summary must name a
 #      detection of source 7. Without the example's samples no track of source 7 exists.
 source "$(dirname "${BASH_SOURCE[0]}")/../integration/lib.sh"
 BUILD="${TANDEM_BINARY_DIR:?set by ctest}"
@@ -78,12 +78,14 @@ ls "$cwd"/check-build/types_* >/dev/null 2>&1 || fail "no types_<vendor> check w
 acquire_domain
 tandem="$prefix/bin/tandem" example="$cwd/check-build/example/obstacle_source"
 for dds in "${vendors[@]}"; do
-  # (6, 4, 2) is 2.7 m from the formation centre's start, inside the range where task 1's
-  # potential exceeds varsigma: detected as soon as a track arrives, however the formation flies.
-  isolated "$example" "$dds" "$DOMAIN" 7 8 6 4 2 >"$WORK/example-$dds.txt" 2>&1 &
+  # The track starts 6.1 m from the formation centre's start, outside the range where task 1's
+  # potential exceeds varsigma (3.7 m), and moves towards it at 1 m/s: it comes into range after
+  # about 2.4 s however the formation flies, when the monitor has had its track for seconds (a
+  # detection names the track nearest the formation at its first active sample).
+  isolated "$example" "$dds" "$DOMAIN" 7 9 6 8 1 0 -1 0 >"$WORK/example-$dds.txt" 2>&1 &
   PIDS+=($!)
   isolated "$tandem" run --scenario "$prefix/share/tandem/scenarios/figure-eight-external.json" --dds "$dds" --mode async \
-    --rtf 1 --domain "$DOMAIN" --duration-s 6 --runs-dir runs --name "ext-$dds" --no-progress >"$WORK/run-$dds.log" 2>&1 ||
+    --rtf 1 --domain "$DOMAIN" --duration-s 7 --runs-dir runs --name "ext-$dds" --no-progress >"$WORK/run-$dds.log" 2>&1 ||
     { tail -20 "$WORK/run-$dds.log"; fail "$dds: the installed tandem's async run failed"; }
   wait "${PIDS[-1]}" || { cat "$WORK/example-$dds.txt"; fail "$dds: the example failed"; }
   cat "$WORK/example-$dds.txt"
