@@ -4,8 +4,9 @@
 #   2. With the source and build trees hidden (tests/install/hide_checkout.sh) and from a
 #      directory outside both, an outside CMake project configures with CMAKE_PREFIX_PATH=<prefix>
 #      only and builds:
-#      - a copy of examples/obstacle_source (the example's own sources and CMakeLists.txt with its
-#        find_package(tandem CONFIG), as a subdirectory; nothing else of tandem);
+#      - copies of examples/obstacle_source and examples/state_reader (each example's own sources
+#        and CMakeLists.txt with its find_package(tandem CONFIG), as subdirectories; nothing else
+#        of tandem);
 #      - every installed header of include/tandem/{msg,transport} in one translation unit linked
 #        to tandem::transport, and each vendor's types header linked to tandem::types_<vendor>;
 #        the programs then run. A header that includes anything not installed fails.
@@ -15,6 +16,9 @@
 #      asynchronously (external source 7 declared) while the example publishes a track of
 #      source 7 moving towards the formation on the same vendor; the run's summary must name a
 #      detection of source 7. Without the example's samples no track of source 7 exists.
+#      Meanwhile two state_readers read tandem/vehicle_state: the one in the partitions tandem's
+#      readers use ("", "vehicle-*") must get samples from both vehicles' writers, the one in the
+#      default partition only none (vehicle i writes in "vehicle-<i>").
 source "$(dirname "${BASH_SOURCE[0]}")/../integration/lib.sh"
 BUILD="${TANDEM_BINARY_DIR:?set by ctest}"
 CMAKE="${CMAKE_COMMAND:?set by ctest}"
@@ -26,6 +30,7 @@ ms_since() { echo $((($(date +%s%N) - $1) / 1000000)); }
 "$CMAKE" --install "$BUILD" --prefix "$prefix" >"$WORK/install.log" 2>&1 || { tail -20 "$WORK/install.log"; fail "cmake --install failed"; }
 [ -f "$prefix/lib/cmake/tandem/tandemConfig.cmake" ] || fail "no lib/cmake/tandem/tandemConfig.cmake in the prefix"
 cp -r "$SRC/examples/obstacle_source" "$cwd/example-src"
+cp -r "$SRC/examples/state_reader" "$cwd/reader-src"
 
 # The check project: every installed API header, then each vendor's types.
 check="$cwd/check-src"
@@ -38,6 +43,7 @@ echo 'int main() { return tandem::transport::available_vendors().empty() ? 1 : 0
   echo 'project(tandem_installed_check LANGUAGES C CXX)'
   echo 'find_package(tandem CONFIG REQUIRED COMPONENTS transport msgs)'
   echo 'add_subdirectory(../example-src example)'
+  echo 'add_subdirectory(../reader-src state_reader)'
   echo 'add_executable(all_headers all_headers.cpp)'
   echo 'target_link_libraries(all_headers PRIVATE tandem::transport)'
 } >"$check/CMakeLists.txt"
@@ -76,19 +82,30 @@ done
 ls "$cwd"/check-build/types_* >/dev/null 2>&1 || fail "no types_<vendor> check was built"
 
 acquire_domain
-tandem="$prefix/bin/tandem" example="$cwd/check-build/example/obstacle_source"
+tandem="$prefix/bin/tandem" example="$cwd/check-build/example/obstacle_source" reader="$cwd/check-build/state_reader/state_reader"
 for dds in "${vendors[@]}"; do
   # The track starts 6.1 m from the formation centre's start, outside the range where task 1's
   # potential exceeds varsigma (3.7 m), and moves towards it at 1 m/s: it comes into range after
   # about 2.4 s however the formation flies, when the monitor has had its track for seconds (a
   # detection names the track nearest the formation at its first active sample).
   isolated "$example" "$dds" "$DOMAIN" 7 9 6 8 1 0 -1 0 >"$WORK/example-$dds.txt" 2>&1 &
-  PIDS+=($!)
+  example_pid=$!
+  isolated "$reader" "$dds" "$DOMAIN" 6 >"$WORK/reader-$dds.txt" 2>&1 &
+  reader_pid=$!
+  isolated "$reader" "$dds" "$DOMAIN" 6 default-partition >"$WORK/reader-default-$dds.txt" 2>&1 &
+  reader_default_pid=$!
+  PIDS+=("$example_pid" "$reader_pid" "$reader_default_pid")
   isolated "$tandem" run --scenario "$prefix/share/tandem/scenarios/figure-eight-external.json" --dds "$dds" --mode async \
     --rtf 1 --domain "$DOMAIN" --duration-s 7 --runs-dir runs --name "ext-$dds" --no-progress >"$WORK/run-$dds.log" 2>&1 ||
     { tail -20 "$WORK/run-$dds.log"; fail "$dds: the installed tandem's async run failed"; }
-  wait "${PIDS[-1]}" || { cat "$WORK/example-$dds.txt"; fail "$dds: the example failed"; }
-  cat "$WORK/example-$dds.txt"
+  wait "$example_pid" || { cat "$WORK/example-$dds.txt"; fail "$dds: the example failed"; }
+  wait "$reader_pid" || { cat "$WORK/reader-$dds.txt"; fail "$dds: the state reader failed"; }
+  wait "$reader_default_pid" || { cat "$WORK/reader-default-$dds.txt"; fail "$dds: the default-partition state reader failed"; }
+  cat "$WORK/example-$dds.txt" "$WORK/reader-$dds.txt" "$WORK/reader-default-$dds.txt"
+  grep -Eq '^state-reader \("", vehicle-\*\): [1-9][0-9]* samples from 2 writers$' "$WORK/reader-$dds.txt" ||
+    fail "$dds: the reader in the vehicle partitions did not get both vehicles' states"
+  grep -q '^state-reader (default partition): 0 samples from 0 writers$' "$WORK/reader-default-$dds.txt" ||
+    fail "$dds: the reader in the default partition saw vehicle states"
   python3 - "$cwd/runs/ext-$dds/summary.json" "$dds" <<'PY' || fail "$dds: check"
 import json, sys
 s = json.load(open(sys.argv[1]))
