@@ -68,7 +68,7 @@ double run_once(const scenario::Scenario& sc, uint64_t steps, double* wall_s) {
   const helicopter::Environment env{sc.air_density_kg_m3, sc.gravity_m_s2, Eigen::Vector3d::Zero()};
   const helicopter::AdaptationGains gains =
       helicopter::adaptation_gains_from_json(eff.at("helicopter").at("adaptation_gains"), "floor");
-  const helicopter::Feedforward ff = helicopter::feedforward_from_trim(helicopter::solve_trim(hp, env), env.g_m_s2);
+  const helicopter::Feedforward ff = helicopter::feedforward_from_trim(helicopter::solve_trim(hp, env), env);
   nlohmann::json cable_block = eff.at("cable");
   cable_block["gravity_m_s2"] = sc.gravity_m_s2;
   cable_block["air_density_kg_m3"] = sc.air_density_kg_m3;

@@ -51,7 +51,7 @@ const TrimResult& hover() {
 const std::vector<Sample>& recorded() {
   static const std::vector<Sample> rec = [] {
     std::vector<Sample> r;
-    AdaptationStage ad(params(), gains(), feedforward_from_trim(hover(), kEnv.g_m_s2));
+    AdaptationStage ad(params(), gains(), feedforward_from_trim(hover(), kEnv));
     State s = hover().state;
     ServoInputs u = hover().inputs;
     for (int64_t k = 0; k < 5000; ++k) {
@@ -103,7 +103,7 @@ BENCHMARK(BM_ModelStepWithHook);
 
 /// Closed loop as a shell runs it: each iteration is one 1 ms step, the adaptation on even steps.
 void BM_ModelPlusAdaptationEveryOtherStep(benchmark::State& st) {
-  AdaptationStage ad(params(), gains(), feedforward_from_trim(hover(), kEnv.g_m_s2));
+  AdaptationStage ad(params(), gains(), feedforward_from_trim(hover(), kEnv));
   State s = hover().state;
   ServoInputs u = hover().inputs;
   int64_t k = 0;
@@ -125,7 +125,7 @@ BENCHMARK(BM_ModelPlusAdaptationEveryOtherStep);
 /// microseconds per step of each and their ratio.
 void BM_SideBySide(benchmark::State& st) {
   const std::vector<Sample>& rec = recorded();
-  AdaptationStage ad(params(), gains(), feedforward_from_trim(hover(), kEnv.g_m_s2));
+  AdaptationStage ad(params(), gains(), feedforward_from_trim(hover(), kEnv));
   double t_model = 0, t_both = 0;
   int64_t n = 0;
   using clock = std::chrono::steady_clock;

@@ -91,7 +91,7 @@ struct ClosedLoop {
   }
 };
 
-inline Feedforward ff_hover(const Environment& env) { return feedforward_from_trim(solve_trim(params(), env, {}), env.g_m_s2); }
+inline Feedforward ff_hover(const Environment& env) { return feedforward_from_trim(solve_trim(params(), env, {}), env); }
 
 /// Reduced hover state for linear analysis (T6): [u v w p q r phi theta psi a1 b1 Omega],
 /// servos at rest (their outputs equal the trim commands), throttle fixed.

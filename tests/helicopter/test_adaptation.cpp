@@ -15,7 +15,7 @@ namespace {
 struct Fixture {
   Environment env = project_env();
   TrimResult trim = solve_trim(params(), env);
-  Feedforward ff = feedforward_from_trim(trim, env.g_m_s2);
+  Feedforward ff = feedforward_from_trim(trim, env);
   Outputs hover_at(double psi) const {
     TrimRequest rq;
     rq.psi_world_rad = psi;

@@ -164,6 +164,8 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
   EXPECT_EQ(g.Kir, 0.25);
   EXPECT_EQ(g.k_ct_1_rad, 3.7);
   EXPECT_NEAR(g.att_max_rad, 25 * kDeg, 1e-15);
+  EXPECT_TRUE(g.authority_bound);  // docs/strong-wind.md
+  EXPECT_EQ(g.thrust_reserve, 0.15);
   EXPECT_TRUE(g.load_ff_enabled);
   EXPECT_EQ(g.load_ff_gain, 1.0);
   EXPECT_EQ(g.load_ff_filter_time_constant_s, 0.2);
@@ -183,6 +185,12 @@ TEST(HeliParams, AdaptationGainsFileAndValidation) {
   j = base;
   j["governor"].erase("Kgi_1_rad");
   EXPECT_NE(gains_error_of(j).find("$.governor.Kgi_1_rad: missing"), std::string::npos) << gains_error_of(j);
+  for (const char* key : {"authority_bound", "thrust_reserve"}) {
+    j = base;
+    j["velocity"].erase(key);
+    EXPECT_NE(gains_error_of(j).find("gains.json: $.velocity." + std::string(key) + ": missing"), std::string::npos)
+        << gains_error_of(j);
+  }
   j = base;
   j["velocity"]["att_max_deg"] = 90;
   EXPECT_NE(gains_error_of(j).find("gains.json: $.velocity.att_max_deg: value 90.0 is outside [1.0, 60.0]"), std::string::npos)

@@ -6,7 +6,8 @@ tandem_add_core(tandem_helicopter_core
   src/inflow.cpp
   src/model.cpp
   src/trim.cpp
-  src/adaptation.cpp)
+  src/adaptation.cpp
+  src/authority.cpp)
 target_link_libraries(tandem_helicopter_core PUBLIC tandem_common)
 # Where the shipped default parameter files live (tests and shells read them from here).
 target_compile_definitions(tandem_helicopter_core PUBLIC

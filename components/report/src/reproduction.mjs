@@ -114,7 +114,7 @@ export function reproductionRows(m, campaign, kinematic = null) {
     row("time to recover after the wind is removed (this report's own measure)", "an oscillation, then recovery (Fig. 8)",
       we.recovery_s === null ? "not recovered" : `back within ${f(we.recovery_limit_m, 3)} m (1.5 x calm RMS, at least 0.1 m) for 5 s after ${f(we.recovery_s, 1)} s; peak ${f(we.peak_after_removal_m, 3)} m`,
       "<= 15 s", we.recovery_s !== null && we.recovery_s <= 15,
-      we.recovery_s === null ? "the error stays above 1.5 x the calm RMS" : we.recovery_s > 15 ? `recovered, but only after ${f(we.recovery_s, 1)} s: the payload drifts back slowly (task 3 in Fig. 8)` : "");
+      we.recovery_s === null ? "the error stays above 1.5 x the calm RMS" : we.recovery_s > 15 ? `recovered, but only after ${f(we.recovery_s, 1)} s: the payload's pendulum swing left by the gust is barely damped (the scenario runs without the A_l swing feed-forward of eq. (5), which makes the figure-eight diverge, and task 3 acts on the position only); neither task 3's gain, nor the velocity integral, nor the disturbance observer's memory sets the time (docs/strong-wind.md)` : "");
   }
 
   // Velocities (Fig. 10): summary.json fidelity.velocity_tracking_rms.
@@ -136,7 +136,10 @@ export function reproductionRows(m, campaign, kinematic = null) {
         s.knee_km_h === null ? `no knee up to ${Math.max(...campaign.runs.map((r) => r.wind_km_h))} km/h` : `${f(s.knee_km_h, 1)} km/h (calm RMS ${f(s.calm_rms_m, 3)} m)`,
         s.payload_mass_kg > 1.5 ? "knee >= 50 km/h" : "knee within +/- 10 km/h of 40",
         s.payload_mass_kg > 1.5 ? s.knee_km_h === null || s.knee_km_h >= 50 : s.knee_km_h !== null && Math.abs(s.knee_km_h - 40) <= 10,
-        `${s.knee_note}; above it: ${campaign.runs.filter((r) => r.series === s.label && r.ok && s.knee_km_h !== null && r.wind_km_h > s.knee_km_h).slice(0, 2).map((r) => `${f(r.tracking_rms_after_20_s_m, 1)} m at ${f(r.wind_km_h, 0)} km/h`).join(", ") || "no run"} (campaign ${campaign.campaign}, docs/wind-sweep.md)`);
+        `${s.knee_note}; above it: ${campaign.runs.filter((r) => r.series === s.label && r.ok && s.knee_km_h !== null && r.wind_km_h > s.knee_km_h).slice(0, 2).map((r) => `${f(r.tracking_rms_after_20_s_m, 1)} m at ${f(r.wind_km_h, 0)} km/h`).join(", ") || "no run"} (campaign ${campaign.campaign}, docs/wind-sweep.md)` +
+        (s.payload_mass_kg > 1.5 && s.knee_km_h !== null && s.knee_km_h < 50
+          ? "; the weight does not lessen the cable's drag on the upwind vehicle, and near 50 km/h with the formation along the wind that vehicle needs nearly all of the X-Cell's engine power and collective to hold station, beyond about 52 km/h more than it has (trim table, docs/strong-wind.md)"
+          : ""));
     }
   }
   return rows;

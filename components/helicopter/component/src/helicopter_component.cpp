@@ -34,7 +34,7 @@ class HelicopterComponent final : public runtime::Component {
         params_(config_.vehicle),
         env_{config_.air_density_kg_m3, config_.gravity_m_s2, Eigen::Vector3d::Zero()},
         adaptation_(params_, config_.adaptation_gains,
-                    helicopter::feedforward_from_trim(helicopter::solve_trim(params_, env_), env_.g_m_s2)) {
+                    helicopter::feedforward_from_trim(helicopter::solve_trim(params_, env_), env_)) {
     if (vehicle_id_ != 1 && vehicle_id_ != 2)
       throw runtime::RunError("component " + ctx.name + ": settings.vehicle_id must be 1 or 2");
     hook_.attached = true;

@@ -42,6 +42,8 @@ AdaptationGains read_adaptation_gains(config::JsonReader& root) {
     k.Kvi_1_s2 = s.number_in("Kvi_1_s2", 0, 20);
     k.a_max_m_s2 = s.number_in("a_max_m_s2", 0.1, 20);
     k.att_max_rad = s.number_in("att_max_deg", 1, 60) * kPi / 180.0;
+    k.authority_bound = s.boolean("authority_bound");
+    k.thrust_reserve = s.number_in("thrust_reserve", 0, 0.9);
     s.done();
   }
   detail::read_numbers(root, "vertical",
@@ -106,7 +108,7 @@ AdaptationGains adaptation_gains_from_json(const nlohmann::json& j, const std::s
   });
 }
 
-Feedforward feedforward_from_trim(const TrimResult& t, double g_m_s2) {
+Feedforward feedforward_from_trim(const TrimResult& t, const Environment& env) {
   Feedforward f;
   f.d_col0_rad = t.inputs.d_col_rad;
   f.d_lat0_rad = t.inputs.d_lat_rad;
@@ -114,12 +116,18 @@ Feedforward feedforward_from_trim(const TrimResult& t, double g_m_s2) {
   f.d_r0_rad = t.inputs.d_r_cmd_rad;
   f.d_t0 = t.inputs.d_t;
   f.phi0_rad = t.phi_rad;
-  f.g_m_s2 = g_m_s2;
+  f.g_m_s2 = env.g_m_s2;
+  f.rho_kg_m3 = env.rho_kg_m3;
   return f;
 }
 
 AdaptationStage::AdaptationStage(const Params& plant, const AdaptationGains& gains, const Feedforward& ff)
-    : plant_(plant), k_(gains), ff_(ff), Omega_c_rad_s_(gains.Omega_c_rad_s) {
+    : plant_(plant),
+      k_(gains),
+      ff_(ff),
+      authority_(thrust_authority(plant, Environment{ff.rho_kg_m3, ff.g_m_s2, Eigen::Vector3d::Zero()}, 0.0,
+                                  gains.thrust_reserve)),
+      Omega_c_rad_s_(gains.Omega_c_rad_s) {
   reset();
 }
 
@@ -283,6 +291,7 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
     // Parked: flat pitch, no cyclic, tail feed-forward for the flat-pitch torque, governor on.
     I_up_ = 0.0;
     dob_primed_ = false;  // the observer restarts at lift-off
+    diag_ = AdaptationDiagnostics{};
     ServoInputs out;
     out.d_col_rad = clampd(k_.d_col_landed_rad, -plant_.d_col_max_rad, plant_.d_col_max_rad);
     const double e_O = Omega_c_rad_s_ - y.rotor_speed_rad_s;
@@ -307,24 +316,49 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
   // the heading frame would point the wrong way after a turn and have to rebuild. Its
   // heading-frame components enter the PI, so the loop is unchanged at constant heading.
   const double I_f = c * I_x_ + s * I_y_, I_l = -s * I_x_ + c * I_y_;
-  const double a_f_u = k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f + a_ff_f;
-  const double a_f = clampd(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2);
+  // The clamps: Section 8.3's a_max on the whole sum and att_max on the attitude, or with the
+  // authority bound (AdaptationGains) a_max on the PI alone and the rotor's authority for the
+  // measured vertical load on the sum and the attitude.
+  double a_sum_max = k_.a_max_m_s2, att_max = k_.att_max_rad;
+  if (k_.authority_bound) {
+    const ThrustAuthority au = authority_for_vertical(authority_, plant_.m_kg, plant_.m_kg * g_tilt);
+    a_sum_max = au.a_horizontal_max_m_s2;
+    att_max = au.tilt_max_rad;
+  }
+  const auto pi_part = [&](double pi_u, int& sat) {
+    if (!k_.authority_bound) {
+      sat = 0;
+      return pi_u;
+    }
+    sat = sat_of(pi_u, -k_.a_max_m_s2, k_.a_max_m_s2);
+    return clampd(pi_u, -k_.a_max_m_s2, k_.a_max_m_s2);
+  };
+  int sat_pi_f = 0, sat_pi_l = 0;
+  const double a_f_u = pi_part(k_.Kv_1_s * e_f + k_.Kvi_1_s2 * I_f, sat_pi_f) + a_ff_f;
+  const double a_f = clampd(a_f_u, -a_sum_max, a_sum_max);
   const double theta_d_u = -std::atan(a_f / g_tilt) + dtheta_flap;
-  const double theta_d = clampd(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
-  // a positive forward error raises a_f and lowers theta_d: "high" means a_f clamped high or
-  // theta_d clamped low.
-  const int sat_f = sat_of(a_f_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(theta_d_u, -k_.att_max_rad, k_.att_max_rad);
-  const double a_l_u = k_.Kv_1_s * e_l + k_.Kvi_1_s2 * I_l + a_ff_l;
-  const double a_l = clampd(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2);
+  const double theta_d = clampd(theta_d_u, -att_max, att_max);
+  // a positive forward error raises a_f and lowers theta_d: "high" means a_f (or the PI part)
+  // clamped high or theta_d clamped low.
+  const int sat_sum_f = sat_pi_f != 0 ? sat_pi_f : sat_of(a_f_u, -a_sum_max, a_sum_max);
+  const int sat_f = sat_sum_f - sat_of(theta_d_u, -att_max, att_max);
+  const double a_l_u = pi_part(k_.Kv_1_s * e_l + k_.Kvi_1_s2 * I_l, sat_pi_l) + a_ff_l;
+  const double a_l = clampd(a_l_u, -a_sum_max, a_sum_max);
   const double phi_d_u = std::atan(-a_l / g_tilt) + ff_.phi0_rad + dphi_flap;
-  const double phi_d = clampd(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
-  const int sat_l = sat_of(a_l_u, -k_.a_max_m_s2, k_.a_max_m_s2) - sat_of(phi_d_u, -k_.att_max_rad, k_.att_max_rad);
+  const double phi_d = clampd(phi_d_u, -att_max, att_max);
+  const int sat_sum_l = sat_pi_l != 0 ? sat_pi_l : sat_of(a_l_u, -a_sum_max, a_sum_max);
+  const int sat_l = sat_sum_l - sat_of(phi_d_u, -att_max, att_max);
+  diag_ = AdaptationDiagnostics{a_f_u, a_l_u, a_f, a_l, a_sum_max, theta_d_u, phi_d_u, att_max,
+                                sat_pi_f != 0 || sat_pi_l != 0,
+                                a_f != a_f_u || a_l != a_l_u,
+                                theta_d != theta_d_u || phi_d != phi_d_u};
 
   // 2. Climb rate PI (+ the load feed-forward) -> collective.
   const double a_up = k_.Kz_1_s * e_up + k_.Kzi_1_s2 * I_up_ + a_ff_world.z();
   const double cosprod = std::fmax(std::cos(phi) * std::cos(theta), k_.cos_floor);
   const double d_col_u = ff_.d_col0_rad + a_up / (k_.Z_col_m_s2_rad * cosprod);
   const double d_col = clampd(d_col_u, -plant_.d_col_max_rad, plant_.d_col_max_rad);
+  diag_.collective_clamped = d_col != d_col_u;
 
   // 3. Attitude P with the yaw-rate kinematic feed-forward.
   const double p_d = clampd(k_.Kphi_1_s * (phi_d - phi) - psi_dot_N * std::sin(theta), -k_.rate_max_rad_s, k_.rate_max_rad_s);
@@ -348,10 +382,13 @@ ServoInputs AdaptationStage::update(const VelocityCommand& cmd, const Outputs& y
   out.d_lon_rad = clampd(d_lon_u, -plant_.d_lon_max_rad, plant_.d_lon_max_rad);
   out.d_r_cmd_rad = clampd(d_r_u, -plant_.d_r_cmd_max_rad, plant_.d_r_cmd_max_rad);
   out.d_t = clampd(d_t_u, 0.0, 1.0);
+  diag_.cyclic_clamped = out.d_lat_rad != d_lat_u || out.d_lon_rad != d_lon_u;
+  diag_.throttle_clamped = out.d_t != d_t_u;
 
   // Disturbance observer update (after the outputs, like the integrators). On the skids the
   // ground carries the vehicle: the observer restarts from the measured velocity.
   if (k_.dob_enabled) update_observer(y, Eigen::Vector2d(c * a_f - s * a_l, s * a_f + c * a_l), hold);
+  diag_.dob_clamped = k_.dob_enabled && (std::fabs(dob_d_.x()) >= k_.dob_a_max_m_s2 || std::fabs(dob_d_.y()) >= k_.dob_a_max_m_s2);
 
   // Integrator updates (after the outputs: forward Euler), with anti-windup (8.5).
   if (!hold) {

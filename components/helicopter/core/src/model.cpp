@@ -29,18 +29,6 @@ double interp(const std::vector<double>& xs, const std::vector<double>& ys, doub
   return ys[i - 1] + t * (ys[i] - ys[i - 1]);
 }
 
-InflowConstants inflow_constants(const Params& p) {
-  InflowConstants c;
-  c.a_sigma = p.a_mr_1_rad * p.sigma();
-  c.eta_w = p.eta_w;
-  c.C_T_max = p.C_T_max;
-  c.eps_lambda = p.eps_lambda;
-  c.relaxation = p.relaxation_f_j;
-  c.tolerance = p.inflow_tolerance;
-  c.max_iterations = p.inflow_max_iterations;
-  c.bisection_halvings = p.bisection_halvings;
-  return c;
-}
 
 Eigen::Vector3d contact_point_frd(const Params& p, int i) { return flip_yz(p.ground.contact_points_body_flu_m[i]); }
 
@@ -71,6 +59,19 @@ void skid_normal_total(const Params& p, const StateVector& x, double& total_N, b
   }
 }
 }  // namespace
+
+InflowConstants inflow_constants(const Params& p) {
+  InflowConstants c;
+  c.a_sigma = p.a_mr_1_rad * p.sigma();
+  c.eta_w = p.eta_w;
+  c.C_T_max = p.C_T_max;
+  c.eps_lambda = p.eps_lambda;
+  c.relaxation = p.relaxation_f_j;
+  c.tolerance = p.inflow_tolerance;
+  c.max_iterations = p.inflow_max_iterations;
+  c.bisection_halvings = p.bisection_halvings;
+  return c;
+}
 
 // --------------------------------------------------------------------------------------------
 std::vector<double> State::to_vector() const {

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "tandem/helicopter/authority.hpp"
 #include "tandem/helicopter/model.hpp"
 #include "tandem/helicopter/trim.hpp"
 
@@ -34,6 +35,19 @@ namespace tandem::helicopter {
 struct AdaptationGains {
   double controller_period_s = 0.002;
   double Kv_1_s = 0, Kvi_1_s2 = 0, a_max_m_s2 = 0, att_max_rad = 0;
+  // Authority bound (project choice, docs/strong-wind.md). Off: Section 8.3 as printed, the sum
+  // of the PI and every feed-forward clamped to +/- a_max and the attitude to +/- att_max. On:
+  // a_max and att_max clamp the velocity PI's own output (the feedback keeps the spec's
+  // aggressiveness), and the total with the feed-forwards (measured load, disturbance
+  // observer, command rate) is clamped per axis to the horizontal acceleration the rotor can
+  // give with (1 - thrust_reserve) of its maximum thrust while carrying the vehicle and the
+  // load's measured pull, and the attitude to that thrust's tilt (authority.hpp). Why: the
+  // spec's 4 m/s^2 and 25 deg are starting gains for hover to ~10 m/s; holding station in a
+  // 40-50 km/h wind with the cable's drag needs 4.5-6.2 m/s^2 and 24-31 deg on the upwind
+  // vehicle (the trim table of docs/strong-wind.md), which the X-Cell can give (trim feasible,
+  // below 2000 W up to about 52 km/h) but the clamps did not allow.
+  bool authority_bound = false;
+  double thrust_reserve = 0.15;
   double Kz_1_s = 0, Kzi_1_s2 = 0, Z_col_m_s2_rad = 0, cos_floor = 0.5;
   double Kphi_1_s = 0, Ktheta_1_s = 0, rate_max_rad_s = 0, r_max_rad_s = 0;
   double Kpp = 0, Kip = 0, Kpq = 0, Kiq = 0, Kpr = 0, Kir = 0, k_cr = 0;
@@ -85,9 +99,26 @@ struct Feedforward {
   double d_col0_rad = 0, d_lat0_rad = 0, d_lon0_rad = 0, d_r0_rad = 0, d_t0 = 0;
   double phi0_rad = 0;  // hover trim roll, FRD (right side down positive)
   double g_m_s2 = 9.7917;
+  double rho_kg_m3 = 1.151;  // air density of the environment (the authority bound's thrust)
 };
-/// From a hover trim (Section 7.2 / 7.3 values); d_lon0 = 0 as the spec prescribes.
-Feedforward feedforward_from_trim(const TrimResult& hover_trim, double g_m_s2);
+/// From a hover trim (Section 7.2 / 7.3 values) in the environment it was solved in (g, rho);
+/// d_lon0 = 0 as the spec prescribes.
+Feedforward feedforward_from_trim(const TrimResult& hover_trim, const Environment& env);
+
+/// What the last update() clamped (for analysis: docs/strong-wind.md; not part of the state or
+/// of the digest). Accelerations in the heading frame (forward, left), m/s^2; attitudes FRD, rad.
+struct AdaptationDiagnostics {
+  double a_f_unclamped = 0, a_l_unclamped = 0;  // PI (clamped alone with the authority bound) + feed-forwards
+  double a_f = 0, a_l = 0;                      // after the clamp of the sum
+  double a_sum_max = 0;                         // that clamp: a_max, or the authority's bound
+  double theta_d_unclamped = 0, phi_d_unclamped = 0;
+  double att_max_rad = 0;                       // the attitude clamp in force
+  bool pi_clamped = false;                      // authority bound on: the PI part hit +/- a_max
+  bool acceleration_clamped = false;            // the sum hit a_sum_max
+  bool attitude_clamped = false;                // theta_d or phi_d hit att_max
+  bool collective_clamped = false, cyclic_clamped = false, throttle_clamped = false;
+  bool dob_clamped = false;                     // the disturbance observer's estimate at its clamp
+};
 
 /// World-frame command of the 60 Hz kinematic controller.
 struct VelocityCommand {
@@ -122,6 +153,8 @@ class AdaptationStage {
   const Eigen::Vector3d& filtered_load_force_world_n() const { return F_lp_; }
   /// The disturbance observer's estimate (W, x and y, m/s^2), as of the last update.
   const Eigen::Vector2d& disturbance_estimate_world_m_s2() const { return dob_d_; }
+  /// What the last update clamped (landed mode: all false).
+  const AdaptationDiagnostics& diagnostics() const { return diag_; }
   /// True if the last update ran in landed mode.
   bool landed() const { return landed_; }
 
@@ -129,6 +162,7 @@ class AdaptationStage {
   Params plant_;
   AdaptationGains k_;
   Feedforward ff_;
+  ThrustAuthority authority_;  // usable thrust of the authority bound (its vertical part per sample)
   double Omega_c_rad_s_;
   void update_observer(const Outputs& y, const Eigen::Vector2d& a_cmd_w, bool hold);
   void integrate_horizontal(double c, double s, double e_f, double e_l, double dt, int sat_f, int sat_l);
@@ -143,6 +177,7 @@ class AdaptationStage {
   bool dob_primed_ = false;
   bool v_cmd_lp_primed_ = false;
   ServoInputs last_;
+  AdaptationDiagnostics diag_;
   bool landed_ = false;
 };
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tandem/common/hook_spring.hpp"
+#include "tandem/helicopter/inflow.hpp"
 #include "tandem/helicopter/params.hpp"
 
 namespace tandem::helicopter {
@@ -73,6 +74,9 @@ struct Environment {
   double g_m_s2 = 9.7917;
   Eigen::Vector3d wind_world_m_s = Eigen::Vector3d::Zero();  // W (NWU), held over the step
 };
+
+/// The main-rotor inflow constants of a parameter set (Section 3.2), as the model uses them.
+InflowConstants inflow_constants(const Params& prm);
 
 /// The cable's node 1 as exchanged at the start of the step, and the hook-spring law's
 /// parameters. Not attached: no load force at all.

@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Figures of docs/strong-wind.md from a run's timeseries.csv (the monitor's 60 Hz samples).
+
+  recovery RUN_DIR...   the report's recovery measure after the figure-eight's gust (analysis.mjs:
+                        from the wind's removal until the payload error |err| is back within
+                        max(1.5 x calm RMS before the wind, 0.1 m) and stays there 5 s), the peak
+                        in the 10 s after, and the tracking RMS after 20 s.
+  tracking RUN_DIR...   commanded against achieved velocity per vehicle (RMS of the difference and
+                        the largest |error| in x, y), the tracking RMS after 20 s, and the share of
+                        samples with |err| > 2 m.
+"""
+import csv
+import math
+import sys
+
+
+def load(run_dir):
+    with open(f"{run_dir}/timeseries.csv") as f:
+        rows = list(csv.DictReader(f))
+    return [{k: float(v) for k, v in r.items()} for r in rows]
+
+
+def err_norm(r):
+    return math.sqrt(r["err_x_m"] ** 2 + r["err_y_m"] ** 2 + r["err_z_m"] ** 2)
+
+
+def rms(xs):
+    return math.sqrt(sum(x * x for x in xs) / len(xs)) if xs else float("nan")
+
+
+def recovery(rows, t0=37.5, t1=120.0, settle=20.0):
+    calm = rms([err_norm(r) for r in rows if settle <= r["t_s"] < t0])
+    limit = max(1.5 * calm, 0.1)
+    since = None
+    rec = None
+    for r in rows:
+        if r["t_s"] < t1:
+            continue
+        if err_norm(r) <= limit:
+            since = r["t_s"] if since is None else since
+            if r["t_s"] - since >= 5:
+                rec = since - t1
+                break
+        else:
+            since = None
+    peak = max(err_norm(r) for r in rows if t1 <= r["t_s"] < t1 + 10)
+    return calm, limit, rec, peak
+
+
+def main():
+    what, dirs = sys.argv[1], sys.argv[2:]
+    for d in dirs:
+        rows = load(d)
+        after = [r for r in rows if r["t_s"] >= 20.0]
+        track = rms([err_norm(r) for r in after])
+        if what == "recovery":
+            calm, limit, rec, peak = recovery(rows)
+            print(f"{d}: recovery {'none' if rec is None else f'{rec:.1f} s'} (limit {limit:.3f} m, calm RMS {calm:.3f} m), "
+                  f"peak {peak:.2f} m, tracking RMS after 20 s {track:.3f} m")
+        elif what == "tracking":
+            out = [f"{d}: tracking RMS after 20 s {track:.3f} m, |err| > 2 m in {100 * sum(err_norm(r) > 2 for r in after) / len(after):.1f} %"]
+            for v in (1, 2):
+                for ax in ("vx", "vy", "vz"):
+                    e = [r[f"v{v}_cmd_{ax}_m_s"] - r[f"v{v}_{ax}_m_s"] for r in after]
+                    out.append(f"  v{v} {ax}: cmd-actual RMS {rms(e):.3f}, max |.| {max(abs(x) for x in e):.2f} m/s, "
+                               f"cmd RMS {rms([r[f'v{v}_cmd_{ax}_m_s'] for r in after]):.2f} m/s")
+            print("\n".join(out))
+        else:
+            sys.exit(f"unknown figure {what}")
+
+
+if __name__ == "__main__":
+    main()
