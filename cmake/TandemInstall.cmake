@@ -5,6 +5,7 @@
 #   share/tandem/scenarios  the shipped scenarios
 #   share/tandem/deploy     the shipped deployments
 #   share/tandem/components/<area>/core/params  the parameter files the scenarios name
+#   share/tandem/ros2/tandem_msgs  the ROS 2 interface package (generated; docs/ros2.md)
 #   share/tandem/report     the report program with its npm packages (offline `tandem report`)
 # The installed tandem finds share/tandem from its own path (components/app/src/data_dir.hpp).
 # Tests, benchmarks, static libraries and headers are not installed.
@@ -31,6 +32,10 @@ foreach(params_dir components/helicopter/core/params components/cable/core/param
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${params_dir}/ DESTINATION ${tandem_data_dest}/${params_dir}
           FILES_MATCHING PATTERN "*.json")
 endforeach()
+
+# The ROS 2 interface package, generated from the IDL at build time (idl/CMakeLists.txt): a ROS 2
+# user builds it with colcon (docs/ros2.md).
+install(DIRECTORY ${TANDEM_ROS2_PACKAGE_DIR} DESTINATION ${tandem_data_dest}/ros2)
 
 # The report program: its sources, its lock file and the packages `npm ci` put in node_modules
 # (deploy/build.sh runs it), so that the installed report needs no network.

@@ -10,6 +10,7 @@ set(tandem_component_dirs
   obstacles/core
   scenario
   recorder
+  ros2_bridge
   shells
   security
   app

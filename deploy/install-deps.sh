@@ -14,6 +14,9 @@ packages=(
   libddsc0debian openssl libssl-dev   # DDS Security: Cyclone's libdds_security_* plugins; the test PKI
   iproute2 procps nftables
   nodejs chromium
+  # ROS 2's IDL toolchain (the ros2 tests check the generated tandem_msgs with ROS 2's own
+  # msg2idl and rosidl parser; Debian 12 packages it, not ROS 2 itself)
+  rosidl-tools python3-rosidl rosidl-cmake rosidl-generator-c-cpp
 )
 
 missing=()

@@ -8,6 +8,7 @@ build="${TANDEM_BUILD_DIR:-$repo/build}"
 # The MCAP validation tests read recordings with the official npm libraries (tests/mcap,
 # pinned by its package-lock.json).
 if command -v npm >/dev/null; then (cd "$repo/tests/mcap" && npm ci --no-audit --no-fund --loglevel=error); fi
+if command -v npm >/dev/null; then (cd "$repo/tests/ros2" && npm ci --no-audit --no-fund --loglevel=error); fi  # ROS 2 checks
 cd "$build"
 start=$(date +%s)
 ctest --output-on-failure -j "${TANDEM_TEST_JOBS:-2}" -LE soak "$@"

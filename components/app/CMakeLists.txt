@@ -7,9 +7,11 @@ add_library(tandem_app STATIC src/async_counts.cpp src/builtin_components.cpp sr
 target_include_directories(tandem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_app PUBLIC tandem_components tandem_recorder_component tandem_transport tandem_security
   CLI11::CLI11)
+target_link_libraries(tandem_app PUBLIC tandem_ros2_bridge)  # the ros2_bridge kind and verb
 
 add_executable(tandem src/main.cpp src/verb_run.cpp src/verb_launch.cpp src/verb_inject.cpp src/verb_info_commands.cpp
-  src/verb_security.cpp src/verb_record.cpp src/verb_info.cpp src/verb_replay.cpp src/verb_campaign.cpp src/verb_report.cpp)
+  src/verb_security.cpp src/verb_record.cpp src/verb_info.cpp src/verb_replay.cpp src/verb_campaign.cpp src/verb_report.cpp
+  src/verb_ros2_bridge.cpp)
 target_link_libraries(tandem PRIVATE tandem_app CLI11::CLI11)
 # The data directory's fallback when the executable is not in an installed prefix (a build tree):
 # the source tree (data_dir.hpp).

@@ -1,6 +1,7 @@
 #include "tandem/app/builtin_components.hpp"
 
 #include "tandem/recorder/recorder_component.hpp"
+#include "tandem/ros2_bridge/ros2_bridge_component.hpp"
 #include "tandem/shells/shells.hpp"
 
 namespace tandem::app {
@@ -18,6 +19,7 @@ void register_builtin_components() {
   shells::register_wind_component(reg);
   shells::register_monitor_component(reg);
   recorder::register_recorder_component(reg);
+  ros2_bridge::register_ros2_bridge_component(reg);
 }
 
 }  // namespace tandem::app

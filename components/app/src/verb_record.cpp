@@ -1,6 +1,7 @@
 // `tandem record`: records whatever is on a domain into an MCAP file, standalone (no roster,
 // no flow control: a recorder that must not miss a lock-step frame is the recorder component,
 // `tandem run/launch --record`). SIGINT and SIGTERM end the file cleanly, as does --duration-s.
+// --ros2 writes ROS 2's form (ros2msg schemas, /tandem/... channels; docs/ros2.md).
 // `tandem record recover FILE` finalizes a file a killed recorder left behind. `--secure DIR`
 // records a secured run as the recorder identity of DIR (reads every topic, writes none).
 #include <signal.h>
@@ -35,6 +36,7 @@ struct RecordArgs {
   std::optional<double> duration_s;
   std::optional<std::string> qos_path;
   std::optional<std::string> secure_dir;  // DDS Security: record as tandem-recorder of this directory
+  bool ros2 = false;                      // ROS 2's form: ros2msg schemas, ROS 2 channel names
   // recover
   std::string recover_input, recover_output;
 };
@@ -50,6 +52,7 @@ int record(const RecordArgs& a) {
   cfg.topics = a.topics;
   cfg.vendor = vendor;
   cfg.domain_id = a.domain;
+  cfg.ros2 = a.ros2;
   cfg.metadata["standalone"] = "true";
   cfg.metadata["dds_version"] = transport::vendor_version(vendor);
   cfg.extra_metadata.push_back({"qos", {{"file", a.qos_path.value_or("qos/profiles.xml (embedded)")}}});
@@ -118,6 +121,9 @@ Verb add_record_verb(CLI::App& app) {
   cmd->add_option("--secure", a->secure_dir,
                   "DDS Security: record a secured run with the recorder identity (tandem-recorder) of this "
                   "`tandem security init` directory");
+  cmd->add_flag("--ros2", a->ros2,
+                "ROS 2's form: ros2msg schemas (tandem_msgs/msg/...) and ROS 2 channel names (/tandem/vehicle_1/state, "
+                "one per key), so ROS 2 tools read the file as a bag of tandem_msgs (docs/ros2.md)");
   auto* rec = cmd->add_subcommand("recover", "finalize a file left by a killed recorder (FILE.mcap.active): keeps every complete chunk");
   rec->add_option("FILE", a->recover_input, "the unfinished file")->required();
   rec->add_option("-o,--output", a->recover_output, "output (default: FILE without .active, or FILE.recovered.mcap)");

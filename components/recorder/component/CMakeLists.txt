@@ -5,3 +5,4 @@ add_library(tandem_recorder_component STATIC
   src/recorder_component.cpp)
 target_include_directories(tandem_recorder_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tandem_recorder_component PUBLIC tandem_recorder_core tandem_executors tandem_transport)
+target_link_libraries(tandem_recorder_component PRIVATE tandem_ros2_types)  # --ros2: ROS 2 names and schemas

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tandem/ros2/ros2_types.hpp"
 #include "tandem/runtime/component.hpp"
 #include "tandem/transport/topic_types.hpp"
 
@@ -71,6 +72,12 @@ RawRecorder::RawRecorder(const RecorderConfig& config, const transport::TopicTab
         transport::xcdr1::decode(d, n, m);
         SampleMeta out;
         out.key = key_text(T::kKeyed, runtime::message_key(m));
+        T::visit(m, [&](const msg::FieldInfo& f, const auto& v) {
+          using F = std::decay_t<decltype(v)>;
+          if constexpr (std::is_integral_v<F>) {
+            if (f.key) out.keys.emplace_back(f.name, static_cast<uint32_t>(v));
+          }
+        });
         if constexpr (runtime::FramedMessage<T>) {
           out.step = static_cast<int64_t>(m.header.step);
           out.stamp_ns = m.header.stamp_ns;
@@ -95,7 +102,16 @@ RawRecorder::RawRecorder(const RecorderConfig& config, const transport::TopicTab
                  {"dds.keyed", info->keyed() ? "true" : "false"},
                  {"dds.vendor", transport::to_string(config.vendor)},
                  {"dds.qos_profile", q.name}};
-    t.channel = recording_.add_topic(info->name, info->type_name, md);
+    if (config.ros2) {
+      const ros2::Ros2Topic* rt = ros2::find_ros2_topic(info->name);
+      const ros2::Ros2Type* ty = ros2::find_ros2_type(info->type_name);
+      if (!rt || !ty) throw McapError(config.path + ": topic '" + info->name + "' has no ROS 2 name");
+      t.ros2_pattern = std::string(rt->pattern);
+      md["ros2.type"] = std::string(ty->msg_name);
+      t.channel = recording_.add_ros2_topic(info->name, std::string(ty->msg_name), std::string(ty->schema), md);
+    } else {
+      t.channel = recording_.add_topic(info->name, info->type_name, md);
+    }
     topics_.push_back(std::move(t));
   }
 }
@@ -121,7 +137,15 @@ void RawRecorder::on_sample(std::size_t i, const transport::RawSample& raw, int6
   else
     log_time = static_cast<uint64_t>(raw.reception_timestamp_ns);
   const uint64_t publish_time = raw.source_timestamp_ns >= 0 ? static_cast<uint64_t>(raw.source_timestamp_ns) : log_time;
-  recording_.record(t.channel, meta.key, raw.data, raw.size, log_time, publish_time, now_mono_ns);
+  std::string channel_topic;
+  if (!t.ros2_pattern.empty()) {
+    if (meta.keys.empty() && t.info->keyed()) {
+      recording_.count_invalid();  // undecodable: no key, so no ROS 2 channel; not recorded
+      return;
+    }
+    channel_topic = ros2::ros2_topic_name(t.ros2_pattern, meta.keys).substr(2);  // rt/tandem/... -> /tandem/...
+  }
+  recording_.record(t.channel, meta.key, raw.data, raw.size, log_time, publish_time, now_mono_ns, channel_topic);
 }
 
 void write_counts(const std::string& path, const TopicKeyCounts& counts) {

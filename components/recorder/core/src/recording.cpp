@@ -22,10 +22,28 @@ std::size_t Recording::add_topic(const std::string& topic, const std::string& ty
   return topics_.size() - 1;
 }
 
+std::size_t Recording::add_ros2_topic(const std::string& topic, const std::string& msg_name,
+                                      const std::string& definition, const StringMap& channel_metadata) {
+  Topic t{topic, writer_->add_schema(msg_name, "ros2msg", definition)};
+  t.ros2 = true;
+  t.metadata = channel_metadata;
+  t.metadata["tandem.topic"] = topic;
+  topics_.push_back(std::move(t));
+  return topics_.size() - 1;
+}
+
 void Recording::record(std::size_t topic, const std::string& key, const uint8_t* data, std::size_t size,
-                       uint64_t log_time_ns, uint64_t publish_time_ns, int64_t now_mono_ns) {
+                       uint64_t log_time_ns, uint64_t publish_time_ns, int64_t now_mono_ns,
+                       const std::string& channel_topic) {
   Topic& t = topics_.at(topic);
-  writer_->write_message(t.channel, ++t.sequence, log_time_ns, publish_time_ns, data, size, now_mono_ns);
+  uint16_t channel = t.channel;
+  if (t.ros2) {
+    auto it = t.channels.find(channel_topic);
+    if (it == t.channels.end())
+      it = t.channels.emplace(channel_topic, writer_->add_channel(t.channel, channel_topic, "cdr", t.metadata)).first;
+    channel = it->second;
+  }
+  writer_->write_message(channel, ++t.sequence, log_time_ns, publish_time_ns, data, size, now_mono_ns);
   ++counts_[{t.name, key}];
 }
 

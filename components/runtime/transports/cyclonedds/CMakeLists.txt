@@ -24,6 +24,19 @@ add_custom_command(
   COMMENT "Generating the Cyclone DDS converters from tandem_msgs.idl"
   VERBATIM)
 
+# ROS 2's DDS names of the types (TopicSpec::foreign_type_name): idlc's keyless descriptors of
+# the DDS IDL gen_ros2.py writes (tandem_msgs::msg::dds_::X_), and their table.
+idlc_generate(TARGET tandem_cyclonedds_ros2_idl FILES ${TANDEM_ROS2_DDS_IDL} WARNINGS no-implicit-extensibility)
+add_dependencies(tandem_cyclonedds_ros2_idl_generate tandem_ros2_gen)
+set(cyc_ros2_cpp ${cyc_gen_dir}/cyclonedds_ros2_gen.cpp)
+add_custom_command(
+  OUTPUT ${cyc_ros2_cpp}
+  COMMAND Python3::Interpreter ${TANDEM_IDL_CODEGEN_DIR}/gen_ros2.py cyclone-table ${TANDEM_IDL} tandem_msgs.h
+          tandem_msgs_ros2_dds.h ${cyc_ros2_cpp}
+  DEPENDS ${TANDEM_IDL} ${TANDEM_IDL_CODEGEN_DIR}/gen_ros2.py ${TANDEM_IDL_CODEGEN_DIR}/idl_model.py
+  COMMENT "Generating the Cyclone DDS table of ROS 2 type names"
+  VERBATIM)
+
 # The vendor knobs file, compiled in (never read from the environment at run time).
 set(cyc_vendor_xml ${PROJECT_SOURCE_DIR}/qos/vendor/cyclonedds.xml)
 file(READ ${cyc_vendor_xml} TANDEM_CYCLONE_VENDOR_XML)
@@ -39,7 +52,8 @@ add_library(tandem_transport_cyclonedds STATIC
   src/cyclonedds_domain.cpp
   src/cyclonedds_qos.cpp
   src/cyclonedds_security.cpp
-  ${cyc_types_cpp})
+  ${cyc_types_cpp}
+  ${cyc_ros2_cpp})
 target_include_directories(tandem_transport_cyclonedds
   PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/src
@@ -48,7 +62,7 @@ target_include_directories(tandem_transport_cyclonedds
 # tandem_cyclonedds_idl brings tandem_msgs.c (compiled here, once) and its include directory.
 target_link_libraries(tandem_transport_cyclonedds
   PUBLIC tandem_transport_api CycloneDDS::ddsc
-  PRIVATE tandem_cyclonedds_idl)
+  PRIVATE tandem_cyclonedds_idl tandem_cyclonedds_ros2_idl)
 # Consumers (tandem_transport) see make_cyclonedds_participant in backends.hpp.
 target_compile_definitions(tandem_transport_cyclonedds PUBLIC TANDEM_HAVE_CYCLONEDDS)
 

@@ -57,7 +57,7 @@ target_include_directories(tandem_transport_fastdds PRIVATE
   ${fdds_fastddsgen_dir}
   ${CMAKE_CURRENT_SOURCE_DIR}/../../transport/src)
 target_compile_definitions(tandem_transport_fastdds PRIVATE TANDEM_HAVE_FASTDDS)
-target_link_libraries(tandem_transport_fastdds PUBLIC tandem_transport_api PRIVATE fastrtps fastcdr)
+target_link_libraries(tandem_transport_fastdds PUBLIC tandem_transport_api PRIVATE fastrtps fastcdr tandem_ros2_types)
 
 # Tests of this backend (sources in tests/transport/fastdds_*). They reach into the backend's
 # internals (converters, vendor QoS), so they get the private include directories through this

@@ -361,21 +361,30 @@ class CycloneParticipant final : public Participant {
     return *type;
   }
 
+  // A foreign type name (TopicSpec::foreign_type_name) takes its keyless descriptor from the
+  // ROS 2 table; the samples keep the tandem type's converters (same C layout).
   dds_entity_t topic_for(const TopicSpec& spec, const CycloneType& type) {
+    const dds_topic_descriptor_t* descriptor = type.descriptor;
+    if (!spec.foreign_type_name.empty()) {
+      const cyclonedds::ForeignCycloneType* f = cyclonedds::find_foreign_cyclone_type(spec.foreign_type_name);
+      if (!f || spec.type_name != f->tandem_type)
+        throw TransportError(where(spec) + ": '" + spec.foreign_type_name + "' is no foreign name of this type");
+      descriptor = f->descriptor;
+    }
     std::lock_guard<std::mutex> lock(topics_mutex_);
     auto it = topics_.find(spec.name);
     if (it != topics_.end()) {
-      if (it->second.type_name != spec.type_name)
+      if (it->second.type_name != spec.wire_type_name())
         throw TransportError(where(spec) + ": this participant already has the topic with type '" +
                              it->second.type_name + "'");
       return it->second.handle;
     }
-    const dds_entity_t t = dds_create_topic(participant_, type.descriptor, spec.name.c_str(), nullptr, nullptr);
+    const dds_entity_t t = dds_create_topic(participant_, descriptor, spec.name.c_str(), nullptr, nullptr);
     if (t == DDS_RETCODE_BAD_PARAMETER)
       throw TransportError(where(spec) + ": dds_create_topic failed: Bad Parameter (check the topic name: Cyclone "
                                          "accepts letters, digits, '_' and '/', not starting with a digit)");
     if (t < 0) fail_rc(where(spec), "dds_create_topic", t);
-    topics_[spec.name] = TopicEntry{t, spec.type_name};
+    topics_[spec.name] = TopicEntry{t, spec.wire_type_name()};
     return t;
   }
 

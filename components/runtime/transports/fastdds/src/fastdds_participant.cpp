@@ -35,6 +35,7 @@
 #include "fastdds_security.hpp"
 #include "tandem_fastdds_knobs.hpp"
 #include "tandem_fastdds_registry.hpp"
+#include "tandem/ros2/ros2_types.hpp"
 #include "tandem/transport/net_address.hpp"
 
 namespace tandem::transport {
@@ -304,29 +305,38 @@ class FastParticipant final : public Participant {
     return s + "]";
   }
 
-  // One Topic per name per participant, reused by every writer and reader on it.
+  // One Topic per name per participant, reused by every writer and reader on it. A foreign type
+  // name (TopicSpec::foreign_type_name) registers the same fastddsgen type under that name,
+  // keyless (m_isGetKeyDefined off: the endpoints are NO_KEY, as a ROS 2 reader's are).
   dds::Topic* topic_for(const TopicSpec& spec, const TypeEntry*& entry) {
     entry = fastdds_gen::find_type(spec.type_name);
     if (entry == nullptr)
       throw TransportError("fastdds: topic '" + spec.name + "': type '" + spec.type_name +
                            "' is not a topic type of idl/tandem_msgs.idl");
+    const std::string& wire = spec.wire_type_name();
+    if (!spec.foreign_type_name.empty() && !ros2::is_foreign_name_of(wire, spec.type_name))
+      throw TransportError("fastdds: topic '" + spec.name + "': '" + wire + "' is no foreign name of type '" +
+                           spec.type_name + "' (tandem/ros2/ros2_types.hpp)");
     auto it = topics_.find(spec.name);
     if (it != topics_.end()) {
-      if (it->second->get_type_name() != spec.type_name)
+      if (it->second->get_type_name() != wire)
         throw TransportError("fastdds: topic '" + spec.name + "' already exists with type '" +
-                             it->second->get_type_name() + "', not '" + spec.type_name + "'");
+                             it->second->get_type_name() + "', not '" + wire + "'");
       return it->second;
     }
-    if (registered_.count(spec.type_name) == 0) {
+    if (registered_.count(wire) == 0) {
       dds::TypeSupport ts(entry->make_type());
       max_size_[entry->wire_name] = ts->m_typeSize;
-      const ReturnCode_t rc = ts.register_type(participant_, entry->wire_name);
+      if (!spec.foreign_type_name.empty()) {
+        ts->setName(wire.c_str());
+        ts->m_isGetKeyDefined = false;
+      }
+      const ReturnCode_t rc = ts.register_type(participant_, wire);
       if (rc != ReturnCode_t::RETCODE_OK)
-        throw TransportError(std::string("fastdds: registering type '") + entry->wire_name + "' failed: " + rc_name(rc));
-      registered_.insert(spec.type_name);
+        throw TransportError(std::string("fastdds: registering type '") + wire + "' failed: " + rc_name(rc));
+      registered_.insert(wire);
     }
-    dds::Topic* t = participant_->create_topic(spec.name, spec.type_name, dds::TopicQos(), nullptr,
-                                               dds::StatusMask::none());
+    dds::Topic* t = participant_->create_topic(spec.name, wire, dds::TopicQos(), nullptr, dds::StatusMask::none());
     if (t == nullptr) throw TransportError("fastdds: create_topic failed for '" + spec.name + "'");
     topics_.emplace(spec.name, t);
     return t;

@@ -305,6 +305,11 @@ void Bus::timer_loop() {
 }
 
 void check_qos(const char* what, const TopicSpec& topic, const TypeOps& ops, const QosProfile& qos) {
+  if (!topic.foreign_type_name.empty()) {
+    throw TransportError("local: " + std::string(what) + " on topic '" + topic.name + "' under the foreign type name '" +
+                         topic.foreign_type_name + "': only a DDS backend (fastdds, cyclonedds) reaches another "
+                         "graph; the local transport has no network");
+  }
   if (topic.type_name != ops.type_name) {
     throw TransportError("local: " + std::string(what) + " on topic '" + topic.name + "': topic type '" +
                          topic.type_name + "' differs from the sample type '" + ops.type_name + "'");

@@ -29,6 +29,9 @@ struct RecorderConfig {
   std::vector<MetadataRecord> extra_metadata;  // further Metadata records (run configuration, QoS file)
   transport::Vendor vendor = transport::Vendor::Local;
   uint32_t domain_id = 0;
+  /// ROS 2's form (tandem record --ros2): ros2msg schemas (tandem_msgs/msg/X) and ROS 2 channel
+  /// names (/tandem/vehicle_1/state: one channel per key value), as a ROS 2 bag of tandem_msgs.
+  bool ros2 = false;
 };
 
 /// What the recorder needs to know of one sample besides its bytes.
@@ -36,6 +39,7 @@ struct SampleMeta {
   std::string key;      // instance key text ("" unkeyed)
   int64_t step = -1;    // header.step, or -1 for types without a FrameHeader
   int64_t stamp_ns = 0; // header.stamp_ns (ObstacleTrack: stamp_ns)
+  std::vector<std::pair<std::string, uint32_t>> keys;  // every @key field's value, by name
 };
 
 class RawRecorder {
@@ -45,6 +49,7 @@ class RawRecorder {
     transport::TypeOps ops;
     std::size_t channel;
     std::function<SampleMeta(const uint8_t*, std::size_t)> meta;  // throws xcdr1::DecodeError
+    std::string ros2_pattern;  // ROS 2 form: the channel name pattern (rt/tandem/vehicle_{vehicle_id}/state)
   };
 
   RawRecorder(const RecorderConfig& config, const transport::TopicTable& table, const transport::QosProfiles& profiles);

@@ -22,8 +22,14 @@ class Recording {
 
   /// A channel for `topic` of DDS type `type_name`; throws McapError if the type has no schema text.
   std::size_t add_topic(const std::string& topic, const std::string& type_name, const StringMap& channel_metadata);
+  /// ROS 2's form of `topic` (tandem record --ros2): a `ros2msg` schema named `msg_name`
+  /// (tandem_msgs/msg/VehicleState) with `definition` (the .msg text and its dependencies), and
+  /// one channel per ROS 2 topic, made at its first message (record()'s `channel_topic`).
+  std::size_t add_ros2_topic(const std::string& topic, const std::string& msg_name, const std::string& definition,
+                             const StringMap& channel_metadata);
+  /// `channel_topic`: for a ROS 2 topic, the channel's name (/tandem/vehicle_1/state); else unused.
   void record(std::size_t topic, const std::string& key, const uint8_t* data, std::size_t size, uint64_t log_time_ns,
-              uint64_t publish_time_ns, int64_t now_mono_ns);
+              uint64_t publish_time_ns, int64_t now_mono_ns, const std::string& channel_topic = {});
   /// A further Metadata record (run configuration, QoS file, ...).
   void metadata(const std::string& name, const StringMap& values) { writer_->write_metadata(name, values); }
   /// A sample that could not be read (counted into recording_stats.invalid_samples).
@@ -39,8 +45,11 @@ class Recording {
  private:
   struct Topic {
     std::string name;
-    uint16_t channel;
+    uint16_t channel;  // ROS 2 form: the schema id
     uint32_t sequence = 0;
+    bool ros2 = false;
+    StringMap metadata;                          // ROS 2 form: every channel's
+    std::map<std::string, uint16_t> channels;   // ROS 2 form: channel by ROS 2 topic
   };
   std::unique_ptr<McapWriter> writer_;
   std::vector<Topic> topics_;

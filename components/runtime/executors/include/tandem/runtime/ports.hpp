@@ -289,6 +289,18 @@ class PortSet {
     topic_order_.emplace_back(topic, in->second.get());
   }
 
+  /// A writer or reader outside the run's ports, on a topic of another graph under a foreign
+  /// type name (transport::TopicSpec::foreign_type_name; a ROS 2 bridge's rt/tandem/...): the
+  /// executor neither schedules, waits for, nor counts it. Made on the participant of the ports.
+  std::unique_ptr<transport::ErasedWriter> foreign_writer(const transport::TopicSpec& spec, const transport::TypeOps& ops,
+                                                          const transport::QosProfile& qos) {
+    return participant_.create_writer_erased(spec, ops, qos);
+  }
+  std::unique_ptr<transport::ErasedReader> foreign_reader(const transport::TopicSpec& spec, const transport::TypeOps& ops,
+                                                          const transport::QosProfile& qos) {
+    return participant_.create_reader_erased(spec, ops, qos);
+  }
+
   RunMode mode() const { return mode_; }
   /// Signalled when any reader of the participant has data (for a component that drains its
   /// taps after the run, the recorder's finish()).

@@ -66,6 +66,14 @@ struct ParticipantOptions {
 struct TopicSpec {
   std::string name;       // e.g. "tandem/vehicle_state" (from idl/topics.json)
   std::string type_name;  // e.g. "tandem::msg::VehicleState"
+  /// Another convention's name for the same payload (a ROS 2 bridge's type names of the
+  /// generated tandem_msgs package): set, the topic's DDS type is announced under this
+  /// name and is keyless; samples are still type_name's structs, and their CDR is the same
+  /// (keys do not change the data of a @final struct). Each vendor backend holds the foreign
+  /// types it knows (tandem/ros2/ros2_types.hpp); the local backend, which has no network, none.
+  std::string foreign_type_name;
+  /// The type name on the wire: foreign_type_name if set, else type_name.
+  const std::string& wire_type_name() const { return foreign_type_name.empty() ? type_name : foreign_type_name; }
 };
 
 struct WriterStatus {
