@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# obstacle_in.sh VENDOR: a ROS 2 node's obstacle enters an asynchronous run through the bridge.
+# ros2_fastdds_peer (fastddsgen -typeros2 of msg2idl's IDL, nothing of tandem) publishes
+# tandem_msgs/msg/ObstacleTrackSet on rt/tandem/external/obstacle_tracks, source 7 (declared in
+# scenarios/figure-eight-external.json), moving from (6, 12, 4) to (6, 4, 4) in 6 s, as
+# tests/integration/external_client.sh's clients do on tandem's own topic; the run on VENDOR
+# hosts the bridge (deploy/single-process-ros2.json). Checks: the bridge took sets from ROS 2;
+# task 1 activates (V above varsigma = 0.001); the summary lists a detection of source 7 and the
+# monitor's distance to it; the tracks' counts (used, rejected by cause) are printed.
+source "$TANDEM_SOURCE_DIR/tests/integration/lib.sh"
+vendor="$1"
+acquire_domain
+"$FASTDDS_PEER" obstacles "$DOMAIN" 7 18 6 12 4 6 4 4 6 >"$WORK/peer.txt" 2>&1 &
+PIDS+=($!); peer=$!
+"$TANDEM" run --scenario "$SRC/scenarios/figure-eight-external.json" --dds "$vendor" --mode async --rtf 1 \
+  --deploy "$SRC/deploy/single-process-ros2.json" --domain "$DOMAIN" --duration-s 16 --runs-dir "$WORK/runs" --name run \
+  --no-progress >"$WORK/out.txt" 2>&1 || { cat "$WORK/out.txt"; fail "async run failed"; }
+wait "$peer" || { cat "$WORK/peer.txt"; fail "ros2_fastdds_peer failed"; }
+cat "$WORK/peer.txt"
+grep "ros2_bridge" "$WORK/out.txt" || fail "the bridge reported nothing"
+grep -Eq "ros2_bridge .* [1-9][0-9]* obstacle track sets from ROS 2" "$WORK/out.txt" || fail "no set came from ROS 2"
+python3 - "$WORK" <<'PY' || fail "check"
+import csv, json, sys
+work = sys.argv[1]
+rows = list(csv.DictReader(open(f"{work}/runs/run/timeseries.csv")))
+v_max = max(float(r["potential_V"]) for r in rows)
+print(f"largest V: {v_max:.4f} (varsigma 0.001)")
+assert v_max > 0.001, "task 1 never activated"
+s = json.load(open(f"{work}/runs/run/summary.json"))
+print("tracks:", json.dumps(s["obstacle_tracks"]))
+det = [d for d in s["obstacle_detections"] if d["source_id"] == 7]
+print("detections of source 7:", json.dumps(det))
+assert det, f"no detection of source 7: {s['obstacle_detections']}"
+mins = [o for o in s["obstacle_min_distance_to_formation_centre"] if o["source_id"] == 7]
+assert mins, "the monitor saw no track of source 7"
+print(f"formation centre to the ROS 2 obstacle: at least {mins[0]['min_distance_m']:.2f} m")
+PY
