@@ -54,6 +54,7 @@ constexpr std::pair<ComponentKind, const char*> kKindNames[] = {
     {ComponentKind::Mission, "mission"},         {ComponentKind::Obstacles, "obstacles"},
     {ComponentKind::TrackPlayer, "track_player"}, {ComponentKind::Wind, "wind"},
     {ComponentKind::Monitor, "monitor"},         {ComponentKind::Recorder, "recorder"},
+    {ComponentKind::Ros2Bridge, "ros2_bridge"},
 };
 }  // namespace
 

@@ -32,6 +32,7 @@ enum class ComponentKind {
   Wind,
   Monitor,
   Recorder,
+  Ros2Bridge,
   Other,  // registered by someone else (a test, a plug-in)
 };
 

@@ -33,7 +33,7 @@ void Ros2BridgeComponent::declare_ports(runtime::PortSet& ports) {
   bridge_ = std::make_unique<Bridge>(
       config_, transport::default_topic_table(), transport::default_qos_profiles(),
       [&ports](const transport::TopicSpec& spec, const transport::TypeOps& ops, const transport::QosProfile& q) {
-        return ports.foreign_writer(spec, ops, q);
+        return ports.outside_writer(spec, ops, q);
       });
   const auto& routes = bridge_->routes();
   for (std::size_t i = 0; i < routes.size(); ++i) {
@@ -43,9 +43,13 @@ void Ros2BridgeComponent::declare_ports(runtime::PortSet& ports) {
         shares_gate ? 0 : kTapDepth);
   }
   if (!gated && config_.obstacle_input) {
-    inbound_ = ports.foreign_reader(Bridge::inbound_spec(), transport::TypeOps::of<msg::ObstacleTrackSet>(),
+    // Written as an outside source writes (tandem inject, any DDS application): the sets keep the
+    // header ROS 2 gave them, and the executor neither stamps nor counts them as the bridge's.
+    const transport::TopicInfo& t = transport::default_topic_table().at(Bridge::inbound_tandem_topic());
+    inbound_ = ports.outside_reader(Bridge::inbound_spec(), transport::TypeOps::of<msg::ObstacleTrackSet>(),
                                     ros2_default_qos());
-    inbound_out_ = ports.output<msg::ObstacleTrackSet>(Bridge::inbound_tandem_topic(), runtime::Schedule::every_step());
+    inbound_out_ = ports.outside_writer(t.spec(), transport::TypeOps::of<msg::ObstacleTrackSet>(),
+                                        transport::default_topic_table().qos(t.name, config_.mode, transport::default_qos_profiles()));
   }
 }
 
@@ -62,7 +66,7 @@ void Ros2BridgeComponent::step(runtime::StepIO& io) {
   if (inbound_) {
     inbound_->take(
         [&](const void* p) {
-          io.publish(inbound_out_, *static_cast<const msg::ObstacleTrackSet*>(p));
+          inbound_out_->write(p);
           ++inbound_sets_;
         },
         SIZE_MAX);

@@ -5,8 +5,8 @@
 // telemetry, command, tracks and wind topics) as wire payloads, through taps on its readers;
 // async runs with the obstacle input: tandem_msgs ObstacleTrackSet on
 // rt/tandem/external/obstacle_tracks. Produces: the ROS 2 topics rt/tandem/... (outside the run's
-// ports), and in async runs each ObstacleTrackSet from ROS 2 on tandem/obstacle_tracks, its header
-// filled by the executor (the controller judges the tracks as from any outside source).
+// ports), and in async runs each ObstacleTrackSet from ROS 2 on tandem/obstacle_tracks as it came
+// (as any outside source writes it; the controller judges the tracks as such).
 //
 // Lock-step: a roster member like the recorder: it steps with the every-step vehicle states (so
 // the window holds no writer more than window_steps ahead of what it has forwarded), and takes
@@ -40,7 +40,7 @@ class Ros2BridgeComponent final : public runtime::Component {
   std::unique_ptr<Bridge> bridge_;
   std::vector<runtime::InputHandle<msg::VehicleState>> vehicles_;
   std::unique_ptr<transport::ErasedReader> inbound_;
-  runtime::OutputHandle<msg::ObstacleTrackSet> inbound_out_;
+  std::unique_ptr<transport::ErasedWriter> inbound_out_;
   uint64_t inbound_sets_ = 0;
   uint64_t digest_ = 0;
 };

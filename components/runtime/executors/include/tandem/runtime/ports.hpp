@@ -289,14 +289,15 @@ class PortSet {
     topic_order_.emplace_back(topic, in->second.get());
   }
 
-  /// A writer or reader outside the run's ports, on a topic of another graph under a foreign
-  /// type name (transport::TopicSpec::foreign_type_name; a ROS 2 bridge's rt/tandem/...): the
-  /// executor neither schedules, waits for, nor counts it. Made on the participant of the ports.
-  std::unique_ptr<transport::ErasedWriter> foreign_writer(const transport::TopicSpec& spec, const transport::TypeOps& ops,
+  /// A writer or reader outside the run's ports, made on the participant of the ports: the
+  /// executor neither schedules, waits for, stamps nor counts it. For a bridge to another graph:
+  /// its topics under a foreign type name (transport::TopicSpec::foreign_type_name; a ROS 2
+  /// bridge's rt/tandem/...), and what it writes into the run as an outside source would.
+  std::unique_ptr<transport::ErasedWriter> outside_writer(const transport::TopicSpec& spec, const transport::TypeOps& ops,
                                                           const transport::QosProfile& qos) {
     return participant_.create_writer_erased(spec, ops, qos);
   }
-  std::unique_ptr<transport::ErasedReader> foreign_reader(const transport::TopicSpec& spec, const transport::TypeOps& ops,
+  std::unique_ptr<transport::ErasedReader> outside_reader(const transport::TopicSpec& spec, const transport::TypeOps& ops,
                                                           const transport::QosProfile& qos) {
     return participant_.create_reader_erased(spec, ops, qos);
   }
