@@ -58,6 +58,9 @@ foreach(v fastdds cyclonedds)
   set_tests_properties(ros2.bridge_${v} PROPERTIES ENVIRONMENT "${r2_env}" TIMEOUT 180 LABELS "ros2;integration"
                                                    RUN_SERIAL TRUE)
 endforeach()
+# Bad bridge settings and the local transport: errors naming the JSON path or the reason.
+add_test(NAME ros2.bridge_settings_errors COMMAND ${r2_dir}/settings_errors.sh)
+set_tests_properties(ros2.bridge_settings_errors PROPERTIES ENVIRONMENT "${r2_env}" TIMEOUT 120 LABELS "ros2")
 # An ObstacleTrackSet from the Fast DDS peer on rt/tandem/external/obstacle_tracks, into an async
 # run on each vendor (one cross-vendor): the run detects it and the formation avoids it.
 foreach(v fastdds cyclonedds)
