@@ -15,6 +15,9 @@ packages=(
   iproute2 procps nftables
   gdb                         # the stacks of a hung run in the integration tests (tests/integration/lib.sh bounded)
   nodejs chromium
+  # ROS 2's IDL toolchain (the ros2 tests check the generated tandem_msgs with ROS 2's own
+  # msg2idl and rosidl parser; Debian 12 packages it, not ROS 2 itself)
+  rosidl-tools python3-rosidl rosidl-cmake rosidl-generator-c-cpp
 )
 
 missing=()
