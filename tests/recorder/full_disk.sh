@@ -9,11 +9,11 @@ trap 'rm -rf "$dir"' EXIT
 if command -v unshare >/dev/null && unshare -m --propagation private true 2>/dev/null; then
   unshare -m --propagation private sh -c "
     if mount -t tmpfs -o size=512k tandem-rec-fulldisk '$dir'; then
-      TANDEM_SMALL_FS='$dir' '$bin' --gtest_filter='McapFullDisk.*'
+      TANDEM_SMALL_FS='$dir' '$bin' --gtest_filter='*McapFullDisk.*'
     else
-      echo 'full_disk.sh: cannot mount a tmpfs: the test skips'; '$bin' --gtest_filter='McapFullDisk.*'
+      echo 'full_disk.sh: cannot mount a tmpfs: the test skips'; '$bin' --gtest_filter='*McapFullDisk.*'
     fi"
   exit $?
 fi
 echo "full_disk.sh: cannot make a private mount namespace (unshare -m): the test skips"
-"$bin" --gtest_filter='McapFullDisk.*'
+"$bin" --gtest_filter='*McapFullDisk.*'

@@ -134,6 +134,39 @@ TEST(McapCore, ChunksFlushByAgeOfTheOldestMessage) {
   EXPECT_EQ(McapReader::open((d / "t.mcap").string()).statistics().chunk_count, 3u);
 }
 
+// The background writer writes the file the caller's thread would: byte for byte, for every
+// compression, with a queue so small that the caller waits at nearly every chunk and with one
+// that never fills; and the waits are counted.
+TEST(McapQueue, TheFileIsByteForByteTheOneWrittenWithoutAQueue) {
+  const fs::path d = temp_dir();
+  for (Compression c : {Compression::None, Compression::Lz4, Compression::Zstd}) {
+    WriterOptions opt;
+    opt.compression = c;
+    opt.chunk_target_bytes = 8 * 1024;
+    write_file(d / "inline.mcap", opt, 3000);
+    for (uint64_t queue : {uint64_t{1}, uint64_t{64} << 20}) {
+      opt.writer_queue_bytes = queue;
+      const std::string name = "queued" + std::to_string(queue) + ".mcap";
+      write_file(d / name, opt, 3000);
+      EXPECT_EQ(slurp(d / name), slurp(d / "inline.mcap")) << to_string(c) << ", queue " << queue << " bytes";
+      fs::remove(d / name);
+    }
+    fs::remove(d / "inline.mcap");
+  }
+  WriterOptions opt;
+  opt.chunk_target_bytes = 4 * 1024;
+  opt.writer_queue_bytes = 1;  // at most one chunk queued: the caller waits for the one before
+  McapWriter w((d / "w.mcap").string(), opt);
+  const uint16_t ch = w.add_channel(0, "x", "cdr", {});
+  std::vector<uint8_t> p(1000, 7);
+  for (uint32_t i = 0; i < 400; ++i) w.write_message(ch, i, i, i, p.data(), p.size(), 0);
+  w.sync();
+  EXPECT_EQ(McapReader::open(w.active_path(), true).statistics().message_count, 400u);  // 100 chunks of 4
+  w.close();
+  EXPECT_EQ(McapReader::open((d / "w.mcap").string()).statistics().message_count, 400u);
+  EXPECT_LE(w.queue_stats().max_queued_bytes, 2u * 4 * 1024 + 1024);
+}
+
 TEST(McapCore, AMessageLargerThanTheChunkTargetGetsItsOwnIndexedChunk) {
   const fs::path d = temp_dir();
   WriterOptions opt;
@@ -268,13 +301,17 @@ TEST(McapCore, MutatedAtManyOffsetsGivesErrorsNotCrashes) {
 // A full disk (recording.md 5.7): the write error names the cause, the file is cut back to its
 // last complete chunk and closed validly. Needs a small file system: full_disk.sh mounts a
 // tmpfs in a private mount namespace and passes it in TANDEM_SMALL_FS.
-TEST(McapFullDisk, WriteErrorLeavesAValidFileUpToTheLastChunk) {
+// With a background writer the error reaches the caller at a later call or at close(), and the
+// file is the same: cut back and closed.
+class McapFullDisk : public ::testing::TestWithParam<uint64_t> {};
+TEST_P(McapFullDisk, WriteErrorLeavesAValidFileUpToTheLastChunk) {
   const char* dir = std::getenv("TANDEM_SMALL_FS");
   if (!dir) GTEST_SKIP() << "TANDEM_SMALL_FS not set: no small file system could be mounted (run via full_disk.sh as root)";
-  const fs::path path = fs::path(dir) / "full.mcap";
+  const fs::path path = fs::path(dir) / ("full" + std::to_string(GetParam()) + ".mcap");
   WriterOptions opt;
   opt.compression = Compression::None;
   opt.chunk_target_bytes = 32 * 1024;
+  opt.writer_queue_bytes = GetParam();
   std::mt19937 rng(3);
   std::vector<uint8_t> payload(1000);
   uint64_t written = 0;
@@ -300,7 +337,9 @@ TEST(McapFullDisk, WriteErrorLeavesAValidFileUpToTheLastChunk) {
   EXPECT_GT(r.statistics().message_count, 0u);
   EXPECT_LE(r.statistics().message_count, written);
   std::cout << error << "\nkept " << r.statistics().message_count << " of " << written << " messages\n";
+  fs::remove(path);  // room for the next case on the small file system
 }
+INSTANTIATE_TEST_SUITE_P(InlineAndQueued, McapFullDisk, ::testing::Values(uint64_t{0}, uint64_t{256} * 1024));
 
 // The producers' counts against a recording's, over the recorded topics only: the differences
 // (lock-step fails on any) and the share an async run reports.

@@ -46,6 +46,7 @@ int record(const RecordArgs& a) {
   recorder::RecorderConfig cfg;
   cfg.path = a.output;
   cfg.writer.compression = *recorder::parse_compression(a.compression);
+  cfg.writer.writer_queue_bytes = 64u << 20;  // compression and writes off the taking thread
   cfg.mode = *transport::parse_run_mode(a.mode);
   cfg.topics = a.topics;
   cfg.vendor = vendor;

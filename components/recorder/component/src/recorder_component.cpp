@@ -32,6 +32,13 @@ RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
   const auto c = parse_compression(comp);
   if (!c) throw runtime::RunError("recorder " + ctx.name + ": settings.compression '" + comp + "' is not zstd, lz4 or none");
   config_.writer.compression = *c;
+  // The background writer's queue: compression and file writes leave the executor's thread;
+  // beyond this many queued bytes the recorder (and so, in lock-step, the run) waits.
+  const double queue_mib = s.value("write_queue_mib", kDefaultWriteQueueMiB);
+  if (!(queue_mib >= 0 && queue_mib <= 4096))
+    throw runtime::RunError("recorder " + ctx.name + ": settings.write_queue_mib " + std::to_string(queue_mib) +
+                            " is not in [0, 4096] (0: compress and write on the executor's thread)");
+  config_.writer.writer_queue_bytes = static_cast<uint64_t>(queue_mib * 1024 * 1024);
   config_.mode = ctx.mode;
   if (s.contains("topics")) config_.topics = s.at("topics").get<std::vector<std::string>>();
   config_.vendor = transport::parse_vendor(h.vendor).value_or(transport::Vendor::Local);
@@ -145,8 +152,12 @@ runtime::EndReport RecorderComponent::end_run(const runtime::RunEnd& end) {
     finish(end.whole_run_here && config_.mode == transport::RunMode::Lockstep ? &written : nullptr);
     std::filesystem::create_directories(std::filesystem::path(run_dir_) / "counts");
     write_counts((std::filesystem::path(run_dir_) / "counts" / "recorded.json").string(), recording().counts());
+    const WriterQueueStats q = recording().writer().queue_stats();
     r.log.push_back("recorded " + std::to_string(recording().messages()) + " messages, " +
                     std::to_string(std::filesystem::file_size(path())) + " bytes: " + path());
+    if (config_.writer.writer_queue_bytes > 0)
+      r.log.push_back("recorder write queue: at most " + std::to_string(q.max_queued_bytes) + " bytes queued, " +
+                      std::to_string(q.waits) + " waits for room");
     // With producers in other processes, tandem launch checks once every process has ended.
     if (end.whole_run_here) {
       runtime::EndReport check = check_recording_counts(written, recording().counts(), topic_names(), config_.mode);

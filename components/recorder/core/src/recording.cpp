@@ -34,7 +34,7 @@ void Recording::close(const StringMap& extra) {
   closed_ = true;
   StringMap stats = extra;
   stats["invalid_samples"] = std::to_string(invalid_);
-  stats["dropped_total"] = "0";  // nothing is queued: every sample taken is written
+  stats["dropped_total"] = "0";  // a full write queue makes the caller wait: every sample taken is written
   stats["closed_cleanly"] = "true";
   stats["message_count"] = std::to_string(writer_->statistics().message_count);
   for (const auto& [tk, n] : counts_) stats["count." + tk.first + (tk.second.empty() ? "" : "#" + tk.second)] = std::to_string(n);

@@ -15,6 +15,11 @@
 // counts equal the producers' (single process) or nothing new arrived for 0.5 s, then closes
 // the file, and writes <run_dir>/counts/recorded.json; an aborted run closes it at once.
 // The recording's metadata names where the run was hosted (ComponentContext::host).
+// The executor's thread only takes and counts samples and builds the open chunk; compression
+// and file writes go to the writer's background thread (settings.write_queue_mib, default 64;
+// 0 = on the executor's thread). Step k completes once the recorder holds k's frames, not once
+// they are on disk; a writer more than its queue behind makes the recorder, and so the
+// lock-step run, wait: nothing is dropped.
 //
 // Async: no gate (nothing waits for the recorder); every topic has a reader of its own, 1,000
 // samples deep per instance and without lifespan (transport::recording_reader_qos), so that a
@@ -27,6 +32,9 @@
 #include "tandem/runtime/component.hpp"
 
 namespace tandem::recorder {
+
+/// [MiB] The recorder's default write queue (settings.write_queue_mib).
+inline constexpr double kDefaultWriteQueueMiB = 64;
 
 class RecorderComponent final : public runtime::Component {
  public:

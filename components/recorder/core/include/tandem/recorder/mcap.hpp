@@ -11,6 +11,14 @@
 // Channel, Statistics, ChunkIndex, MetadataIndex groups), one SummaryOffset per group, Footer
 // with the summary CRC, Magic. The file is written as `<path>.active` and renamed to `<path>`
 // by close().
+//
+// Threads (WriterOptions::writer_queue_bytes): the caller's thread always builds the open chunk
+// (message records, index, times) and decides when it is sealed, by size or by the age the
+// caller's clock gives. With a queue, a sealed chunk, a Metadata record and the close go to a
+// background thread that computes the CRC, compresses, writes and builds the summary, in the
+// order they were sealed; so the file is byte for byte the one the caller's thread would write.
+// The queue holds at most writer_queue_bytes of sealed records: beyond that the caller waits
+// (nothing is dropped). A write error there surfaces at the caller's next call, or at close().
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -43,6 +51,15 @@ struct WriterOptions {
   uint64_t chunk_target_bytes = 1u << 20;     // flush when the open chunk holds this much
   int64_t flush_interval_ns = 1'000'000'000;  // ... or when its oldest message is this old
   std::string library = "tandem-recorder/0.1";
+  /// [bytes] 0: the caller's thread compresses and writes each sealed chunk. Above 0: a
+  /// background thread does, and the caller waits while this much is queued (never drops).
+  uint64_t writer_queue_bytes = 0;
+};
+
+/// What a background writer did so far (all zero without one).
+struct WriterQueueStats {
+  uint64_t waits = 0;             // times the caller waited for room in the queue
+  uint64_t max_queued_bytes = 0;  // most bytes queued (sealed, not yet written) at once
 };
 
 struct SchemaInfo {
@@ -67,7 +84,8 @@ struct Statistics {
 
 class McapWriter {
  public:
-  /// Creates `<path>.active` (it must not exist: O_EXCL) and writes Magic and Header.
+  /// Creates `<path>.active` (it must not exist: O_EXCL) and writes Magic and Header (on the
+  /// caller's thread, so a file that cannot be made fails here).
   McapWriter(std::string path, WriterOptions options = {});
   /// Closes the file if close() was not called; never throws (an error is then lost, so call close()).
   ~McapWriter();
@@ -85,28 +103,34 @@ class McapWriter {
                      const uint8_t* data, std::size_t size, int64_t now_mono_ns);
   /// Flushes the open chunk if its oldest message is older than flush_interval (for quiet times).
   void flush_if_due(int64_t now_mono_ns);
-  /// Flushes the open chunk now.
+  /// Seals the open chunk now (and, without a queue, writes it).
   void flush();
+  /// Returns once everything sealed so far is in the file (at once without a queue); throws
+  /// McapError if a queued write failed.
+  void sync();
   /// Writes the summary and the footer, syncs, renames `<path>.active` to `<path>`.
   /// After a write error (e.g. a full disk) the file is cut back to its last complete chunk,
   /// closed validly if the space allows, and McapError is thrown naming the cause.
   void close();
 
+  /// The messages, chunks and metadata given so far (sealed or open); after close(), the file's.
   const Statistics& statistics() const { return stats_; }
-  uint64_t bytes_written() const { return pos_; }
+  /// Bytes in the file so far (with a queue: written by the background thread).
+  uint64_t bytes_written() const;
+  WriterQueueStats queue_stats() const;
   const std::string& path() const { return path_; }
   std::string active_path() const { return path_ + ".active"; }
 
  private:
+  friend struct FileSide;
   struct Impl;
-  void write_out(const std::string& bytes);
-  [[noreturn]] void fail_and_close(const std::string& why);
-  void finish(bool rename_after);
+  struct Job;
+  void submit(Job job);
+  void after_failure();
   std::string path_;
   WriterOptions options_;
   std::unique_ptr<Impl> impl_;
   Statistics stats_;
-  uint64_t pos_ = 0;
 };
 
 /// One message as read back; `data` points into the reader's buffers and is valid during the callback.
