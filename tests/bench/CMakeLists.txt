@@ -9,6 +9,9 @@ target_link_libraries(bench_floor PRIVATE tandem_scenario tandem_controller_core
 # One-way latency of a lock-step frame through the transport, per vendor.
 add_executable(bench_pingpong bench_pingpong.cpp)
 target_link_libraries(bench_pingpong PRIVATE tandem_transport CLI11::CLI11)
+# The recorder core's own throughput (MCAP writer: messages/s, MB/s, inline and queued).
+add_executable(bench_recorder_core bench_recorder_core.cpp)
+target_link_libraries(bench_recorder_core PRIVATE tandem_recorder_core CLI11::CLI11)
 # Benchmarks of real deployments (not run by ctest either): the control path's latency on loopback.
 if(TANDEM_WITH_CYCLONEDDS OR TANDEM_WITH_FASTDDS)
   find_package(benchmark REQUIRED)

@@ -73,6 +73,28 @@ TEST(McapCore, Crc32CheckValue) {
   EXPECT_EQ(crc32(reinterpret_cast<const uint8_t*>(s), 9), 0xCBF43926u);
 }
 
+// The eight-bytes-at-a-time CRC against the plain bitwise definition, for every length up to
+// 100 and every alignment, and chained over two pieces.
+TEST(McapCore, Crc32EqualsTheBitwiseDefinition) {
+  auto bitwise = [](const uint8_t* d, std::size_t n) {
+    uint32_t c = 0xFFFFFFFFu;
+    for (std::size_t i = 0; i < n; ++i) {
+      c ^= d[i];
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    }
+    return ~c;
+  };
+  std::mt19937 rng(5);
+  std::vector<uint8_t> b(120);
+  for (auto& x : b) x = static_cast<uint8_t>(rng());
+  for (std::size_t off = 0; off < 8; ++off)
+    for (std::size_t n = 0; n <= 100; ++n) {
+      ASSERT_EQ(crc32(b.data() + off, n), bitwise(b.data() + off, n)) << "offset " << off << ", length " << n;
+      const std::size_t half = n / 3;
+      ASSERT_EQ(crc32(b.data() + off + half, n - half, crc32(b.data() + off, half)), bitwise(b.data() + off, n));
+    }
+}
+
 // recording.md 2.10 (b): an empty indexed file is 159 bytes with summary CRC 0x5109CD07 for
 // library "rec"; our writer adds nothing but what the spec lists.
 TEST(McapCore, EmptyFileMatchesTheSpecVector) {
