@@ -214,6 +214,15 @@ int finish_done_run(const RunPlan& plan, const Deployment& deploy, const runtime
   return print_end_reports(result, pfx) ? 2 : 0;
 }
 
+/// Lock-step runs batch each round of steps' writes where the vendor can (Cyclone);
+/// TANDEM_WRITE_BATCH=off turns it off (to measure it: tests/bench/bench_speed.py).
+bool write_batching() {
+  const char* env = std::getenv("TANDEM_WRITE_BATCH");
+  if (!env || std::string(env) == "on") return true;
+  if (std::string(env) == "off") return false;
+  throw config::ConfigError(std::string("TANDEM_WRITE_BATCH='") + env + "' is not on or off");
+}
+
 /// Runs the plan: the participant, the handshake, the components, the reports. Returns the
 /// exit code of a run that was done; an aborted run leaves the process from here.
 int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& deploy, const RunArgs& a) {
@@ -235,6 +244,7 @@ int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& dep
   popts.name = "tandem-" + plan.process.name;
   if (plan.process.network) popts.network = *plan.process.network;
   if (a.secure_dir) popts.security = process_security(*a.secure_dir, deploy, deploy.process(plan.process.name), plan.vendor);
+  popts.batch_writes = plan.mode == transport::RunMode::Lockstep && write_batching();
   auto participant = transport::make_participant(popts);
 
   runtime::RunOptions ro;

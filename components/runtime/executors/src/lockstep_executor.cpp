@@ -50,6 +50,8 @@ double LockstepExecutor::run_steps(Clock::time_point t0) {
     membership_.poll();
     bool progressed = false;
     for (std::size_t i = 0; i < hosted_.size() && !membership_.aborted(); ++i) progressed = step_while_ready(i) || progressed;
+    // The end of a round of steps: what a batching participant held goes out together.
+    participant_.flush_writes();
     const auto now = Clock::now();
     if (progressed) {
       last_progress = now;

@@ -66,6 +66,8 @@ void Membership::publish(LocalProgress& l, const std::string& reason) {
   p.host_tag = here_.host_tag;
   p.pid = here_.pid;
   l.writer.write(p);
+  // Progress is never held back by write batching: the others' windows and leases wait on it.
+  participant_.flush_writes();
 }
 
 void Membership::publish_all() {

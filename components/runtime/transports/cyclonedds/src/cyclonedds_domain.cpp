@@ -75,16 +75,23 @@ std::string network_config_xml(const NetworkConfig& net) {
   return x;
 }
 
-std::string domain_config(const NetworkConfig& net) { return network_config_xml(net) + "," + vendor_config_xml(); }
+std::string domain_config(const NetworkConfig& net, bool batch_writes) {
+  std::string c = network_config_xml(net) + "," + vendor_config_xml();
+  if (batch_writes)
+    c += ",<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><Internal><WriteBatch>true</WriteBatch>"
+         "</Internal></Domain></CycloneDDS>";
+  return c;
+}
 
-DomainLease::DomainLease(uint32_t id, const NetworkConfig& net) : id_(id), config_(domain_config(net)) {
+DomainLease::DomainLease(uint32_t id, const NetworkConfig& net, bool batch_writes)
+    : id_(id), config_(domain_config(net, batch_writes)) {
   std::lock_guard<std::mutex> lock(table_mutex());
   auto it = table().find(id);
   if (it != table().end()) {
     if (it->second.config != config_)
       throw TransportError("cyclonedds: domain " + std::to_string(id) +
-                           " already exists in this process with a different network configuration; one process "
-                           "can hold only one configuration per Cyclone domain");
+                           " already exists in this process with a different network configuration or write "
+                           "batching; one process can hold only one configuration per Cyclone domain");
     ++it->second.refs;
     return;
   }

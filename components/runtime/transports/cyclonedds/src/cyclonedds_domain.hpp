@@ -37,13 +37,16 @@ const std::string& vendor_config_xml();
 /// host address or interface name.
 std::string network_config_xml(const NetworkConfig& net);
 
-/// network_config_xml(net) + "," + vendor_config_xml(): what dds_create_domain gets.
-std::string domain_config(const NetworkConfig& net);
+/// network_config_xml(net) + "," + vendor_config_xml(): what dds_create_domain gets; with
+/// `batch_writes` also Internal/WriteBatch (a writer's samples wait for dds_write_flush).
+std::string domain_config(const NetworkConfig& net, bool batch_writes = false);
 
-/// A reference to the process's Cyclone domain `id`, created on first use.
+/// A reference to the process's Cyclone domain `id`, created on first use. WriteBatch is a
+/// domain setting in Cyclone 0.10 (no per-writer QoS), so every participant of a process on
+/// one domain batches, or none does: a second lease that differs is refused.
 class DomainLease {
  public:
-  DomainLease(uint32_t id, const NetworkConfig& net);
+  DomainLease(uint32_t id, const NetworkConfig& net, bool batch_writes = false);
   ~DomainLease();
   DomainLease(const DomainLease&) = delete;
   DomainLease& operator=(const DomainLease&) = delete;

@@ -13,6 +13,11 @@
 //   dds_get_qos on the created entity.
 // - Listeners only record status counts and signal the participant's Notifier; data is taken on
 //   the caller's thread.
+// - Write batching (ParticipantOptions::batch_writes): the domain runs with Internal/WriteBatch,
+//   so dds_write queues a writer's samples in its transmit pack; a writer that wrote marks itself
+//   pending, and flush_writes() (the executor, once per round of steps; and the Notifier before
+//   every wait) calls dds_write_flush on the pending writers. Local readers get each sample at
+//   dds_write either way; only the packets to other processes are batched.
 #include <atomic>
 #include <cstring>
 #include <vector>
@@ -130,11 +135,45 @@ static void on_sample_rejected(dds_entity_t, const dds_sample_rejected_status_t 
 }
 }  // extern "C"
 
+// The writers of a batching participant that wrote since the last flush.
+class PendingFlushes {
+ public:
+  void mark(dds_entity_t writer, bool& pending) {
+    std::lock_guard<std::mutex> l(mutex_);
+    if (pending) return;
+    pending = true;
+    writers_.push_back({writer, &pending});
+  }
+  void flush_all() {
+    std::lock_guard<std::mutex> l(mutex_);
+    for (const auto& [w, pending] : writers_) {
+      dds_write_flush(w);
+      *pending = false;
+    }
+    writers_.clear();
+  }
+  /// A writer about to be deleted: its held samples go out first.
+  void flush_one(dds_entity_t writer) {
+    std::lock_guard<std::mutex> l(mutex_);
+    for (auto it = writers_.begin(); it != writers_.end(); ++it)
+      if (it->first == writer) {
+        dds_write_flush(writer);
+        *it->second = false;
+        writers_.erase(it);
+        return;
+      }
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::pair<dds_entity_t, bool*>> writers_;
+};
+
 class CycloneWriter final : public ErasedWriter {
  public:
   CycloneWriter(dds_entity_t participant, dds_entity_t topic, const TopicSpec& spec, const CycloneType& type,
-                const QosProfile& profile, Notifier& notifier)
-      : spec_(spec), type_(type), profile_name_(profile.name), sample_(type) {
+                const QosProfile& profile, Notifier& notifier, PendingFlushes* pending)
+      : spec_(spec), type_(type), profile_name_(profile.name), sample_(type), flushes_(pending) {
     counters_ = std::make_unique<WriterCounters>();
     counters_->notifier = &notifier;
     const cyclonedds::QosPtr qos = cyclonedds::make_dds_qos(profile, EntityRole::Writer);
@@ -148,6 +187,7 @@ class CycloneWriter final : public ErasedWriter {
     if (writer_ < 0) fail_rc(where(spec) + ", QoS profile '" + profile.name + "'", "dds_create_writer", writer_);
   }
   ~CycloneWriter() override {
+    if (flushes_) flushes_->flush_one(writer_);
     // dds_delete waits for running listener callbacks, so counters_ outlives them.
     dds_delete(writer_);
   }
@@ -164,6 +204,7 @@ class CycloneWriter final : public ErasedWriter {
       throw TransportError(where(spec_) + ": dds_write timed out after max_blocking_time of QoS profile '" +
                            profile_name_ + "' (reliable history or resource limits full)");
     if (rc != DDS_RETCODE_OK) fail_rc(where(spec_), "dds_write", rc);
+    if (flushes_) flushes_->mark(writer_, pending_);
   }
 
   WriterStatus status() override {
@@ -198,6 +239,8 @@ class CycloneWriter final : public ErasedWriter {
   CSample sample_;
   std::unique_ptr<WriterCounters> counters_;
   dds_entity_t writer_ = 0;
+  PendingFlushes* flushes_ = nullptr;  // set when the participant batches writes
+  bool pending_ = false;               // guarded by flushes_'s mutex
 };
 
 class CycloneReader final : public ErasedReader {
@@ -319,7 +362,8 @@ class CycloneReader final : public ErasedReader {
 class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(const ParticipantOptions& options)
-      : options_(options), domain_(options.domain_id, options.network) {
+      : options_(options), domain_(options.domain_id, options.network, options.batch_writes) {
+    if (options.batch_writes) notifier_.set_before_wait([this] { flushes_.flush_all(); });
     cyclonedds::QosPtr qos(dds_create_qos());
     dds_qset_entity_name(qos.get(), options.name.c_str());
     if (options.security) cyclonedds::set_security_properties(qos.get(), *options.security);
@@ -342,7 +386,10 @@ class CycloneParticipant final : public Participant {
     const CycloneType& type = lookup(topic, ops);
     const dds_entity_t topic_handle = topic_for(topic, type);
     return std::make_unique<CycloneWriter>(group_for(publishers_, qos.partitions, true), topic_handle, topic, type, qos,
-                                           notifier_);
+                                           notifier_, options_.batch_writes ? &flushes_ : nullptr);
+  }
+  void flush_writes() override {
+    if (options_.batch_writes) flushes_.flush_all();
   }
   std::unique_ptr<ErasedReader> create_reader_erased(const TopicSpec& topic, const TypeOps& ops,
                                                      const QosProfile& qos) override {
@@ -410,6 +457,7 @@ class CycloneParticipant final : public Participant {
   DomainLease domain_;
   dds_entity_t participant_ = 0;
   Notifier notifier_;
+  PendingFlushes flushes_;
   std::mutex topics_mutex_;
   std::map<std::string, TopicEntry> topics_;
   std::map<std::vector<std::string>, dds_entity_t> publishers_, subscribers_;

@@ -61,6 +61,12 @@ struct ParticipantOptions {
   /// PKI-DH, Permissions, AES-GCM-GMAC plugins). Unset: an unsecured participant. The local
   /// backend has no network and refuses it.
   std::optional<IdentityFiles> security;
+  /// Write batching: a backend that can batch holds a writer's samples
+  /// and sends them together at flush_writes(), which the lock-step executor calls once per
+  /// round of steps; every wait on the participant's Notifier flushes first, so nothing waits
+  /// on a sample still held. Backends that cannot batch ignore it. The same samples arrive in
+  /// the same order either way: only the packets differ.
+  bool batch_writes = false;
 };
 
 struct TopicSpec {
@@ -101,17 +107,21 @@ class Notifier {
     return generation_;
   }
   /// Waits until the generation differs from `seen` or the timeout passes; returns the
-  /// current generation.
+  /// current generation. Runs the before-wait hook first (a batching participant's flush).
   uint64_t wait_for(uint64_t seen, std::chrono::nanoseconds timeout) {
+    if (before_wait_) before_wait_();
     std::unique_lock<std::mutex> lock(mutex_);
     cv_.wait_for(lock, timeout, [&] { return generation_ != seen; });
     return generation_;
   }
+  /// Set once by the participant that owns the Notifier, before any wait.
+  void set_before_wait(std::function<void()> hook) { before_wait_ = std::move(hook); }
 
  private:
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   uint64_t generation_ = 0;
+  std::function<void()> before_wait_;
 };
 
 /// Copy and destroy operations of one message type, for backends that hold samples
@@ -259,6 +269,9 @@ class Participant {
                                                              const QosProfile& qos) = 0;
   virtual std::unique_ptr<ErasedReader> create_reader_erased(const TopicSpec& topic, const TypeOps& ops,
                                                              const QosProfile& qos) = 0;
+  /// The end of a step: sends what this participant's writers hold back under
+  /// ParticipantOptions::batch_writes (nothing to do without it, or on a backend that cannot batch).
+  virtual void flush_writes() {}
 
   template <class T>
   Writer<T> create_writer(const std::string& topic_name, const QosProfile& qos) {
