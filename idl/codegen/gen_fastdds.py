@@ -56,6 +56,7 @@ KNOB_SPEC = {
     # name: (type, allowed values or (min, max), meaning)
     "publish_mode": (str, {"synchronous", "asynchronous"}, "DataWriter publish_mode().kind"),
     "reliable_writer_heartbeat_period_ns": (int, (1_000_000, 10_000_000_000), "reliable_writer_qos().times.heartbeatPeriod"),
+    "reliable_writer_heartbeat_piggyback": (str, {"on", "off"}, "reliable_writer_qos().disable_heartbeat_piggyback (off = disabled)"),
     "data_sharing": (str, {"off", "automatic"}, "DataWriter/DataReader data_sharing()"),
     "intraprocess_delivery": (str, {"off", "user_data_only", "full"}, "library_settings().intraprocess_delivery"),
     "secured_intraprocess_delivery": (str, {"off", "user_data_only", "full"},
@@ -130,6 +131,7 @@ def emit_knobs(knobs: dict, knobs_path: str) -> str:
         "struct FastKnobs {",
         "  PublishMode publish_mode;",
         "  int64_t reliable_writer_heartbeat_period_ns;",
+        "  bool reliable_writer_heartbeat_piggyback;",
         "  DataSharing data_sharing;",
         "  Intraprocess intraprocess_delivery;",
         "  Intraprocess secured_intraprocess_delivery;",
@@ -145,6 +147,7 @@ def emit_knobs(knobs: dict, knobs_path: str) -> str:
         "inline constexpr FastKnobs kFastKnobs{",
         "    PublishMode::" + {"synchronous": "Synchronous", "asynchronous": "Asynchronous"}[knobs["publish_mode"]] + ",",
         f"    {knobs['reliable_writer_heartbeat_period_ns']},",
+        "    " + ("true" if knobs["reliable_writer_heartbeat_piggyback"] == "on" else "false") + ",",
         "    DataSharing::" + {"off": "Off", "automatic": "Automatic"}[knobs["data_sharing"]] + ",",
         "    Intraprocess::" + INTRAPROCESS[knobs["intraprocess_delivery"]] + ",",
         "    Intraprocess::" + INTRAPROCESS[knobs["secured_intraprocess_delivery"]] + ",",

@@ -119,6 +119,7 @@ void expect_vendor_fields(const QosProfile& p, const dds::DataWriterQos& w, cons
                                        : dds::ASYNCHRONOUS_PUBLISH_MODE);
   EXPECT_EQ(fastdds_detail::from_duration(w.reliable_writer_qos().times.heartbeatPeriod),
             kFastKnobs.reliable_writer_heartbeat_period_ns);
+  EXPECT_EQ(w.reliable_writer_qos().disable_heartbeat_piggyback, !kFastKnobs.reliable_writer_heartbeat_piggyback);
   EXPECT_EQ(w.data_sharing().kind(), dds::OFF);
   EXPECT_EQ(r.data_sharing().kind(), dds::OFF);
 }

@@ -233,6 +233,7 @@ dds::DataWriterQos to_writer_qos(const QosProfile& p, const QosContext& ctx) {
                               : dds::ASYNCHRONOUS_PUBLISH_MODE;
   q.reliable_writer_qos().times.heartbeatPeriod =
       to_duration(kFastKnobs.reliable_writer_heartbeat_period_ns, "knob reliable_writer_heartbeat_period_ns");
+  q.reliable_writer_qos().disable_heartbeat_piggyback = !kFastKnobs.reliable_writer_heartbeat_piggyback;
   return q;
 }
 
