@@ -9,16 +9,22 @@ speed is measured here, never asserted.
 It builds tandem in Release (cmake -DCMAKE_BUILD_TYPE=Release on $TANDEM_BUILD_DIR, default
 build/), then, --repeats times and interleaved (so a change of machine load hits every row):
   - every placement of scenarios/figure-eight.json for --seconds simulated seconds (lock-step,
-    so every row computes the same numbers; the final digests are printed to show it);
+    so every row computes the same numbers; the final digests are printed to show it), and
+    variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
+    recorded (--record: the main job's configuration), and recorded with the recorder's
+    writer inline (settings.write_queue_mib 0; a recorded run's digest includes the
+    recorder's, so it differs from the unrecorded rows' and equals between the two);
   - the floor: tests/bench/bench_floor, the same physics steps with the cores called directly;
 then once: the one-way latency of each vendor (Cyclone's own ddsperf ping-pong, and
 tests/bench/bench_pingpong through the project's transport for both vendors, with a 240-byte
 VehicleState, the lock-step frame), and the cores' Google Benchmarks.
 
 The table gives, per row, the medians over the repeats and the spread (min-max) of the
-real-time factor; the step-loop wall time per 1 ms step; its ratio to in-process; and the
+real-time factor; the step-loop wall time per 1 ms step; its ratio to in-process; the
 lock-step overhead per step (step-loop wall per step minus the floor's) divided by the vendor's
-one-way latency. --compare runs the placements and the floor also with another build (e.g.
+one-way latency; the number of processes; and the CPU time per step of the command and every
+process it started (getrusage of the children, user + system), in all and per process. Below
+the table: the samples all producers wrote per step (from a recorded row's counts files). --compare runs the placements and the floor also with another build (e.g.
 the code before a change, built in its own directory), interleaved with this one.
 The JSON (--json, default /tmp/tandem-bench-<time>.json) has every sample and the machine.
 DDS runs use a test domain taken with the same lock files as the tests.
@@ -27,6 +33,7 @@ import argparse
 import json
 import os
 import platform
+import resource
 import statistics
 import subprocess
 import sys
@@ -42,11 +49,18 @@ SCENARIO = REPO / "scenarios" / "figure-eight.json"
 SAMPLE_BYTES = 240  # CDR size of msg::VehicleState (idl: u32 + FrameHeader + 26 doubles)
 
 PLACEMENTS = [
-    # name, verb, deployment, vendor
+    # name, verb, deployment, vendor[, variant]: a variant sets environment variables ("env"),
+    # adds arguments ("args") or a recorder component with settings to the deployment ("recorder").
     ("in-process (local)", "run", "single-process.json", "local"),
     ("one process, Cyclone DDS", "run", "single-process.json", "cyclonedds"),
     ("one process, Fast DDS", "run", "single-process.json", "fastdds"),
     ("per component, Cyclone DDS", "launch", "per-component.json", "cyclonedds"),
+    ("per component, Cyclone, no write batching", "launch", "per-component.json", "cyclonedds",
+     {"env": {"TANDEM_WRITE_BATCH": "off"}}),
+    # The main job's configuration (deploy/run-main.sh): per component, recorded.
+    ("per component, Cyclone, recorded", "launch", "per-component.json", "cyclonedds", {"args": ["--record"]}),
+    ("per component, Cyclone, recorded, writer inline", "launch", "per-component.json", "cyclonedds",
+     {"recorder": {"write_queue_mib": 0}}),
     ("per component, Fast DDS", "launch", "per-component.json", "fastdds"),
     ("helis+cable in one process, Cyclone", "launch", "physics-process.json", "cyclonedds"),
     ("mixed vendors (helicopters Fast)", "launch", "mixed-vendor.json", "cyclonedds"),
@@ -94,22 +108,51 @@ def build(build_dir, targets):
                    stdout=subprocess.DEVNULL, env=env)
 
 
-def run_placement(tandem, verb, deploy, vendor, seconds, domain, work):
+def deployment_with_recorder(deploy, settings, work):
+    """The deployment plus a recorder component of its own process with `settings`."""
+    d = json.load(open(REPO / "deploy" / deploy))
+    d["components"].append({"name": "recorder", "kind": "recorder", "settings": settings})
+    d["processes"].append({"name": "recorder", "vendor": "default", "components": ["recorder"]})
+    path = Path(tempfile.mkdtemp(dir=work)) / deploy
+    path.write_text(json.dumps(d, indent=1))
+    return path
+
+
+def children_cpu_s():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def run_placement(tandem, verb, deploy, vendor, seconds, domain, work, variant=None):
+    variant = variant or {}
     out = Path(tempfile.mkdtemp(dir=work))
+    deploy_path = deployment_with_recorder(deploy, variant["recorder"], work) if "recorder" in variant else REPO / "deploy" / deploy
+    processes = len(json.load(open(deploy_path))["processes"]) + (1 if "--record" in variant.get("args", []) and verb == "launch" else 0)
     cmd = [str(tandem), verb]
-    cmd += ["--deploy", str(REPO / "deploy" / deploy)] if verb == "run" else [str(REPO / "deploy" / deploy)]
+    cmd += ["--deploy", str(deploy_path)] if verb == "run" else [str(deploy_path)]
     cmd += ["--scenario", str(SCENARIO), "--dds", vendor, "--domain", str(domain), "--duration-s", str(seconds),
-            "--runs-dir", str(out), "--name", "run", "--no-progress", "--no-digests"]
+            "--runs-dir", str(out), "--name", "run", "--no-progress", "--no-digests"] + variant.get("args", [])
+    env = dict(os.environ, **variant.get("env", {}))
+    cpu0 = children_cpu_s()
     t0 = time.monotonic()
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=max(120, 60 * seconds))
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=max(120, 60 * seconds), env=env)
     wall = time.monotonic() - t0
+    cpu = children_cpu_s() - cpu0  # the command and every process it started and waited for
     if r.returncode != 0:
         lines = [l for l in (r.stdout + r.stderr).splitlines() if l.strip()]
         return {"ok": False, "error": lines[-1] if lines else f"exit {r.returncode}"}
     s = json.load(open(out / "run" / "summary.json"))
     rtf = float(s["real_time_factor"])
-    return {"ok": True, "rtf": rtf, "step_wall_s": seconds / rtf, "command_wall_s": wall,
-            "final_digest": s["final_digest"]}
+    steps = seconds * 1000
+    result = {"ok": True, "rtf": rtf, "step_wall_s": seconds / rtf, "command_wall_s": wall,
+              "final_digest": s["final_digest"], "processes": processes, "cpu_s": cpu,
+              "cpu_us_per_step": 1e6 * cpu / steps, "cpu_us_per_step_per_process": 1e6 * cpu / steps / processes}
+    # With a recorder, every process wrote its producers' counts: the samples written per step.
+    counts = sorted((out / "run" / "counts").glob("written-*.json")) if (out / "run" / "counts").exists() else []
+    if counts:
+        written = sum(n for f in counts for keys in json.load(open(f)).values() for n in keys.values())
+        result["samples_written_per_step"] = written / steps
+    return result
 
 
 def run_floor(floor, seconds):
@@ -198,6 +241,11 @@ def summarise(samples):
             # The step-loop wall time per 1 ms step at the median real-time factor.
             "step_us_median": 1e3 / statistics.median(rtf),
             "command_wall_s_median": statistics.median(s["command_wall_s"] for s in ok), "final_digests": digests,
+            "cpu_us_per_step_median": statistics.median(s["cpu_us_per_step"] for s in ok) if "cpu_s" in ok[0] else None,
+            "cpu_us_per_step_per_process_median": (statistics.median(s["cpu_us_per_step_per_process"] for s in ok)
+                                                   if "cpu_s" in ok[0] else None),
+            "processes": ok[0].get("processes"),
+            "samples_written_per_step": ok[0].get("samples_written_per_step"),
             "errors": [s["error"] for s in samples if not s["ok"]]}
 
 
@@ -238,9 +286,10 @@ def main():
                 floor = floor if floor.exists() else build_dir / "tests/bench/bench_floor"
                 log(f"  repeat {rep + 1}/{a.repeats} [{label}] floor")
                 samples[label]["floor"].append(run_floor(floor, a.seconds))
-                for name, verb, deploy, vendor in placements:
+                for name, verb, deploy, vendor, *variant in placements:
                     log(f"  repeat {rep + 1}/{a.repeats} [{label}] {name}")
-                    s = run_placement(d / "components/app/tandem", verb, deploy, vendor, a.seconds, domain, work)
+                    s = run_placement(d / "components/app/tandem", verb, deploy, vendor, a.seconds, domain, work,
+                                      variant[0] if variant else None)
                     s["load"] = loadavg()
                     samples[label][name].append(s)
     latency = {}
@@ -271,8 +320,8 @@ def print_table(report, placements):
           f"{report['repeats']} runs per row (median, min-max)\n")
     lat = report["latency"]
     hop = {v: lat.get(f"{v}_transport", {}).get("one_way_us_p50") for v in ("cyclonedds", "fastdds")}
-    print(f"{'build':6} {'row':34} {'RTF med':>8} {'min-max':>13} {'us/step':>8} {'/local':>7} {'overhead us':>11} "
-          f"{'/ hop':>6}  digest")
+    print(f"{'build':6} {'row':48} {'RTF med':>8} {'min-max':>13} {'us/step':>8} {'/local':>7} {'overhead us':>11} "
+          f"{'/ hop':>6} {'procs':>5} {'CPU us/step':>11} {'/process':>8}  digest")
     for label, b in report["builds"].items():
         rows = b["rows"]
         floor = rows["floor"]
@@ -280,7 +329,7 @@ def print_table(report, placements):
         for name in ["floor"] + [p[0] for p in placements]:
             r = rows[name]
             if not r["ok"]:
-                print(f"{label:6} {name:34} FAILED {r['failures']}/{r['runs']}: {r['error']}")
+                print(f"{label:6} {name:48} FAILED {r['failures']}/{r['runs']}: {r['error']}")
                 continue
             ratio = f"{r['rtf_median'] / local['rtf_median']:.3f}" if local.get("ok") else "-"
             over = r["step_us_median"] - floor["step_us_median"] if floor["ok"] and name != "floor" else None
@@ -288,9 +337,16 @@ def print_table(report, placements):
             h = hop.get("fastdds" if "mixed" in name else vendor) if vendor else None
             per_hop = f"{over / h:.1f}" if over is not None and h else "-"
             fails = f" ({r['failures']} failed)" if r["failures"] else ""
-            print(f"{label:6} {name:34} {r['rtf_median']:8.2f} {r['rtf_min']:6.2f}-{r['rtf_max']:<6.2f} "
+            cpu = r.get("cpu_us_per_step_median")
+            cpu_p = r.get("cpu_us_per_step_per_process_median")
+            print(f"{label:6} {name:48} {r['rtf_median']:8.2f} {r['rtf_min']:6.2f}-{r['rtf_max']:<6.2f} "
                   f"{r['step_us_median']:8.1f} {ratio:>7} {(f'{over:.1f}' if over is not None else '-'):>11} "
-                  f"{per_hop:>6}  {','.join(r.get('final_digests', []))}{fails}")
+                  f"{per_hop:>6} {str(r.get('processes') or '-'):>5} {(f'{cpu:.0f}' if cpu else '-'):>11} "
+                  f"{(f'{cpu_p:.0f}' if cpu_p else '-'):>8}  {','.join(r.get('final_digests', []))}{fails}")
+        spw = [rows[p[0]].get("samples_written_per_step") for p in placements if rows[p[0]].get("ok")]
+        spw = [x for x in spw if x]
+        if spw:
+            print(f"{label:6} samples written per step (every producer, from a recorded row's counts): {spw[0]:.2f}")
     if lat:
         print("\none-way latency, 240-byte sample (us, p50 / p90 / p99):")
         for k, v in lat.items():
