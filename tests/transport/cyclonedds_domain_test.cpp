@@ -34,10 +34,10 @@ ParticipantOptions options(const std::string& name = "domain-test") { return cyc
 
 // Creates the domain with the backend's configuration plus a tracing fragment and returns
 // Cyclone's configuration trace: "config: Domain/...: value {sources}" lines.
-std::string traced_config(const NetworkConfig& net, uint32_t domain) {
+std::string traced_config(const NetworkConfig& net, uint32_t domain, bool batch_writes = false) {
   const std::string log = "/tmp/tandem-cyc-config-" + std::to_string(::getpid()) + ".log";
   std::remove(log.c_str());
-  const std::string cfg = cyclonedds::domain_config(net) +
+  const std::string cfg = cyclonedds::domain_config(net, batch_writes) +
                           ",<CycloneDDS><Domain id=\"any\"><Tracing><Verbosity>config</Verbosity><OutputFile>" + log +
                           "</OutputFile></Tracing></Domain></CycloneDDS>";
   const dds_entity_t d = dds_create_domain(domain, cfg.c_str());
@@ -129,6 +129,32 @@ TEST(CycloneDomain, ADifferentNetworkForADomainInUseIsAnError) {
     FAIL() << "a second configuration for the same domain was accepted";
   } catch (const TransportError& e) {
     EXPECT_NE(std::string(e.what()).find("different network configuration"), std::string::npos) << e.what();
+  }
+}
+
+// Write batching is a domain setting in Cyclone 0.10: Cyclone reads it from the backend's
+// configuration, and every participant of the process on the domain must agree.
+TEST(CycloneDomain, WriteBatchingIsADomainSettingAllParticipantsShare) {
+  const std::string batched_trace = traced_config(NetworkConfig{}, test::test_domain(), true);
+  EXPECT_TRUE(has_line(batched_trace, "Domain/Internal/WriteBatch/#text: true")) << batched_trace;
+  EXPECT_TRUE(has_line(traced_config(NetworkConfig{}, test::test_domain()), "Domain/Internal/WriteBatch/#text: false"));
+  ParticipantOptions batched = options("batched");
+  batched.batch_writes = true;
+  auto a = make_cyclonedds_participant(batched);
+  auto w = a->create_writer<msg::Progress>("test/batch", QosProfile{});
+  auto r = a->create_reader<msg::Progress>("test/batch", QosProfile{});
+  msg::Progress p;
+  p.component_id = 7;
+  w.write(p);
+  a->flush_writes();
+  int got = 0;
+  r.take_each([&](const msg::Progress& s) { got += s.component_id == 7; });
+  EXPECT_EQ(got, 1);
+  try {
+    make_cyclonedds_participant(options("unbatched"));
+    FAIL() << "a participant without batching joined a batching domain";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("write batching"), std::string::npos) << e.what();
   }
 }
 
