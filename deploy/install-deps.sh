@@ -15,6 +15,9 @@ packages=(
   iproute2 procps nftables
   nodejs chromium
 )
+# tandem campaign --executor slurm and its test (tests/campaign/slurm_cluster.sh starts a
+# single-node cluster of its own: munged, slurmctld, slurmd; the clients sbatch, squeue, scancel).
+packages+=(slurmctld slurmd slurm-client munge)
 
 missing=()
 for p in "${packages[@]}"; do

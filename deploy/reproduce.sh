@@ -14,6 +14,8 @@ build="${TANDEM_BUILD_DIR:-$repo/build}"
 tandem="$build/components/app/tandem"
 cd "$repo"
 ./deploy/run-main.sh
+# A fresh campaign: an earlier one's points (of other code) must not be taken over as results.
+rm -rf runs/wind-sweep
 "$tandem" campaign scenarios/wind-sweep.json
 "$tandem" run --scenario scenarios/figure-eight.json --deploy deploy/kinematic-single-process.json --dds local \
   --name figure-eight-kinematic --no-progress --no-digests > /dev/null

@@ -170,5 +170,10 @@ if(TANDEM_WITH_FASTDDS)
   tandem_add_hosts_it(hosts5s.async_fastdds 5 "" async fastdds)
   tandem_add_hosts_it(hosts20s.async_fastdds 20 soak async fastdds)
 endif()
-# tandem campaign: a small plan in parallel on the local transport, and failed runs reported.
-tandem_add_it(campaign COMMAND ${it_dir}/campaign.sh TIMEOUT 300 LABELS "campaign")
+# tandem campaign (tests/campaign): the local engine (table, knee, resume, a point alone bit for
+# bit, Monte Carlo, bad paths, timeouts); the Slurm engine against a single-node cluster the
+# test starts, equal to the local engine; the full wind sweep against docs/wind-sweep.md (soak).
+set(campaign_dir ${PROJECT_SOURCE_DIR}/tests/campaign)
+tandem_add_it(campaign.local_engine COMMAND ${campaign_dir}/local_engine.sh TIMEOUT 400 LABELS "campaign")
+tandem_add_it(campaign.slurm_cluster COMMAND ${campaign_dir}/slurm_cluster.sh TIMEOUT 400 LABELS "campaign")
+tandem_add_it(soak.campaign_wind_sweep COMMAND ${campaign_dir}/wind_sweep_doc.sh TIMEOUT 3600 LABELS "campaign;soak")

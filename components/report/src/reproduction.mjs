@@ -129,14 +129,18 @@ export function reproductionRows(m, campaign, kinematic = null) {
       "<= 0.2 m/s on every axis after 20 s", worst !== null && worst <= 0.2, worst !== null && worst <= 0.2 ? "" : "the adaptation stage lags its 60 Hz commands by more than the tolerance");
   }
 
-  // The campaign's knee.
+  // The wind sweep's knees (tandem campaign scenarios/wind-sweep.json: campaign.json's knee
+  // series, one per payload mass, along wind_km_h; the points' measure rms_m).
   if (campaign) {
-    for (const s of campaign.series) {
-      row(`wind tolerance: knee of the tracking RMS, ${s.label}`, s.payload_mass_kg > 1.5 ? "a heavier payload handles up to 60 km/h" : "errors large above about 40 km/h",
-        s.knee_km_h === null ? `no knee up to ${Math.max(...campaign.runs.map((r) => r.wind_km_h))} km/h` : `${f(s.knee_km_h, 1)} km/h (calm RMS ${f(s.calm_rms_m, 3)} m)`,
-        s.payload_mass_kg > 1.5 ? "knee >= 50 km/h" : "knee within +/- 10 km/h of 40",
-        s.payload_mass_kg > 1.5 ? s.knee_km_h === null || s.knee_km_h >= 50 : s.knee_km_h !== null && Math.abs(s.knee_km_h - 40) <= 10,
-        `${s.knee_note}; above it: ${campaign.runs.filter((r) => r.series === s.label && r.ok && s.knee_km_h !== null && r.wind_km_h > s.knee_km_h).slice(0, 2).map((r) => `${f(r.tracking_rms_after_20_s_m, 1)} m at ${f(r.wind_km_h, 0)} km/h`).join(", ") || "no run"} (campaign ${campaign.campaign}, docs/wind-sweep.md)`);
+    const levels = campaign.points.map((p) => p.parameters.wind_km_h);
+    for (const s of campaign.knee.series) {
+      const mass = s.grid.payload_kg;
+      const above = campaign.points.filter((p) => p.parameters.payload_kg === mass && p.completed && s.at !== null && p.parameters.wind_km_h > s.at);
+      row(`wind tolerance: knee of the tracking RMS, ${s.label}`, mass > 1.5 ? "a heavier payload handles up to 60 km/h" : "errors large above about 40 km/h",
+        s.at === null ? `no knee up to ${Math.max(...levels)} km/h` : `${f(s.at, 1)} km/h (calm RMS ${f(s.reference_value, 3)} m)`,
+        mass > 1.5 ? "knee >= 50 km/h" : "knee within +/- 10 km/h of 40",
+        mass > 1.5 ? s.at === null || s.at >= 50 : s.at !== null && Math.abs(s.at - 40) <= 10,
+        `${s.note}; above it: ${above.slice(0, 2).map((p) => `${f(p.measures.rms_m, 1)} m at ${f(p.parameters.wind_km_h, 0)} km/h`).join(", ") || "no run"} (campaign ${campaign.campaign}, docs/wind-sweep.md)`);
     }
   }
   return rows;

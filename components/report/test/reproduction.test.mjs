@@ -115,12 +115,15 @@ test("the report's figures against a summary.json: equal ones agree, a changed o
 });
 
 test("the campaign's knee becomes rows, and the markdown counts the passes", () => {
-  const campaign = { campaign: "wind-sweep", knee_factor: 2, runs: [{ wind_km_h: 0 }, { wind_km_h: 60 }],
-    series: [{ label: "1.5 kg", payload_mass_kg: 1.5, knee_km_h: 20.4, calm_rms_m: 1.9, knee_note: "between 20 and 25" },
-      { label: "3 kg", payload_mass_kg: 3, knee_km_h: null, calm_rms_m: 1.5, knee_note: "stays below" }]};
+  const point = (payload_kg, wind_km_h, rms_m) => ({ parameters: { payload_kg, wind_km_h }, completed: true, measures: { rms_m } });
+  const campaign = { campaign: "wind-sweep", points: [point(1.5, 0, 1.9), point(1.5, 60, 40.2), point(3, 0, 1.5), point(3, 60, 2.1)],
+    knee: { along: "wind_km_h", measure: "rms_m", factor: 2, series: [
+      { label: "1.5 kg", grid: { payload_kg: 1.5 }, at: 20.4, reference_value: 1.9, note: "between 20 and 25" },
+      { label: "3 kg", grid: { payload_kg: 3 }, at: null, reference_value: 1.5, note: "stays below" }] } };
   const rows = reproductionRows(metrics(), campaign);
   assert.equal(byClaim(rows, "knee of the tracking RMS, 1.5 kg").pass, false);
   assert.equal(byClaim(rows, "knee of the tracking RMS, 3 kg").pass, true);
+  assert.match(byClaim(rows, "knee of the tracking RMS, 1.5 kg").note, /40\.2 m at 60 km\/h/);
   const md = reproductionMarkdown(rows, { command: "tandem report x", recording: "x", scenario: "s", duration_s: 240, config_hash: "ab" });
   assert.match(md, new RegExp(`${rows.filter((r) => r.pass).length} of ${rows.length} rows pass`));
   assert.equal(md.split("\n").filter((l) => l.startsWith("| ") && !l.startsWith("| claim")).length, rows.length);

@@ -1,12 +1,13 @@
+// The campaign file, its points and their per-point results (campaign.hpp).
 #include "tandem/scenario/campaign.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
+#include <regex>
 
 #include "tandem/common/json_reader.hpp"
+#include "tandem/scenario/scenario.hpp"
 
 namespace tandem::scenario {
 
@@ -15,18 +16,141 @@ using config::ConfigError;
 using config::JsonReader;
 
 namespace {
-constexpr double kKmHToMS = 1000.0 / 3600.0;
-/// The paper's "tracking errors are large when the wind speed is greater than 40 km/h".
-constexpr double kPaperKneeKmH = 40.0;
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
+bool is_identifier(const std::string& s) { return std::regex_match(s, std::regex("[A-Za-z_][A-Za-z0-9_]*")); }
+
+/// splitmix64: the generator of the draws and the seed derivation (portable, unlike the
+/// standard library's distributions).
+uint64_t splitmix64(uint64_t& state) {
+  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
 }
+/// Uniform in [0, 1) with 53 random bits.
+double unit(uint64_t& state) { return static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53; }
+/// Standard normal (Box-Muller, one of the pair: every draw takes two uniforms).
+double std_normal(uint64_t& state) {
+  const double u1 = 1.0 - unit(state), u2 = unit(state);  // u1 in (0, 1]
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+std::vector<std::string> names_of(const Campaign& c) {
+  std::vector<std::string> n;
+  for (const auto& p : c.parameters) n.push_back(p.name);
+  n.push_back("seed");
+  return n;
+}
+
+/// Compiles every "=expression" string of a set value (to check it before any run).
+void check_expressions(const nlohmann::json& v, const std::vector<std::string>& names, JsonReader& at) {
+  if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    if (!s.empty() && s[0] == '=') {
+      try {
+        Expression::parse(s.substr(1), names);
+      } catch (const std::invalid_argument& e) {
+        at.fail(e.what());
+      }
+    }
+  } else if (v.is_array()) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      JsonReader sub = at.element(i);
+      check_expressions(v[i], names, sub);
+    }
+  } else if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      JsonReader sub = at.child(it.key());
+      check_expressions(it.value(), names, sub);
+    }
+  }
+}
+
+nlohmann::json evaluate(const nlohmann::json& v, const std::map<std::string, double>& vars) {
+  if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    if (!s.empty() && s[0] == '=') return Expression::parse(s.substr(1), [&] {
+                                             std::vector<std::string> n;
+                                             for (const auto& [k, x] : vars) n.push_back(k);
+                                             return n;
+                                           }()).eval(vars);
+    return v;
+  }
+  if (v.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& x : v) out.push_back(evaluate(x, vars));
+    return out;
+  }
+  if (v.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = v.begin(); it != v.end(); ++it) out[it.key()] = evaluate(it.value(), vars);
+    return out;
+  }
+  return v;
+}
+
+CampaignParameter read_parameter(JsonReader p, const Campaign& c) {
+  CampaignParameter q;
+  if (p.has("path")) q.path = p.string("path");
+  if (p.has("name")) q.name = p.string("name");
+  else if (q.path) q.name = std::regex_replace(*q.path, std::regex("\\."), "_");
+  else p.fail("expected a \"path\" (a scenario path, as --set takes), a \"name\" (for set expressions), or both");
+  if (!is_identifier(q.name)) p.fail_key(q.path && !p.has("name") ? "path" : "name",
+                                         "the name \"" + q.name + "\" must be an identifier (letters, digits, '_'): give a \"name\"");
+  if (q.name == "seed" || q.name == "pi") p.fail_key("name", "\"" + q.name + "\" is reserved");
+  for (const auto& o : c.parameters)
+    if (o.name == q.name) p.fail_key("name", "a parameter named \"" + q.name + "\" is there already");
+  int kinds = 0;
+  for (const char* k : {"values", "linspace", "uniform", "normal", "lognormal", "choice"}) kinds += p.has(k) ? 1 : 0;
+  if (kinds != 1) p.fail("expected exactly one of values, linspace, uniform, normal, lognormal, choice");
+  if (p.has("values") || p.has("choice")) {
+    const bool grid = p.has("values");
+    q.kind = grid ? ParameterKind::Values : ParameterKind::Choice;
+    auto v = p.child(grid ? "values" : "choice");
+    if (v.array_size() < 1) v.fail("expected at least one value");
+    for (std::size_t i = 0; i < v.array_size(); ++i) q.values.push_back(v.element(i).json());
+    if (grid && p.has("labels")) {
+      q.labels = p.strings("labels");
+      if (q.labels.size() != q.values.size()) p.fail_key("labels", "expected one label per value");
+    }
+  } else if (p.has("linspace")) {
+    q.kind = ParameterKind::Linspace;
+    auto l = p.child("linspace");
+    if (l.array_size() != 3) l.fail("expected [start, stop, count]");
+    const double a = l.element(0).as_number_in(-1e300, 1e300), b = l.element(1).as_number_in(-1e300, 1e300);
+    const double n = l.element(2).as_number_in(1, 100000);
+    if (n != std::floor(n)) l.element(2).fail("expected an integer count");
+    for (int i = 0; i < static_cast<int>(n); ++i) q.values.push_back(n == 1 ? a : a + (b - a) * i / (n - 1));
+  } else {
+    const char* k = p.has("uniform") ? "uniform" : p.has("normal") ? "normal" : "lognormal";
+    q.kind = p.has("uniform") ? ParameterKind::Uniform : p.has("normal") ? ParameterKind::Normal : ParameterKind::Lognormal;
+    const auto v = p.numbers(k, 2);
+    q.a = v[0];
+    q.b = v[1];
+    if (q.kind == ParameterKind::Uniform && !(q.b > q.a)) p.fail_key(k, "expected [low, high] with high > low");
+    if (q.kind != ParameterKind::Uniform && !(q.b >= 0)) p.fail_key(k, "expected [mean, standard deviation >= 0]");
+  }
+  p.done();
+  return q;
+}
+
+std::string point_name(std::size_t index, std::size_t count) {
+  // At least 4 digits, more when the campaign has more points: names sort in index order.
+  const std::size_t width = std::max<std::size_t>(4, std::to_string(count > 0 ? count - 1 : 0).size());
+  const std::string digits = std::to_string(index);
+  return "p" + std::string(width > digits.size() ? width - digits.size() : 0, '0') + digits;
+}
+
 }  // namespace
 
-Campaign load_campaign(const std::string& path) {
+std::size_t Campaign::grid_cells() const {
+  std::size_t n = 1;
+  for (const auto& p : parameters)
+    if (p.grid()) n *= p.values.size();
+  return n;
+}
+
+Campaign load_campaign(const std::string& path, const CampaignOverrides& o) {
   const nlohmann::json j = config::read_json_file(path);
   JsonReader r(j, path);
   Campaign c;
@@ -34,240 +158,329 @@ Campaign load_campaign(const std::string& path) {
   const fs::path dir = fs::path(path).parent_path();
   c.name = r.string("name");
   if (c.name.empty() || c.name.find('/') != std::string::npos) r.fail_key("name", "expected a non-empty name without '/'");
-  r.string("description", "");
+  c.description = r.string("description", "");
   c.scenario_path = (dir / r.string("scenario")).lexically_normal().string();
   if (!fs::is_regular_file(c.scenario_path)) r.fail_key("scenario", "no such file: " + c.scenario_path);
   c.deploy_path = (dir / r.string("deploy")).lexically_normal().string();
   if (!fs::is_regular_file(c.deploy_path)) r.fail_key("deploy", "no such file: " + c.deploy_path);
   if (r.has("duration_s")) c.duration_s = r.number_in("duration_s", 0.001, 86400.0);
-  {
-    const auto v = r.numbers("wind_direction_world", 3);
-    const Eigen::Vector3d d(v[0], v[1], v[2]);
-    if (d.norm() < 1e-9) r.fail_key("wind_direction_world", "must not be the zero vector");
-    c.wind_direction_world = d.normalized();
-  }
-  {
-    auto w = r.child("wind_speeds_km_h");
-    for (std::size_t i = 0; i < w.array_size(); ++i) {
-      const double v = w.element(i).as_number_in(0.0, 360.0);
-      if (i > 0 && v <= c.wind_speeds_km_h.back()) w.element(i).fail("wind speeds must increase strictly");
-      c.wind_speeds_km_h.push_back(v);
-    }
-    if (c.wind_speeds_km_h.size() < 2) w.fail("expected at least 2 wind speeds");
-  }
-  c.keep_scenario_wind = r.boolean("keep_scenario_wind", false);
-  {
-    auto ss = r.child("series");
-    if (ss.array_size() < 1) ss.fail("expected at least one series");
-    for (std::size_t i = 0; i < ss.array_size(); ++i) {
-      auto s = ss.element(i);
-      CampaignSeries cs;
-      cs.label = s.string("label");
-      cs.payload_mass_kg = s.number_in("payload_mass_kg", 0.01, 1000.0);
-      s.done();
-      c.series.push_back(cs);
-    }
-  }
-  if (r.has("overrides")) c.overrides = r.strings("overrides");
-  c.knee_factor = r.number_in("knee_factor", 1.0, 100.0, 2.0);
+  if (o.duration_s) c.duration_s = *o.duration_s;
   c.dds = r.one_of("dds", {"local", "cyclonedds", "fastdds"}, "local");
   if (r.has("domain_base")) c.domain_base = static_cast<uint32_t>(r.integer_in("domain_base", 0, 232));
   if (r.has("workers")) c.workers = static_cast<uint32_t>(r.integer_in("workers", 1, 64));
   c.run_timeout_s = r.number_in("run_timeout_s", 1.0, 86400.0, 1800.0);
+  if (r.has("seed")) c.seed = static_cast<uint64_t>(r.integer_in("seed", 0, INT64_MAX));
+  if (r.has("point_seed_path")) c.point_seed_path = r.string("point_seed_path");
+  if (r.has("overrides")) c.overrides = r.strings("overrides");
+  {
+    auto ps = r.child("parameters");
+    if (ps.array_size() < 1) ps.fail("expected at least one parameter");
+    for (std::size_t i = 0; i < ps.array_size(); ++i) c.parameters.push_back(read_parameter(ps.element(i), c));
+  }
+  bool random = false;
+  for (const auto& p : c.parameters) random = random || !p.grid();
+  if (r.has("samples")) c.samples = static_cast<std::size_t>(r.integer_in("samples", 1, 10'000'000));
+  else if (random) r.fail_key("samples", "missing (the campaign has distributions: how many points per grid cell?)");
+  if (o.samples) c.samples = *o.samples;
+  if (c.samples < 1) throw ConfigError(path + ": --samples must be at least 1");
+  if (r.has("set")) {
+    auto s = r.child("set");
+    if (!s.json().is_object()) s.fail("expected an object {\"scenario.path\": value}");
+    const auto names = names_of(c);
+    for (auto it = s.json().begin(); it != s.json().end(); ++it) {
+      auto v = s.child(it.key());
+      check_expressions(it.value(), names, v);
+      c.sets.push_back({it.key(), it.value()});
+    }
+  }
+  {
+    auto ms = r.child("measures");
+    if (ms.array_size() < 1) ms.fail("expected at least one measure");
+    std::vector<std::string> known;
+    for (std::size_t i = 0; i < ms.array_size(); ++i) {
+      auto m = ms.element(i);
+      CampaignMeasure cm;
+      cm.name = m.string("name");
+      if (!is_identifier(cm.name)) m.fail_key("name", "expected an identifier (letters, digits, '_')");
+      for (const auto& k : known)
+        if (k == cm.name) m.fail_key("name", "a measure named \"" + cm.name + "\" is there already");
+      if (m.has("summary") == m.has("expr")) m.fail("expected either \"summary\" (a path in summary.json) or \"expr\"");
+      if (m.has("summary")) cm.summary_path = m.string("summary");
+      if (m.has("expr")) {
+        try {
+          cm.expr = Expression::parse(m.string("expr"), known);
+        } catch (const std::invalid_argument& e) {
+          m.fail_key("expr", e.what());
+        }
+      }
+      cm.format = m.string("format", "%.4g");
+      if (!std::regex_match(cm.format, std::regex("%\\.[0-9][fge]"))) m.fail_key("format", "expected %.<digit>f, g or e");
+      m.done();
+      known.push_back(cm.name);
+      c.measures.push_back(cm);
+    }
+  }
+  if (r.has("quantiles")) {
+    auto q = r.child("quantiles");
+    c.quantiles.clear();
+    for (std::size_t i = 0; i < q.array_size(); ++i) c.quantiles.push_back(q.element(i).as_number_in(0.0, 1.0));
+  }
+  std::vector<std::string> measure_names;
+  for (const auto& m : c.measures) measure_names.push_back(m.name);
+  if (r.has("failed_when")) {
+    auto f = r.child("failed_when");
+    try {
+      c.failed_when = Expression::parse(f.string("expr"), measure_names);
+    } catch (const std::invalid_argument& e) {
+      f.fail_key("expr", e.what());
+    }
+    c.failed_when_note = f.string("note", "");
+    f.done();
+  }
+  if (r.has("knee")) {
+    auto k = r.child("knee");
+    CampaignKnee ck;
+    ck.along = k.string("along");
+    bool found = false;
+    for (const auto& p : c.parameters) found = found || (p.name == ck.along && p.grid());
+    if (!found) k.fail_key("along", "expected the name of a grid parameter (values or linspace)");
+    ck.measure = k.string("measure");
+    if (std::find(measure_names.begin(), measure_names.end(), ck.measure) == measure_names.end())
+      k.fail_key("measure", "expected the name of a measure");
+    ck.factor = k.number_in("factor", 1.0, 1e6, 2.0);
+    ck.unit = k.string("unit", ck.along);
+    ck.note = k.string("note", "");
+    if (k.has("reference")) ck.reference = k.number("reference");
+    k.done();
+    c.knee = ck;
+  }
+  if (r.has("plot")) {
+    auto p = r.child("plot");
+    c.plot_measure = p.string("measure");
+    if (std::find(measure_names.begin(), measure_names.end(), *c.plot_measure) == measure_names.end())
+      p.fail_key("measure", "expected the name of a measure");
+    c.plot_log_y = p.boolean("log_y", false);
+    p.done();
+  }
   r.done();
-  if (c.dds != "local" && c.domain_base + campaign_plan(c).size() - 1 > 232)
-    throw ConfigError(path + ": $.domain_base: the runs' domains (one each) would exceed 232");
+  set_display_paths(c, path);
+  if (c.dds != "local" && c.domain_base + c.point_count() - 1 > 232)
+    throw ConfigError(path + ": $.domain_base: the points' domains (one each) would exceed 232");
   return c;
 }
 
-std::vector<CampaignRun> campaign_plan(const Campaign& c) {
-  std::vector<CampaignRun> plan;
-  for (std::size_t s = 0; s < c.series.size(); ++s) {
-    for (const double w : c.wind_speeds_km_h) {
-      CampaignRun r;
-      r.index = plan.size();
-      r.series = s;
-      r.wind_km_h = w;
-      char name[64];
-      std::snprintf(name, sizeof name, "s%zu-w%05.1f", s + 1, w);
-      r.name = name;
-      plan.push_back(r);
-    }
-  }
-  return plan;
+void set_display_paths(Campaign& c, const std::string& given) {
+  const fs::path loaded_dir = fs::path(c.file).parent_path(), shown_dir = fs::path(given).parent_path();
+  const auto shown = [&](const std::string& p) {
+    const fs::path rel = fs::path(p).lexically_relative(loaded_dir);
+    return rel.empty() ? p : (shown_dir / rel).lexically_normal().string();
+  };
+  c.file_shown = given;
+  c.scenario_shown = shown(c.scenario_path);
+  c.deploy_shown = shown(c.deploy_path);
 }
 
-nlohmann::json campaign_run_config(const Campaign& c, const nlohmann::json& base_effective, const CampaignRun& r) {
-  nlohmann::json e = base_effective;
-  const Eigen::Vector3d w = c.wind_direction_world * (r.wind_km_h * kKmHToMS);
-  e["name"] = c.name + "-" + r.name;
-  e["description"] = "campaign " + c.name + ": " + c.series[r.series].label + ", constant wind " +
-                     fmt("%.1f", r.wind_km_h) + " km/h";
-  e["wind"]["constant_v_world_m_s"] = {w.x(), w.y(), w.z()};
-  if (!c.keep_scenario_wind) e["wind"]["windows"] = nlohmann::json::array();
-  e["payload"]["mass_kg"] = c.series[r.series].payload_mass_kg;
+nlohmann::json campaign_base_config(const Campaign& c) {
+  const nlohmann::json base = load_scenario(c.scenario_path, c.overrides, c.duration_s).effective;
+  // Every path must be there before any run starts: a typo must not cost a cluster's night.
+  auto check = [&](const std::string& dotted, const std::string& where) {
+    nlohmann::json copy = base;
+    try {
+      set_path(copy, dotted, nullptr, c.scenario_path);
+    } catch (const ConfigError& e) {
+      throw ConfigError(c.file + ": " + where + ": " + e.what());
+    }
+  };
+  for (std::size_t i = 0; i < c.parameters.size(); ++i)
+    if (c.parameters[i].path) check(*c.parameters[i].path, "$.parameters[" + std::to_string(i) + "].path");
+  for (const auto& s : c.sets) check(s.path, "$.set." + s.path);
+  if (c.point_seed_path) check(*c.point_seed_path, "$.point_seed_path");
+  return base;
+}
+
+uint64_t point_seed(uint64_t campaign_seed, std::size_t index) {
+  uint64_t s = campaign_seed ^ (0xD1B54A32D192ED03ull * (static_cast<uint64_t>(index) + 1));
+  return splitmix64(s) >> 1;
+}
+
+CampaignPoint campaign_point(const Campaign& c, std::size_t index) {
+  if (index >= c.point_count())
+    throw ConfigError(c.file + ": point " + std::to_string(index) + " does not exist (the campaign has " +
+                      std::to_string(c.point_count()) + ")");
+  CampaignPoint p;
+  p.index = index;
+  p.cell = index / c.samples;
+  p.sample = index % c.samples;
+  p.seed = point_seed(c.seed, index);
+  p.name = point_name(index, c.point_count());
+  p.values.resize(c.parameters.size());
+  // Grid: the first grid parameter varies slowest.
+  std::size_t rest = p.cell;
+  for (std::size_t k = c.parameters.size(); k-- > 0;) {
+    const auto& q = c.parameters[k];
+    if (!q.grid()) continue;
+    p.values[k] = q.values[rest % q.values.size()];
+    rest /= q.values.size();
+  }
+  uint64_t rng = p.seed;
+  for (std::size_t k = 0; k < c.parameters.size(); ++k) {
+    const auto& q = c.parameters[k];
+    switch (q.kind) {
+      case ParameterKind::Values:
+      case ParameterKind::Linspace:
+        break;
+      case ParameterKind::Uniform:
+        p.values[k] = q.a + (q.b - q.a) * unit(rng);
+        break;
+      case ParameterKind::Normal:
+        p.values[k] = q.a + q.b * std_normal(rng);
+        break;
+      case ParameterKind::Lognormal:
+        p.values[k] = std::exp(q.a + q.b * std_normal(rng));
+        break;
+      case ParameterKind::Choice:
+        p.values[k] = q.values[std::min(q.values.size() - 1, static_cast<std::size_t>(unit(rng) * q.values.size()))];
+        break;
+    }
+  }
+  return p;
+}
+
+std::vector<CampaignPoint> campaign_points(const Campaign& c) {
+  std::vector<CampaignPoint> v;
+  for (std::size_t i = 0; i < c.point_count(); ++i) v.push_back(campaign_point(c, i));
+  return v;
+}
+
+std::map<std::string, double> point_variables(const Campaign& c, const CampaignPoint& p) {
+  std::map<std::string, double> v;
+  for (std::size_t k = 0; k < c.parameters.size(); ++k)
+    if (p.values[k].is_number()) v[c.parameters[k].name] = p.values[k].get<double>();
+  v["seed"] = static_cast<double>(p.seed);
+  return v;
+}
+
+nlohmann::json campaign_point_config(const Campaign& c, const nlohmann::json& base, const CampaignPoint& p) {
+  nlohmann::json e = base;
+  const auto vars = point_variables(c, p);
+  try {
+    for (std::size_t k = 0; k < c.parameters.size(); ++k)
+      if (c.parameters[k].path) set_path(e, *c.parameters[k].path, p.values[k], c.scenario_path);
+    for (const auto& s : c.sets) set_path(e, s.path, evaluate(s.value, vars), c.scenario_path);
+    if (c.point_seed_path) set_path(e, *c.point_seed_path, p.seed, c.scenario_path);
+  } catch (const ConfigError& x) {
+    throw ConfigError(c.file + ": point " + std::to_string(p.index) + ": " + x.what());
+  }
+  e["name"] = c.name + "-" + p.name;
+  std::string d = "campaign " + c.name + ", point " + std::to_string(p.index) + ":";
+  for (std::size_t k = 0; k < c.parameters.size(); ++k) d += " " + c.parameters[k].name + "=" + p.values[k].dump();
+  e["description"] = d;
   return e;
 }
 
-Knee find_knee(const std::vector<CampaignResult>& rs, double factor) {
-  Knee k;
-  if (rs.empty() || !rs.front().ok) {
-    k.note = "the calm run failed: no reference";
-    return k;
-  }
-  k.calm_rms_m = rs.front().rms_m;
-  const double limit = factor * k.calm_rms_m;
-  for (std::size_t i = 1; i < rs.size(); ++i) {
-    const CampaignResult& prev = rs[i - 1];
-    const CampaignResult& cur = rs[i];
-    if (!cur.ok) {
-      k.wind_km_h = cur.run.wind_km_h;
-      k.note = "the run at " + fmt("%.1f", cur.run.wind_km_h) + " km/h failed (" + cur.failure + ")";
-      return k;
-    }
-    if (cur.rms_m >= limit) {
-      // prev.rms < limit <= cur.rms: linear interpolation between the two levels.
-      const double a = (limit - prev.rms_m) / (cur.rms_m - prev.rms_m);
-      k.wind_km_h = prev.run.wind_km_h + a * (cur.run.wind_km_h - prev.run.wind_km_h);
-      k.note = "RMS reaches " + fmt("%.3g", factor) + " x calm (" + fmt("%.3f", limit) + " m) between " +
-               fmt("%.1f", prev.run.wind_km_h) + " and " + fmt("%.1f", cur.run.wind_km_h) + " km/h";
-      return k;
-    }
-  }
-  k.note = "RMS stays below " + fmt("%.3g", factor) + " x calm (" + fmt("%.3f", limit) + " m) up to " +
-           fmt("%.1f", rs.back().run.wind_km_h) + " km/h";
-  return k;
-}
-
 namespace {
-std::vector<CampaignResult> of_series(const std::vector<CampaignResult>& all, std::size_t s) {
-  std::vector<CampaignResult> out;
-  for (const auto& r : all)
-    if (r.run.series == s) out.push_back(r);
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.run.wind_km_h < b.run.wind_km_h; });
-  return out;
+/// The value at a dotted path; nullptr if the path is not there. Below a null (a figure the
+/// summary could not compute, e.g. "after 20 s" of a shorter run) the value is null: missing.
+const nlohmann::json* at_path(const nlohmann::json& j, const std::string& dotted) {
+  static const nlohmann::json null_value;
+  const nlohmann::json* n = &j;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = dotted.find('.', start);
+    const std::string part = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (n->is_object()) {
+      if (!n->contains(part)) return nullptr;
+      n = &(*n)[part];
+    } else if (n->is_array()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(part);
+      } catch (...) {
+        return nullptr;
+      }
+      if (idx >= n->size()) return nullptr;
+      n = &(*n)[idx];
+    } else {
+      return n->is_null() ? &null_value : nullptr;
+    }
+    if (dot == std::string::npos) return n;
+    start = dot + 1;
+  }
 }
 }  // namespace
 
-std::string campaign_markdown(const Campaign& c, const std::vector<CampaignResult>& results, const std::vector<Knee>& knees) {
-  std::ostringstream o;
-  o << "# Campaign " << c.name << "\n\nGenerated by `tandem campaign " << c.file << "` from " << results.size()
-    << " runs of " << c.scenario_path << (c.duration_s ? " (" + fmt("%g", *c.duration_s) + " s each)" : std::string())
-    << " with a constant wind along [" << fmt("%g", c.wind_direction_world.x()) << ", " << fmt("%g", c.wind_direction_world.y())
-    << ", " << fmt("%g", c.wind_direction_world.z()) << "]" << (c.keep_scenario_wind ? " added to" : " in place of")
-    << " the scenario's wind windows. The knee of a series: where its tracking RMS first reaches " << fmt("%g", c.knee_factor)
-    << " x its calm run's, interpolated between levels.\n\n";
-  o << "| series | wind [km/h] | wind [m/s] | tracking RMS after 20 s [m] | x | y | z | d after 20 s [m] | wall [s] |\n";
-  o << "|---|---:|---:|---:|---:|---:|---:|---|---:|\n";
-  for (const auto& r : results) {
-    o << "| " << c.series[r.run.series].label << " | " << fmt("%.1f", r.run.wind_km_h) << " | "
-      << fmt("%.2f", r.run.wind_km_h * kKmHToMS) << " | ";
-    if (r.ok) {
-      o << fmt("%.3f", r.rms_m) << " | " << fmt("%.3f", r.rms_x_m) << " | " << fmt("%.3f", r.rms_y_m) << " | "
-        << fmt("%.3f", r.rms_z_m) << " | " << fmt("%.2f", r.d_min_m) << " .. " << fmt("%.2f", r.d_max_m) << " | "
-        << fmt("%.1f", r.wall_s) << " |\n";
+PointResult point_result_from_summary(const Campaign& c, const CampaignPoint& p, const nlohmann::json& s) {
+  PointResult r;
+  r.point = p;
+  const std::string exit = s.is_object() ? s.value("exit", std::string("?")) : "?";
+  if (exit != "done") throw std::runtime_error("the run was aborted (summary.json says exit \"" + exit + "\")");
+  std::map<std::string, double> vars;
+  for (const auto& m : c.measures) {
+    std::optional<double> v;
+    if (m.summary_path) {
+      const nlohmann::json* x = at_path(s, *m.summary_path);
+      if (!x) throw std::runtime_error("summary.json has no " + *m.summary_path + " (measure " + m.name + ")");
+      if (x->is_number()) v = x->get<double>();
+      else if (x->is_boolean()) v = x->get<bool>() ? 1.0 : 0.0;
+      else if (!x->is_null()) throw std::runtime_error("summary.json: " + *m.summary_path + " is not a number (measure " + m.name + ")");
     } else {
-      o << "failed: " << r.failure << " | | | | | " << fmt("%.1f", r.wall_s) << " |\n";
+      const double e = m.expr->eval(vars);
+      if (std::isfinite(e)) v = e;
     }
+    if (v) vars[m.name] = *v;
+    r.measures.push_back(v);
   }
-  o << "\n";
-  for (std::size_t s = 0; s < c.series.size(); ++s) {
-    const Knee& k = knees[s];
-    o << "- **" << c.series[s].label << "**: knee "
-      << (k.wind_km_h ? "at " + fmt("%.1f", *k.wind_km_h) + " km/h" : std::string("not reached")) << " (" << k.note
-      << "; paper: about " << fmt("%.0f", kPaperKneeKmH) << " km/h).\n";
-  }
-  return o.str();
+  r.completed = true;
+  r.final_digest = s.value("final_digest", std::string());
+  if (c.failed_when) r.predicate_failed = c.failed_when->eval(vars) != 0.0;
+  return r;
 }
 
-std::string campaign_svg(const Campaign& c, const std::vector<CampaignResult>& results, const std::vector<Knee>& knees) {
-  const double W = 720, H = 440, L = 70, R = 20, T = 40, B = 60;
-  const double x_max = c.wind_speeds_km_h.back() > 0 ? c.wind_speeds_km_h.back() : 1.0;
-  // A logarithmic RMS axis: the errors span centimetres in calm air to the formation being
-  // blown away (hundreds of metres), and the knee must be visible at both ends.
-  double lo = 1e300, hi = 0;
-  for (const auto& r : results)
-    if (r.ok && r.rms_m > 0) lo = std::min(lo, r.rms_m), hi = std::max(hi, r.rms_m);
-  if (hi <= 0) lo = 0.1, hi = 1.0;
-  const int d_lo = static_cast<int>(std::floor(std::log10(lo))), d_hi = std::max(d_lo + 1, static_cast<int>(std::ceil(std::log10(hi))));
-  const auto X = [&](double w) { return L + (W - L - R) * (w - c.wind_speeds_km_h.front()) / (x_max - c.wind_speeds_km_h.front()); };
-  const auto Y = [&](double v) { return H - B - (H - T - B) * (std::log10(std::max(v, 1e-12)) - d_lo) / (d_hi - d_lo); };
-  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
-  std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
-    << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << c.name
-    << ": payload tracking RMS after 20 s against constant wind</text>\n";
-  o << "<line x1=\"" << L << "\" y1=\"" << H - B << "\" x2=\"" << W - R << "\" y2=\"" << H - B << "\" stroke=\"black\"/>\n";
-  o << "<line x1=\"" << L << "\" y1=\"" << T << "\" x2=\"" << L << "\" y2=\"" << H - B << "\" stroke=\"black\"/>\n";
-  for (const double w : c.wind_speeds_km_h)
-    o << "<text x=\"" << X(w) << "\" y=\"" << H - B + 16 << "\" text-anchor=\"middle\">" << fmt("%g", w) << "</text>\n";
-  for (int e = d_lo; e <= d_hi; ++e) {
-    const double v = std::pow(10.0, e);
-    o << "<text x=\"" << L - 6 << "\" y=\"" << Y(v) + 4 << "\" text-anchor=\"end\">" << fmt("%g", v) << "</text>\n";
-    o << "<line x1=\"" << L << "\" y1=\"" << Y(v) << "\" x2=\"" << W - R << "\" y2=\"" << Y(v) << "\" stroke=\"#ddd\"/>\n";
-  }
-  o << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 20 << "\" text-anchor=\"middle\">wind speed [km/h]</text>\n";
-  o << "<text transform=\"translate(18," << (T + H - B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">RMS [m] (log scale)</text>\n";
-  if (kPaperKneeKmH <= x_max)
-    o << "<line x1=\"" << X(kPaperKneeKmH) << "\" y1=\"" << T << "\" x2=\"" << X(kPaperKneeKmH) << "\" y2=\"" << H - B
-      << "\" stroke=\"gray\" stroke-dasharray=\"6,4\"/><text x=\"" << X(kPaperKneeKmH) + 4 << "\" y=\"" << T + 12
-      << "\" fill=\"gray\">paper: 40 km/h</text>\n";
-  for (std::size_t s = 0; s < c.series.size(); ++s) {
-    const char* col = colours[s % 5];
-    std::ostringstream pts;
-    for (const auto& r : of_series(results, s)) {
-      if (!r.ok) {
-        o << "<text x=\"" << X(r.run.wind_km_h) << "\" y=\"" << T + 30 + 14 * s << "\" fill=\"" << col
-          << "\" text-anchor=\"middle\">failed</text>\n";
-        continue;
-      }
-      pts << X(r.run.wind_km_h) << "," << Y(r.rms_m) << " ";
-      o << "<circle cx=\"" << X(r.run.wind_km_h) << "\" cy=\"" << Y(r.rms_m) << "\" r=\"3.5\" fill=\"" << col << "\"/>\n";
-    }
-    o << "<polyline fill=\"none\" stroke=\"" << col << "\" stroke-width=\"2\" points=\"" << pts.str() << "\"/>\n";
-    if (knees[s].wind_km_h)
-      o << "<line x1=\"" << X(*knees[s].wind_km_h) << "\" y1=\"" << T << "\" x2=\"" << X(*knees[s].wind_km_h)
-        << "\" y2=\"" << H - B << "\" stroke=\"" << col << "\" stroke-dasharray=\"2,3\"/>\n";
-    o << "<rect x=\"" << L + 12 << "\" y=\"" << T + 8 + 16 * s << "\" width=\"12\" height=\"3\" fill=\"" << col << "\"/>"
-      << "<text x=\"" << L + 30 << "\" y=\"" << T + 13 + 16 * s << "\">" << c.series[s].label
-      << (knees[s].wind_km_h ? " (knee " + fmt("%.1f", *knees[s].wind_km_h) + " km/h)" : std::string(" (no knee)"))
-      << "</text>\n";
-  }
-  o << "</svg>\n";
-  return o.str();
+PointResult point_result_failed(const CampaignPoint& p, const std::string& why) {
+  PointResult r;
+  r.point = p;
+  r.failure = why;
+  return r;
 }
 
-nlohmann::json campaign_json(const Campaign& c, const std::vector<CampaignResult>& results, const std::vector<Knee>& knees) {
+nlohmann::json point_result_json(const Campaign& c, const PointResult& r) {
   nlohmann::json j;
-  j["campaign"] = c.name;
-  j["file"] = c.file;
-  j["scenario"] = c.scenario_path;
-  j["knee_factor"] = c.knee_factor;
-  j["paper_knee_km_h"] = kPaperKneeKmH;
-  j["runs"] = nlohmann::json::array();
-  for (const auto& r : results) {
-    nlohmann::json x = {{"name", r.run.name}, {"series", c.series[r.run.series].label},
-                        {"payload_mass_kg", c.series[r.run.series].payload_mass_kg}, {"wind_km_h", r.run.wind_km_h},
-                        {"ok", r.ok}, {"wall_s", r.wall_s}};
-    if (r.ok) {
-      x["tracking_rms_after_20_s_m"] = r.rms_m;
-      x["tracking_rms_after_20_s_xyz_m"] = {r.rms_x_m, r.rms_y_m, r.rms_z_m};
-      x["d_after_20_s_m"] = {r.d_min_m, r.d_max_m};
-    } else {
-      x["failure"] = r.failure;
-    }
-    j["runs"].push_back(x);
-  }
-  j["series"] = nlohmann::json::array();
-  for (std::size_t s = 0; s < c.series.size(); ++s) {
-    j["series"].push_back({{"label", c.series[s].label},
-                           {"payload_mass_kg", c.series[s].payload_mass_kg},
-                           {"calm_rms_m", knees[s].calm_rms_m},
-                           {"knee_km_h", knees[s].wind_km_h ? nlohmann::json(*knees[s].wind_km_h) : nlohmann::json(nullptr)},
-                           {"knee_note", knees[s].note}});
-  }
+  j["index"] = r.point.index;
+  j["name"] = r.point.name;
+  j["seed"] = r.point.seed;
+  j["parameters"] = nlohmann::json::object();
+  for (std::size_t k = 0; k < c.parameters.size(); ++k) j["parameters"][c.parameters[k].name] = r.point.values[k];
+  j["completed"] = r.completed;
+  if (!r.completed) j["failure"] = r.failure;
+  j["failed"] = r.failed();
+  j["measures"] = nlohmann::json::object();
+  for (std::size_t m = 0; m < r.measures.size(); ++m)
+    j["measures"][c.measures[m].name] = r.measures[m] ? nlohmann::json(*r.measures[m]) : nlohmann::json(nullptr);
+  j["final_digest"] = r.final_digest;
   return j;
+}
+
+PointResult point_result_from_json(const Campaign& c, const CampaignPoint& p, const nlohmann::json& j) {
+  // The point's identity must be this campaign's: a results directory of another campaign (or
+  // of this one with other samples) must not be tabulated as this one.
+  if (j.value("index", std::size_t(-1)) != p.index || j.value("seed", uint64_t(0)) != p.seed)
+    throw std::runtime_error("point.json is of another point or campaign (index or seed differ)");
+  for (std::size_t k = 0; k < c.parameters.size(); ++k)
+    if (j.at("parameters").at(c.parameters[k].name) != p.values[k])
+      throw std::runtime_error("point.json has other parameter values than the campaign's point " + std::to_string(p.index));
+  PointResult r;
+  r.point = p;
+  r.completed = j.at("completed").get<bool>();
+  r.failure = j.value("failure", std::string());
+  r.final_digest = j.value("final_digest", std::string());
+  std::map<std::string, double> vars;
+  for (const auto& m : c.measures) {
+    const auto& v = j.at("measures").at(m.name);
+    r.measures.push_back(v.is_null() ? std::nullopt : std::optional<double>(v.get<double>()));
+    if (!v.is_null()) vars[m.name] = v.get<double>();
+  }
+  if (r.completed && c.failed_when) r.predicate_failed = c.failed_when->eval(vars) != 0.0;
+  return r;
 }
 
 }  // namespace tandem::scenario

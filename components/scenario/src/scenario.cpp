@@ -52,6 +52,8 @@ auto core_section(const std::string& where, F&& load) {
   }
 }
 
+}  // namespace
+
 void set_path(nlohmann::json& root, const std::string& dotted, const nlohmann::json& value, const std::string& file) {
   nlohmann::json* node = &root;
   std::size_t start = 0;
@@ -83,7 +85,6 @@ void set_path(nlohmann::json& root, const std::string& dotted, const nlohmann::j
   }
 }
 
-}  // namespace
 
 double rho_at(const std::vector<RhoStep>& schedule, double t_s) {
   double rho = schedule.front().rho;

@@ -124,6 +124,9 @@ struct Scenario {
 /// "lockstep.window_steps=32"; the value is JSON, or a bare string) and an optional duration.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
                        std::optional<double> duration_s = std::nullopt);
+/// Sets the value at a dotted path ("a.b.0.c": keys and array indices) of a configuration; the
+/// path must exist there (ConfigError "--set PATH: FILE has no key ..." otherwise).
+void set_path(nlohmann::json& root, const std::string& dotted, const nlohmann::json& value, const std::string& file);
 /// Parses and validates a whole configuration, e.g. an effective one written by a run (as the
 /// host hands it to components in ComponentContext::scenario). Each component shell reads only
 /// its own blocks of it (shell_params.hpp).
