@@ -234,6 +234,12 @@ TEST(Campaign, MeasuresPredicateAndAggregation) {
   const auto back = sc::point_result_from_json(c, points[12], sc::point_result_json(c, big));
   EXPECT_EQ(sc::point_result_json(c, back), sc::point_result_json(c, big));
   EXPECT_THROW(sc::point_result_from_json(c, points[13], sc::point_result_json(c, big)), std::runtime_error);
+  // A point without a result round-trips too (its measures all null).
+  const auto none = sc::point_result_failed(points[4], "killed after the run timeout of 1 s");
+  const auto none_back = sc::point_result_from_json(c, points[4], sc::point_result_json(c, none));
+  EXPECT_FALSE(none_back.completed);
+  EXPECT_EQ(none_back.failure, none.failure);
+  EXPECT_EQ(sc::point_result_json(c, none_back), sc::point_result_json(c, none));
 
   const auto s = sc::summarize_campaign(c, rs);
   EXPECT_EQ(s.points, 22u);

@@ -454,8 +454,10 @@ nlohmann::json point_result_json(const Campaign& c, const PointResult& r) {
   if (!r.completed) j["failure"] = r.failure;
   j["failed"] = r.failed();
   j["measures"] = nlohmann::json::object();
-  for (std::size_t m = 0; m < r.measures.size(); ++m)
-    j["measures"][c.measures[m].name] = r.measures[m] ? nlohmann::json(*r.measures[m]) : nlohmann::json(nullptr);
+  // Every measure, null where missing (all of them for a point without a completed run).
+  for (std::size_t m = 0; m < c.measures.size(); ++m)
+    j["measures"][c.measures[m].name] =
+        m < r.measures.size() && r.measures[m] ? nlohmann::json(*r.measures[m]) : nlohmann::json(nullptr);
   j["final_digest"] = r.final_digest;
   return j;
 }
@@ -475,7 +477,9 @@ PointResult point_result_from_json(const Campaign& c, const CampaignPoint& p, co
   r.final_digest = j.value("final_digest", std::string());
   std::map<std::string, double> vars;
   for (const auto& m : c.measures) {
-    const auto& v = j.at("measures").at(m.name);
+    const auto& ms = j.at("measures");
+    if (!ms.contains(m.name)) throw std::runtime_error("point.json has no measure " + m.name + " (of another campaign file?)");
+    const auto& v = ms.at(m.name);
     r.measures.push_back(v.is_null() ? std::nullopt : std::optional<double>(v.get<double>()));
     if (!v.is_null()) vars[m.name] = v.get<double>();
   }

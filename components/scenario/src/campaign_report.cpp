@@ -255,7 +255,9 @@ std::string campaign_markdown(const Campaign& c, const std::vector<PointResult>&
     for (const auto& r : results) {
       o << cell_cols(s.cells[r.point.cell]);
       if (!r.completed) {
-        o << "| failed: " << r.failure << std::string(c.measures.size() > 0 ? c.measures.size() - 1 : 0, '|') << " |\n";
+        o << "| failed: " << r.failure;
+        for (std::size_t m = 1; m < c.measures.size(); ++m) o << " |";
+        o << " |\n";
         continue;
       }
       for (std::size_t m = 0; m < c.measures.size(); ++m)
