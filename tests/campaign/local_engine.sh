@@ -88,7 +88,7 @@ for p in j["points"]:
     assert w["t_start_s"] == p["parameters"]["onset_s"] and abs(w["t_end_s"] - w["t_start_s"] - p["parameters"]["gust_s"]) < 1e-9
 assert j["cells"][0]["measures"]["rms_m"]["n"] == 3
 PY
-grep -q "rms_m mean ± sd" "$WORK/gusts/campaign.md" || { cat "$WORK/gusts/campaign.md"; fail "no cell statistics"; }
+grep -q "^| rms_m | 3 | " "$WORK/gusts/campaign.md" || { cat "$WORK/gusts/campaign.md"; fail "no statistics of rms_m over the 3 samples"; }
 
 # 5. A bad path: error before any run.
 set +e

@@ -263,7 +263,7 @@ TEST(Campaign, MeasuresPredicateAndAggregation) {
   // The outputs depend on the results only (the same twice), and list the failed point.
   const auto md = sc::campaign_markdown(c, rs, s);
   EXPECT_EQ(md, sc::campaign_markdown(c, rs, sc::summarize_campaign(c, rs)));
-  EXPECT_NE(md.find("p0010 (index 10): the run was aborted"), std::string::npos) << md;
+  EXPECT_NE(md.find("p0010 (index 10): the run was aborted; payload_kg payload 1.5 kg (Table 1) wind_km_h 60"), std::string::npos) << md;
   EXPECT_NE(md.find("knee at 10.0 km/h"), std::string::npos) << md;
   const auto js = sc::campaign_json(c, rs, s);
   EXPECT_EQ(js["points"].size(), 22u);
@@ -301,4 +301,19 @@ TEST(Campaign, CellStatistics) {
   EXPECT_DOUBLE_EQ(sc::quantile_sorted({1, 2, 3, 4}, 0.25), 1.75);
   const auto md = sc::campaign_markdown(c, rs, s);
   EXPECT_NE(md.find("| 3 | 5 | 0 (0.0 %) |"), std::string::npos) << md;  // cells named by their grid values
+  // One cell (the gust campaign: no grid): one row per measure.
+  sc::CampaignOverrides five;
+  five.samples = 5;
+  const auto g = sc::load_campaign(kGusts, five);
+  std::vector<sc::PointResult> one;
+  for (const auto& p : sc::campaign_points(g)) {
+    sc::PointResult r;
+    r.point = p;
+    r.completed = true;
+    r.measures.assign(g.measures.size(), std::nullopt);
+    r.measures[0] = static_cast<double>(p.sample);
+    one.push_back(r);
+  }
+  const auto md1 = sc::campaign_markdown(g, one, sc::summarize_campaign(g, one));
+  EXPECT_NE(md1.find("| d_in_band | 5 | 2.000 | 1.581 | 0.000 | 0.200 | 2.000 | 3.800 | 4.000 |"), std::string::npos) << md1;
 }

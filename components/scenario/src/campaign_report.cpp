@@ -264,6 +264,30 @@ std::string campaign_markdown(const Campaign& c, const std::vector<PointResult>&
         o << "| " << (r.measures[m] ? fmt(c.measures[m].format.c_str(), *r.measures[m]) : std::string("-")) << " ";
       o << "|" << (r.predicate_failed ? " failed" : "") << "\n";
     }
+  } else if (s.cells.size() == 1) {
+    // One cell of several samples: one row per measure.
+    const CellAggregate& cell = s.cells[0];
+    o << "| measure | n | mean | sd | min |";
+    for (const double q : c.quantiles) o << " q" << fmt("%g", q * 100) << " |";
+    o << " max |\n|---|---:|---:|---:|---:|";
+    for (std::size_t q = 0; q < c.quantiles.size(); ++q) o << "---:|";
+    o << "---:|\n";
+    for (std::size_t m = 0; m < c.measures.size(); ++m) {
+      const MeasureStats& st = cell.measures[m];
+      const char* f = c.measures[m].format.c_str();
+      o << "| " << c.measures[m].name << " | " << st.n << " | ";
+      if (st.n == 0) {
+        o << "- | - | - |";
+        for (std::size_t q = 0; q < c.quantiles.size(); ++q) o << " - |";
+        o << " - |\n";
+        continue;
+      }
+      o << fmt(f, st.mean) << " | " << fmt(f, st.sd) << " | " << fmt(f, st.min) << " |";
+      for (const double q : st.quantiles) o << " " << fmt(f, q) << " |";
+      o << " " << fmt(f, st.max) << " |\n";
+    }
+    o << "\nFailed: " << cell.failed << " of " << cell.points << " points ("
+      << (cell.points ? fmt("%.1f", 100.0 * cell.failed / cell.points) : std::string("-")) << " %).\n";
   } else {
     // Several samples per cell: each measure's distribution over the cell.
     o << head << "| points | failed ";
@@ -302,7 +326,9 @@ std::string campaign_markdown(const Campaign& c, const std::vector<PointResult>&
       break;
     }
     o << "- " << r.point.name << " (index " << r.point.index << "): "
-      << (r.completed ? "failed_when holds" : r.failure) << "\n";
+      << (r.completed ? "`" + c.failed_when->text() + "`" : r.failure) << ";";
+    for (std::size_t k = 0; k < c.parameters.size(); ++k) o << " " << c.parameters[k].name << " " << show_value(c.parameters[k], r.point.values[k]);
+    o << "\n";
   }
   if (c.knee) {
     o << "\n";
