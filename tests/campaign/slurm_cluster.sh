@@ -2,7 +2,7 @@
 # tandem campaign --executor slurm against a real single-node Slurm cluster this test starts
 # (tests/campaign/slurm_lib.sh; MaxArraySize lowered to 4), with a 6-point campaign (payload
 # mass x constant wind, 10 s runs, in-process local transport):
-#  1. the local engine runs it (reference);
+#  1. the local engine runs it (reference); --dry-run writes the job script and submits nothing;
 #  2. the Slurm engine runs it: 6 points > MaxArraySize 4, so 3 array tasks of 2 points
 #     (packing); the collect job (afterok) writes campaign.json and campaign.md, which equal
 #     the local engine's byte for byte (every point's final digest among them);
@@ -38,6 +38,12 @@ submit() {
     || { cat "$1.submit.txt"; fail "submit to slurm ($*)"; }
   sed -n 's/^submitted array job \([0-9]*\) and collect job \([0-9]*\).*/\1 \2/p' "$1.submit.txt"
 }
+
+# --dry-run: the script and the commands, nothing submitted.
+"$TANDEM" campaign mini.json --executor slurm --dry-run --out "$WORK/dry" > dry.txt 2>&1 || { cat dry.txt; fail "dry run"; }
+grep -q "^dry run: would submit" dry.txt && [ -x "$WORK/dry/slurm/submit-1.sbatch" ] || { cat dry.txt; fail "the dry run must write the script"; }
+[ -z "$(squeue -h -o %i)" ] && [ ! -e "$WORK/dry/slurm/submissions.json" ] || fail "the dry run submitted something"
+bash -n "$WORK/dry/slurm/submit-1.sbatch" || fail "the job script is not valid bash"
 
 # 2. Packed: 6 points, MaxArraySize 4 -> 3 tasks of 2.
 read -r AJ CJ <<<"$(submit "$WORK/slurm1")"
