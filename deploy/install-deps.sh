@@ -19,6 +19,9 @@ packages=(
   # msg2idl and rosidl parser; Debian 12 packages it, not ROS 2 itself)
   rosidl-tools python3-rosidl rosidl-cmake rosidl-generator-c-cpp
 )
+# tandem campaign --executor slurm and its test (tests/campaign/slurm_cluster.sh starts a
+# single-node cluster of its own: munged, slurmctld, slurmd; the clients sbatch, squeue, scancel).
+packages+=(slurmctld slurmd slurm-client munge)
 
 missing=()
 for p in "${packages[@]}"; do
