@@ -10,6 +10,7 @@ set(tandem_component_dirs
   obstacles/core
   scenario
   recorder
+  view
   shells
   security
   app

@@ -14,6 +14,8 @@ packages=(
   libddsc0debian openssl libssl-dev   # DDS Security: Cyclone's libdds_security_* plugins; the test PKI
   iproute2 procps nftables
   nodejs chromium
+  # tandem view: the WebSocket server (Boost.Beast, header-only)
+  libboost1.81-dev
 )
 
 missing=()

@@ -8,6 +8,8 @@ build="${TANDEM_BUILD_DIR:-$repo/build}"
 # The MCAP validation tests read recordings with the official npm libraries (tests/mcap,
 # pinned by its package-lock.json).
 if command -v npm >/dev/null; then (cd "$repo/tests/mcap" && npm ci --no-audit --no-fund --loglevel=error); fi
+# The view tests' clients: Foxglove's WebSocket client and decoders (tests/view/package-lock.json).
+if command -v npm >/dev/null; then (cd "$repo/tests/view" && npm ci --no-audit --no-fund --loglevel=error); fi
 cd "$build"
 start=$(date +%s)
 ctest --output-on-failure -j "${TANDEM_TEST_JOBS:-2}" -LE soak "$@"

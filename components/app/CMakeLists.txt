@@ -9,8 +9,9 @@ target_link_libraries(tandem_app PUBLIC tandem_components tandem_recorder_compon
   CLI11::CLI11)
 
 add_executable(tandem src/main.cpp src/verb_run.cpp src/verb_launch.cpp src/verb_inject.cpp src/verb_info_commands.cpp
-  src/verb_security.cpp src/verb_record.cpp src/verb_info.cpp src/verb_replay.cpp src/verb_campaign.cpp src/verb_report.cpp)
-target_link_libraries(tandem PRIVATE tandem_app CLI11::CLI11)
+  src/verb_security.cpp src/verb_record.cpp src/verb_info.cpp src/verb_replay.cpp src/verb_campaign.cpp src/verb_report.cpp
+  src/verb_view.cpp)
+target_link_libraries(tandem PRIVATE tandem_app tandem_view_server CLI11::CLI11)
 # The data directory's fallback when the executable is not in an installed prefix (a build tree):
 # the source tree (data_dir.hpp).
 set_property(SOURCE src/data_dir.cpp APPEND PROPERTY COMPILE_DEFINITIONS TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
 
   std::vector<Verb> verbs = {add_run_verb(app),    add_launch_verb(app), add_inject_verb(app),   add_security_verb(app),
                              add_record_verb(app), add_info_verb(app),   add_replay_verb(app),   add_campaign_verb(app),
-                             add_report_verb(app)};
+                             add_report_verb(app),  add_view_verb(app)};
   for (auto& v : add_info_commands(app)) verbs.push_back(std::move(v));
 
   CLI11_PARSE(app, argc, argv);

@@ -25,6 +25,7 @@ Verb add_record_verb(CLI::App& app);
 Verb add_replay_verb(CLI::App& app);
 Verb add_campaign_verb(CLI::App& app);
 Verb add_report_verb(CLI::App& app);
+Verb add_view_verb(CLI::App& app);
 /// components, topics and selfcheck: what this build offers.
 std::vector<Verb> add_info_commands(CLI::App& app);
 

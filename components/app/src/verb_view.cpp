@@ -1,0 +1,388 @@
+// `tandem view`: serves a run live, or a recording, over the Foxglove WebSocket protocol
+// (foxglove.websocket.v1) for Foxglove, Lichtblick or tandem's own page (docs/live-view.md).
+//
+// Live (`--dds V --domain N`): joins the domain with one reader per tandem topic (or --topics)
+// and passes every sample's wire bytes (the recorder's raw-sample path: 4-byte encapsulation
+// header + XCDR1 body, as the vendor received them) as a `cdr` message on a channel whose schema
+// is the same omgidl text the recorder writes into MCAP. It is no member of the run: nothing waits
+// for it, its readers' histories are the recorder's (deep, KEEP_LAST), and each client's queue
+// is bounded (ws_server.hpp), so a viewer never holds up a lock-step run. Message timestamps are
+// the recorder's log times (lock-step: simulated time, header.step x 1 ms; async: reception
+// time), and in lock-step runs `time` messages carry the simulated time.
+//
+// From a file (`tandem view FILE.mcap`): the file's channels and schemas, its messages in file
+// order at the recorded pace (--rate, --loop), starting once a client is connected.
+//
+// Both add the derived channel tandem/scene (foxglove.SceneUpdate, JSON) at --scene-rate-hz of log
+// time (core: tandem/view/scene.hpp), and decimate every (channel, instance key) to
+// --max-rate-hz of log time (0 = everything).
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "deployment.hpp"
+#include "security_plan.hpp"
+#include "tandem/recorder/mcap.hpp"
+#include "tandem/recorder/raw_recorder.hpp"
+#include "tandem/recorder/schemas.hpp"
+#include "tandem/runtime/ports.hpp"
+#include "tandem/transport/qos_loader.hpp"
+#include "tandem/transport/topic_types.hpp"
+#include "tandem/transport/vendor.hpp"
+#include "tandem/view/scene.hpp"
+#include "tandem/view/ws_server.hpp"
+#include "verb.hpp"
+
+namespace tandem::app {
+
+namespace {
+
+volatile sig_atomic_t g_view_stop = 0;
+void on_view_signal(int sig) { g_view_stop = sig; }
+
+struct ViewArgs {
+  std::string file;
+  std::optional<std::string> dds;
+  uint32_t domain = 0;
+  std::string mode = "lockstep";
+  std::string bind = "127.0.0.1";
+  uint16_t port = 8765;
+  std::vector<std::string> topics;
+  double max_rate_hz = 60.0;
+  double scene_rate_hz = 30.0;
+  std::size_t queue_bytes = 8u << 20;
+  std::optional<std::string> secure_dir;
+  std::string identity = "tandem-recorder";
+  std::optional<double> duration_s;
+  double rate = 1.0;
+  bool loop = false;
+  double start_delay_s = 1.0;
+  std::optional<std::string> page_dir;
+  std::optional<std::string> qos_path;
+};
+
+/// What the view needs of one sample besides its bytes.
+struct Decoded {
+  uint64_t stream = 0;  // instance key (both keys of an obstacle track)
+  int64_t step = -1;    // header.step; -1 without a FrameHeader
+  int64_t stamp_ns = 0;
+};
+
+/// One channel of the view: a tandem topic (or a file's channel) with its decoder.
+struct ViewChannel {
+  view::Channel channel;
+  std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&)> decode;  // throws xcdr1::DecodeError
+};
+
+/// The decoder of `type_name`: keys and step for decimation and log time; the scene's inputs.
+std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&)> decoder_for(const std::string& type_name) {
+  std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&)> f;
+  transport::with_topic_type(type_name, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    f = [](const uint8_t* d, std::size_t n, view::SceneBuilder& scene) {
+      T m;
+      transport::xcdr1::decode(d, n, m);
+      Decoded out;
+      out.stream = runtime::message_key(m);
+      if constexpr (requires { m.track_id; }) out.stream = (out.stream << 32) | m.track_id;
+      if constexpr (runtime::FramedMessage<T>) {
+        out.step = static_cast<int64_t>(m.header.step);
+        out.stamp_ns = m.header.stamp_ns;
+      } else if constexpr (requires { m.stamp_ns; }) {
+        out.stamp_ns = m.stamp_ns;
+      }
+      if constexpr (std::is_same_v<T, msg::VehicleState>) scene.on_vehicle(m);
+      if constexpr (std::is_same_v<T, msg::PayloadState>) scene.on_payload(m);
+      if constexpr (std::is_same_v<T, msg::CableShape>) scene.on_cable(m);
+      if constexpr (std::is_same_v<T, msg::Reference>) scene.on_reference(m);
+      if constexpr (std::is_same_v<T, msg::ObstacleTrackSet>) scene.on_tracks(m);
+      if constexpr (std::is_same_v<T, msg::WindField>) scene.on_wind(m);
+      if constexpr (std::is_same_v<T, msg::RunConfig>) {
+        try {
+          scene.set_config(nlohmann::json::parse(m.config_json));
+        } catch (const std::exception&) {  // a scene without buildings; the channel carries the sample all the same
+        }
+      }
+      return out;
+    };
+  });
+  return f;
+}
+
+/// Decimation, the scene and the time messages over the channels, for live and file views.
+class Feed {
+ public:
+  /// `frame_time`: the log time of a sample is its frame's simulated time (header.step x 1 ms;
+  /// ObstacleTrack: stamp_ns), as the recorder's in lock-step runs, and time messages carry it;
+  /// otherwise the time the caller gives (reception time, or the file's log time).
+  Feed(view::WsServer& server, std::vector<ViewChannel> channels, const ViewArgs& a, bool frame_time, bool send_time)
+      : server_(server), channels_(std::move(channels)), decimator_(a.max_rate_hz), scene_rate_(a.scene_rate_hz),
+        frame_time_(frame_time), send_time_(send_time) {
+    scene_id_ = 0;
+    for (const auto& c : channels_) scene_id_ = std::max(scene_id_, c.channel.id);
+    ++scene_id_;
+    std::vector<view::Channel> ads;
+    for (const auto& c : channels_) ads.push_back(c.channel);
+    ads.push_back({scene_id_, "tandem/scene", "json", "foxglove.SceneUpdate", view::SceneBuilder::json_schema(), "jsonschema"});
+    server_.add_channels(ads);
+  }
+  const std::vector<ViewChannel>& channels() const { return channels_; }
+
+  /// One message of channels()[i]; `given_ns`: its reception time (live) or log time (file).
+  void on_message(std::size_t i, const uint8_t* data, std::size_t size, uint64_t given_ns) {
+    const ViewChannel& c = channels_[i];
+    Decoded d;
+    if (c.decode) {
+      try {
+        d = c.decode(data, size, scene_);
+      } catch (const transport::xcdr1::DecodeError&) {
+        ++invalid_;  // passed on all the same: the view shows what was on the wire
+      }
+    }
+    uint64_t log_time_ns = given_ns;
+    if (frame_time_)
+      log_time_ns = d.step >= 0 ? static_cast<uint64_t>(d.step) * 1'000'000u : static_cast<uint64_t>(std::max<int64_t>(d.stamp_ns, 0));
+    if (decimator_.keep((static_cast<uint64_t>(c.channel.id) << 48) ^ d.stream, log_time_ns)) {
+      server_.publish(c.channel.id, log_time_ns, data, size);
+      ++published_;
+    }
+    if (log_time_ns > now_ns_ || !started_) {
+      now_ns_ = log_time_ns;
+      if (send_time_ && time_decimator_.keep(0, now_ns_)) server_.publish_time(now_ns_);
+      if (scene_decimator_.keep(0, now_ns_) && server_.subscribed(scene_id_)) {
+        const bool with_static = scenes_ % std::max<uint64_t>(1, static_cast<uint64_t>(scene_rate_)) == 0;
+        const std::string s = scene_.update_json(now_ns_, with_static);
+        server_.publish(scene_id_, now_ns_, reinterpret_cast<const uint8_t*>(s.data()), s.size());
+        ++scenes_;
+      }
+    }
+    started_ = true;
+  }
+  uint64_t published() const { return published_; }
+  uint64_t invalid() const { return invalid_; }
+  uint64_t scenes() const { return scenes_; }
+
+ private:
+  view::WsServer& server_;
+  std::vector<ViewChannel> channels_;
+  view::Decimator decimator_;
+  view::Decimator time_decimator_{60.0};
+  double scene_rate_;
+  view::Decimator scene_decimator_{scene_rate_};
+  view::SceneBuilder scene_;
+  bool frame_time_, send_time_;
+  uint32_t scene_id_ = 0;
+  uint64_t now_ns_ = 0, published_ = 0, invalid_ = 0, scenes_ = 0;
+  bool started_ = false;
+};
+
+std::string page_dir(const ViewArgs& a) {
+  if (a.page_dir) return *a.page_dir;
+  const std::filesystem::path p = data_dir().report.parent_path() / "view" / "page";
+  return std::filesystem::is_regular_file(p / "index.html") ? p.string() : std::string();
+}
+
+std::unique_ptr<view::WsServer> make_server(const ViewArgs& a, bool time_capability, const std::string& source) {
+  view::ServerOptions o;
+  o.bind = a.bind;
+  o.port = a.port;
+  o.client_queue_bytes = a.queue_bytes;
+  o.page_dir = page_dir(a);
+  o.info.name = "tandem view";
+  if (time_capability) o.info.capabilities.push_back("time");
+  o.info.metadata = {{"source", source}, {"frame", "world: ENU (x east, y north, z up); tandem's W is NWU"}};
+  o.info.session_id = std::to_string(recorder::real_now_ns());
+  if (a.bind != "127.0.0.1" && a.bind != "::1" && a.bind.rfind("127.", 0) != 0)
+    std::cerr << "view: WARNING: serving on " << a.bind << ":" << a.port
+              << ": anyone who reaches this address can watch the run (no authentication)\n";
+  auto s = std::make_unique<view::WsServer>(o);
+  std::cerr << "view: serving foxglove.websocket.v1 on ws://" << a.bind << ":" << s->port()
+            << (o.page_dir.empty() ? std::string() : "  and the live page on http://" + a.bind + ":" + std::to_string(s->port()) + "/")
+            << "\n";
+  return s;
+}
+
+void install_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_view_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+}
+
+std::chrono::steady_clock::time_point deadline(const ViewArgs& a) {
+  return a.duration_s ? std::chrono::steady_clock::now() +
+                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(*a.duration_s))
+                      : std::chrono::steady_clock::time_point::max();
+}
+
+int view_live(const ViewArgs& a) {
+  const transport::Vendor vendor = resolve_vendor("default", a.dds, "tandem view --dds");
+  const transport::RunMode mode = *transport::parse_run_mode(a.mode);
+  const transport::QosProfiles profiles = transport::load_qos_or_default(a.qos_path);
+  const transport::TopicTable& table = transport::default_topic_table();
+  std::vector<const transport::TopicInfo*> chosen;
+  if (a.topics.empty())
+    for (const auto& t : table.topics()) chosen.push_back(&t);
+  else
+    for (const auto& name : a.topics) chosen.push_back(&table.at(name));  // throws naming the known topics
+
+  transport::ParticipantOptions po;
+  po.vendor = vendor;
+  po.domain_id = a.domain;
+  po.name = "tandem-view";
+  if (a.secure_dir) {
+    po.security = tool_security(*a.secure_dir, a.identity, vendor);
+    po.name = a.identity;  // the identity's CN
+  }
+  auto participant = transport::make_participant(po);
+  std::vector<ViewChannel> channels;
+  std::vector<std::unique_ptr<transport::ErasedReader>> readers;
+  uint32_t id = 1;
+  for (const transport::TopicInfo* info : chosen) {
+    ViewChannel c;
+    c.channel = {id++, info->name, "cdr", info->type_name, std::string(recorder::schema_text(info->type_name)), "omgidl"};
+    c.decode = decoder_for(info->type_name);
+    transport::TypeOps ops;
+    transport::with_topic_type(info->type_name, [&](auto tag) { ops = transport::TypeOps::of<typename decltype(tag)::type>(); });
+    // The recorder's readers: deep and without lifespan, in every partition of the topic.
+    transport::QosProfile q = transport::recording_reader_qos(table.qos(info->name, mode, profiles), recorder::recording_depth(info->name));
+    q.partitions = info->reader_partitions();
+    readers.push_back(participant->create_reader_erased(info->spec(), ops, q));
+    channels.push_back(std::move(c));
+  }
+  install_signals();
+  auto server = make_server(a, mode == transport::RunMode::Lockstep,
+                            std::string(transport::to_string(vendor)) + " domain " + std::to_string(a.domain));
+  const bool lockstep = mode == transport::RunMode::Lockstep;
+  Feed feed(*server, std::move(channels), a, lockstep, lockstep);
+  const auto until = deadline(a);
+  while (!g_view_stop && std::chrono::steady_clock::now() < until) {
+    const uint64_t gen = participant->notifier().generation();
+    for (std::size_t i = 0; i < readers.size(); ++i)
+      readers[i]->take_raw(
+          [&](const transport::RawSample& raw) {
+            feed.on_message(i, raw.data, raw.size, static_cast<uint64_t>(std::max<int64_t>(raw.reception_timestamp_ns, 0)));
+          },
+          SIZE_MAX);
+    participant->notifier().wait_for(gen, std::chrono::milliseconds(100));
+  }
+  const view::ServerStats st = server->stats();
+  std::cerr << "view: " << feed.published() << " messages published, " << feed.scenes() << " scenes, " << st.clients_total
+            << " clients, " << st.data_dropped << " data frames dropped for slow clients, " << feed.invalid()
+            << " undecodable samples\n";
+  return 0;
+}
+
+int view_file(const ViewArgs& a) {
+  const recorder::McapReader r = recorder::McapReader::open(a.file, /*allow_truncated=*/true);
+  std::vector<ViewChannel> channels;
+  std::map<uint16_t, std::size_t> index;  // file channel id -> channels[]
+  for (const auto& [id, c] : r.channels()) {
+    if (!a.topics.empty() && std::find(a.topics.begin(), a.topics.end(), c.topic) == a.topics.end()) continue;
+    const auto s = r.schemas().find(c.schema_id);
+    ViewChannel vc;
+    vc.channel = {id, c.topic, c.message_encoding, s == r.schemas().end() ? std::string() : s->second.name,
+                  s == r.schemas().end() ? std::string() : s->second.data,
+                  s == r.schemas().end() ? std::string() : s->second.encoding};
+    if (c.message_encoding == "cdr" && s != r.schemas().end()) vc.decode = decoder_for(s->second.name);
+    index[id] = channels.size();
+    channels.push_back(std::move(vc));
+  }
+  struct Msg {
+    std::size_t channel;
+    uint64_t log_time;
+    std::vector<uint8_t> data;
+  };
+  std::vector<Msg> msgs;  // file order
+  r.for_each_message([&](const recorder::MessageView& m) {
+    const auto it = index.find(m.channel_id);
+    if (it != index.end()) msgs.push_back({it->second, m.log_time, std::vector<uint8_t>(m.data, m.data + m.size)});
+  });
+  std::cerr << "view: " << a.file << ": " << msgs.size() << " messages on " << channels.size() << " channels\n";
+  install_signals();
+  auto server = make_server(a, true, a.file);
+  Feed feed(*server, std::move(channels), a, /*frame_time=*/false, /*send_time=*/true);
+  const auto until = deadline(a);
+  auto wait_until = [&](std::chrono::steady_clock::time_point t) {
+    while (!g_view_stop && std::chrono::steady_clock::now() < t && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(t - std::chrono::steady_clock::now(),
+                                                                                 std::chrono::milliseconds(50)));
+  };
+  // The pace starts once a client is there (and --start-delay-s later, for its subscriptions).
+  while (!g_view_stop && server->clients() == 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  wait_until(std::chrono::steady_clock::now() +
+             std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(a.start_delay_s)));
+  do {
+    const auto t0 = std::chrono::steady_clock::now();
+    const uint64_t first = msgs.empty() ? 0 : msgs.front().log_time;
+    uint64_t paced = first;  // log times in file order may step back a little (several writers): the pace never does
+    for (const Msg& m : msgs) {
+      if (g_view_stop || std::chrono::steady_clock::now() >= until) break;
+      paced = std::max(paced, m.log_time);
+      wait_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(static_cast<double>(paced - first) * 1e-9 / a.rate)));
+      feed.on_message(m.channel, m.data.data(), m.data.size(), m.log_time);
+    }
+  } while (a.loop && !g_view_stop && std::chrono::steady_clock::now() < until);
+  // Let the clients take what is queued (at most 10 s), then close.
+  const auto flush_until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!g_view_stop && !server->drained() && std::chrono::steady_clock::now() < flush_until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const view::ServerStats st = server->stats();
+  std::cerr << "view: " << feed.published() << " messages published, " << feed.scenes() << " scenes, " << st.clients_total
+            << " clients, " << st.data_dropped << " data frames dropped for slow clients\n";
+  return 0;
+}
+
+}  // namespace
+
+Verb add_view_verb(CLI::App& app) {
+  auto a = std::make_shared<ViewArgs>();
+  auto* cmd = app.add_subcommand("view", "serve a live run (--dds, --domain) or a recording (FILE.mcap) to Foxglove, Lichtblick "
+                                         "and the live page over the Foxglove WebSocket protocol (docs/live-view.md)");
+  cmd->add_option("FILE", a->file, "a recording to serve instead of a live domain")->check(CLI::ExistingFile);
+  cmd->add_option("--dds", a->dds, "live: fastdds or cyclonedds (default: $TANDEM_DDS, else cyclonedds)")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds", "local"}));
+  cmd->add_option("--domain", a->domain, "live: DDS domain id")->check(CLI::Range(0, 232));
+  cmd->add_option("--mode", a->mode, "live: lockstep (log time = simulated time, and time messages) or async (reception time)")
+      ->check(CLI::IsMember({"lockstep", "async"}));
+  cmd->add_option("--bind", a->bind, "address to listen on (default 127.0.0.1; any other prints a warning)");
+  cmd->add_option("--port", a->port, "TCP port of the WebSocket server and the page (0: any free port)");
+  cmd->add_option("--topics", a->topics, "serve only these topics (default: all of idl/topics.json, or all of the file)")->delimiter(',');
+  cmd->add_option("--max-rate-hz", a->max_rate_hz, "at most this many messages per second of log time per channel and "
+                                                   "instance (0: every message)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--scene-rate-hz", a->scene_rate_hz, "foxglove.SceneUpdate messages per second of log time")->check(CLI::PositiveNumber);
+  cmd->add_option("--queue-bytes", a->queue_bytes, "[bytes] per client: beyond this the oldest data is dropped");
+  cmd->add_option("--secure", a->secure_dir, "live: DDS Security: join a secured run with --identity of this `tandem security init` directory");
+  cmd->add_option("--identity", a->identity, "the identity of --secure (default tandem-recorder: reads every topic, writes none)");
+  cmd->add_option("--duration-s", a->duration_s, "stop after this many wall-clock seconds")->check(CLI::PositiveNumber);
+  cmd->add_option("--rate", a->rate, "file: pace factor (2 = twice the recorded pace)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--loop", a->loop, "file: start again at the end");
+  cmd->add_option("--start-delay-s", a->start_delay_s, "file: wait this long after the first client connects")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--page-dir", a->page_dir, "the live page's files (default: the shipped page)")->check(CLI::ExistingDirectory);
+  cmd->add_option("--qos", a->qos_path, "QoS profile file (default: the embedded qos/profiles.xml)")->check(CLI::ExistingFile);
+  return {cmd, [a] {
+            try {
+              if (!a->file.empty()) {
+                if (a->dds || a->secure_dir) throw std::runtime_error("FILE and --dds/--secure exclude each other");
+                return view_file(*a);
+              }
+              return view_live(*a);
+            } catch (const std::exception& e) {
+              std::cerr << "view: error: " << e.what() << "\n";
+              return 1;
+            }
+          }};
+}
+
+}  // namespace tandem::app

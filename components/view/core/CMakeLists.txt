@@ -1,0 +1,7 @@
+# The view's pure core: foxglove.websocket.v1 messages, the byte-bounded per-client queue,
+# per-channel decimation and the foxglove.SceneUpdate builder (no DDS, no sockets, no clock).
+tandem_add_core(tandem_view_core
+  src/protocol.cpp
+  src/client_queue.cpp
+  src/scene.cpp)
+target_link_libraries(tandem_view_core PUBLIC tandem_msgs)
