@@ -12,6 +12,7 @@
 //     --stall-s S         stop reading the socket for S seconds after subscribing (a slow client)
 //     --expect-drops      a status message about dropped messages must arrive
 //     --min-messages N    at least N messages (default 1)
+//     --expect-channels N exactly N channels advertised
 //     --mcap FILE         the messages must be the file's, in the file's order (tandem view FILE)
 //     --out FILE          write a summary (JSON)
 //     --publish-track     advertise tandem/obstacle_track (json) and send one track (see --expect-refused)
@@ -80,10 +81,16 @@ client.on("advertise", (list) => {
   if (stallS > 0 && !stalled) {
     stalled = true;
     ws._socket.pause();  // stop reading: the server's send buffer and then its queue for us fill
-    setTimeout(() => ws._socket.resume(), stallS * 1000);
+    const resume = () => {
+      resumed = true;
+      lastData = Date.now();
+      ws._socket.resume();
+    };
+    setTimeout(resume, stallS * 1000);
+    process.on("SIGUSR2", resume);  // the test ends the stall when its run is over
   }
 });
-let stalled = false;
+let stalled = false, resumed = false;
 client.on("time", (t) => times.push(t.timestamp));
 client.on("message", ({ subscriptionId, timestamp, data }) => {
   const arrival = BigInt(Math.round((performance.timeOrigin + performance.now()) * 1e6));
@@ -121,7 +128,7 @@ function publishTrack() {
 await new Promise((resolve) => {
   const timer = setInterval(() => {
     const idle = (Date.now() - lastData) / 1000;
-    if ((received > 0 && idle > idleExitS && (Date.now() - t0) / 1000 > stallS + idleExitS) || (Date.now() - t0) / 1000 > maxWaitS) {
+    if ((received > 0 && idle > idleExitS && (!stalled || resumed)) || (Date.now() - t0) / 1000 > maxWaitS) {
       clearInterval(timer);
       resolve();
     }
@@ -133,6 +140,9 @@ client.close();
 const summary = { received, channels: channels.size, times: times.length, statuses, topics: {} };
 for (const [t, l] of byTopic) summary.topics[t] = l.length;
 if (!serverInfo) fail("no serverInfo");
+const expectChannels = opt("--expect-channels");
+if (expectChannels !== undefined && channels.size !== Number(expectChannels))
+  fail(`${channels.size} channels advertised, expected ${expectChannels}: ${[...channels.values()].map((c) => c.channel.topic)}`);
 if (received < minMessages) fail(`${received} messages, expected at least ${minMessages}`);
 const near = (a, b) => Math.abs(a - b) <= 1e-9 * Math.max(1, Math.abs(b));
 
@@ -187,12 +197,15 @@ if (flag("--expect-scene")) {
   const scenes = byTopic.get("tandem/scene") ?? [];
   if (scenes.length < 10) fail(`${scenes.length} scene updates`);
   const states = new Map((byTopic.get("tandem/vehicle_state") ?? []).map(({ value }) => [`${value.vehicle_id}/${value.header.step}`, value]));
-  let checked = 0, sawStatic = false;
+  let checked = 0, sawStatic = false, complete = false;
   for (const { timestamp, value } of scenes) {
     const ents = new Map(value.entities.map((e) => [e.id, e]));
     for (const e of value.entities) if (e.frame_id !== "world") fail(`scene entity ${e.id} in frame ${e.frame_id}`);
-    for (const need of ["vehicle_1", "vehicle_2", "payload", "cables", "reference"])
-      if (!ents.has(need)) fail(`scene at ${timestamp} has no ${need}: ${[...ents.keys()]}`);
+    if (ents.has("obstacles")) sawStatic = true;
+    const need = ["vehicle_1", "vehicle_2", "payload", "cables", "reference"];
+    if (!complete && !need.every((n) => ents.has(n))) continue;  // the run's first frames are still on their way
+    complete = true;
+    for (const n of need) if (!ents.has(n)) fail(`scene at ${timestamp} has no ${n}: ${[...ents.keys()]}`);
     if (ents.has("obstacles")) sawStatic = true;
     if (ents.get("cables").lines.length !== 2) fail(`scene at ${timestamp}: ${ents.get("cables").lines.length} cables`);
     // the vehicle's cube against the vehicle state of the same step, NWU -> ENU: (x, y, z)_enu = (-y, x, z)_nwu

@@ -83,6 +83,22 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   uint64_t id() const { return id_; }
 
+  /// Tells the client about drops since the last report: at most once a second, or `now` (its
+  /// queue ran empty, so the last drops are not left untold).
+  void drop_status_locked(bool now) {
+    const auto t = std::chrono::steady_clock::now();
+    if (queue_.dropped_total() == 0 || (!now && t - last_drop_status < std::chrono::seconds(1))) return;
+    const uint64_t fresh = queue_.take_new_drops();
+    if (!fresh) return;
+    last_drop_status = t;
+    queue_.push({status_json(StatusLevel::Warning,
+                             "dropped " + std::to_string(fresh) + " messages (" + std::to_string(queue_.dropped_total()) +
+                                 " in all): this client reads slower than the run writes; its queue holds " +
+                                 std::to_string(queue_.max_bytes()) + " bytes",
+                             "drops"),
+                 false, false});
+  }
+
   void accept(http::request<http::string_body> req) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
@@ -135,6 +151,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     {
       std::lock_guard<std::mutex> lk(server_->mu);
       f = queue_.pop();
+      if (!f) {
+        drop_status_locked(true);
+        f = queue_.pop();
+      }
       if (!f) {
         writing = false;
         return;
@@ -249,20 +269,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
 void WsServer::Impl::push_locked(WsSession& s, Frame f) {
   s.queue().push(std::move(f));
-  const uint64_t drops = s.queue().dropped_total();
-  const auto now = std::chrono::steady_clock::now();
-  if (drops && now - s.last_drop_status > std::chrono::seconds(1)) {
-    const uint64_t fresh = s.queue().take_new_drops();
-    if (fresh) {
-      s.last_drop_status = now;
-      s.queue().push({status_json(StatusLevel::Warning,
-                                  "dropped " + std::to_string(fresh) + " messages (" + std::to_string(drops) +
-                                      " in all): this client reads slower than the run writes; its queue holds " +
-                                      std::to_string(s.queue().max_bytes()) + " bytes",
-                                  "drops"),
-                      false, false});
-    }
-  }
+  s.drop_status_locked(false);
   s.kick_locked();
 }
 
@@ -271,6 +278,12 @@ void WsServer::Impl::accept() {
     if (ec) {
       if (ec == asio::error::operation_aborted) return;
     } else {
+      // A small kernel send buffer keeps what a slow client has not read in its ClientQueue, where
+      // it is bounded, dropped oldest first and reported, rather than in megabytes of socket
+      // buffer that hide a stalled client (512 KiB still fills a 100 Mbit/s link at 40 ms RTT).
+      beast::error_code opt_ec;
+      socket.set_option(asio::socket_base::send_buffer_size(512 * 1024), opt_ec);
+      socket.set_option(tcp::no_delay(true), opt_ec);
       auto stream = std::make_shared<beast::tcp_stream>(std::move(socket));
       self->serve_http(stream, std::make_shared<beast::flat_buffer>());
     }
