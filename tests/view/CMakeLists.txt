@@ -22,6 +22,8 @@ if(TANDEM_NODE)
                          COMMAND ${d}/view_live.sh launch per-component.json cyclonedds 3)
     tandem_add_view_test(view.live_cyclonedds_per_component_20s TIMEOUT 1800 LABELS "view;integration;soak"
                          COMMAND ${d}/view_live.sh launch per-component.json cyclonedds 20)
+    tandem_add_view_test(view.live_page_chromium TIMEOUT 900 LABELS "view;integration"
+                         COMMAND ${d}/view_page.sh cyclonedds)
     tandem_add_view_test(view.slow_and_late_clients TIMEOUT 900 LABELS "view;integration"
                          COMMAND ${d}/view_slow_client.sh cyclonedds)
   endif()

@@ -38,7 +38,7 @@ slow_pid=$!
 PIDS+=($slow_pid)
 sleep 1
 ( sleep 8; node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 3 --max-wait-s 600 --min-messages 100 \
-    --expect-channels $((ntopics + 1)) >"$WORK/late.txt" 2>&1; echo $? >"$WORK/late.rc" ) &
+    --expect-channels $((ntopics + 2)) >"$WORK/late.txt" 2>&1; echo $? >"$WORK/late.rc" ) &
 late_pid=$!
 PIDS+=($late_pid)
 slow=$(run slow)

@@ -13,10 +13,12 @@
 // From a file (`tandem view FILE.mcap`): the file's channels and schemas, its messages in file
 // order at the recorded pace (--rate, --loop), starting once a client is connected.
 //
-// Both add the derived channel tandem/scene (foxglove.SceneUpdate, JSON) at --scene-rate-hz of log
-// time (core: tandem/view/scene.hpp), and decimate every (channel, instance key) to
+// Both add the derived channels tandem/scene (foxglove.SceneUpdate, JSON) at --scene-rate-hz of log
+// time and tandem/live (the live page's plots and status, JSON) at 10 Hz (core:
+// tandem/view/scene.hpp), and decimate every (channel, instance key) to
 // --max-rate-hz of log time (0 = everything).
 #include <signal.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
@@ -25,6 +27,7 @@
 #include <memory>
 #include <thread>
 
+#include "child_process.hpp"
 #include "deployment.hpp"
 #include "security_plan.hpp"
 #include "tandem/recorder/mcap.hpp"
@@ -37,6 +40,7 @@
 #include "tandem/view/scene.hpp"
 #include "tandem/view/ws_server.hpp"
 #include "verb.hpp"
+#include "view_child.hpp"
 
 namespace tandem::app {
 
@@ -76,15 +80,15 @@ struct Decoded {
 /// One channel of the view: a tandem topic (or a file's channel) with its decoder.
 struct ViewChannel {
   view::Channel channel;
-  std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&)> decode;  // throws xcdr1::DecodeError
+  std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&, view::LiveStatus&)> decode;  // throws xcdr1::DecodeError
 };
 
 /// The decoder of `type_name`: keys and step for decimation and log time; the scene's inputs.
-std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&)> decoder_for(const std::string& type_name) {
-  std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&)> f;
+std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&, view::LiveStatus&)> decoder_for(const std::string& type_name) {
+  std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&, view::LiveStatus&)> f;
   transport::with_topic_type(type_name, [&](auto tag) {
     using T = typename decltype(tag)::type;
-    f = [](const uint8_t* d, std::size_t n, view::SceneBuilder& scene) {
+    f = [](const uint8_t* d, std::size_t n, view::SceneBuilder& scene, view::LiveStatus& live) {
       T m;
       transport::xcdr1::decode(d, n, m);
       Decoded out;
@@ -99,10 +103,16 @@ std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&)> decoder
       if constexpr (std::is_same_v<T, msg::VehicleState>) scene.on_vehicle(m);
       if constexpr (std::is_same_v<T, msg::PayloadState>) scene.on_payload(m);
       if constexpr (std::is_same_v<T, msg::CableShape>) scene.on_cable(m);
-      if constexpr (std::is_same_v<T, msg::Reference>) scene.on_reference(m);
+      if constexpr (std::is_same_v<T, msg::Reference>) {
+        scene.on_reference(m);
+        live.on_reference(m);
+      }
+      if constexpr (std::is_same_v<T, msg::FormationTelemetry>) live.on_telemetry(m);
+      if constexpr (std::is_same_v<T, msg::Progress>) live.on_progress(m);
       if constexpr (std::is_same_v<T, msg::ObstacleTrackSet>) scene.on_tracks(m);
       if constexpr (std::is_same_v<T, msg::WindField>) scene.on_wind(m);
       if constexpr (std::is_same_v<T, msg::RunConfig>) {
+        live.on_run_config(m);
         try {
           scene.set_config(nlohmann::json::parse(m.config_json));
         } catch (const std::exception&) {  // a scene without buildings; the channel carries the sample all the same
@@ -129,6 +139,7 @@ class Feed {
     std::vector<view::Channel> ads;
     for (const auto& c : channels_) ads.push_back(c.channel);
     ads.push_back({scene_id_, "tandem/scene", "json", "foxglove.SceneUpdate", view::SceneBuilder::json_schema(), "jsonschema"});
+    ads.push_back({scene_id_ + 1, "tandem/live", "json", "tandem.LiveStatus", view::LiveStatus::json_schema(), "jsonschema"});
     server_.add_channels(ads);
   }
   const std::vector<ViewChannel>& channels() const { return channels_; }
@@ -139,7 +150,7 @@ class Feed {
     Decoded d;
     if (c.decode) {
       try {
-        d = c.decode(data, size, scene_);
+        d = c.decode(data, size, scene_, live_);
       } catch (const transport::xcdr1::DecodeError&) {
         ++invalid_;  // passed on all the same: the view shows what was on the wire
       }
@@ -160,6 +171,10 @@ class Feed {
         server_.publish(scene_id_, now_ns_, reinterpret_cast<const uint8_t*>(s.data()), s.size());
         ++scenes_;
       }
+      if (live_decimator_.keep(0, now_ns_) && server_.subscribed(scene_id_ + 1)) {
+        const std::string s = live_.json_text(now_ns_);
+        server_.publish(scene_id_ + 1, now_ns_, reinterpret_cast<const uint8_t*>(s.data()), s.size());
+      }
     }
     started_ = true;
   }
@@ -175,6 +190,8 @@ class Feed {
   double scene_rate_;
   view::Decimator scene_decimator_{scene_rate_};
   view::SceneBuilder scene_;
+  view::LiveStatus live_;
+  view::Decimator live_decimator_{10.0};  // the page's plots and status line: 10 per second of log time
   bool frame_time_, send_time_;
   uint32_t scene_id_ = 0;
   uint64_t now_ns_ = 0, published_ = 0, invalid_ = 0, scenes_ = 0;
@@ -343,6 +360,27 @@ int view_file(const ViewArgs& a) {
 }
 
 }  // namespace
+
+ViewChild::ViewChild(const RunArgs& a, const std::string& port) {
+  const Deployment d = load_deployment(a.deploy_path);
+  if (d.processes.empty()) throw std::runtime_error("--view: " + a.deploy_path + " has no process");
+  const transport::Vendor vendor = resolve_vendor(d.processes.front().vendor, a.dds, "--view");
+  if (vendor == transport::Vendor{})
+    throw std::runtime_error("--view needs a DDS vendor (--dds cyclonedds or fastdds): an in-process run has no domain to watch");
+  std::vector<std::string> argv{self_exe_path(), "view", "--dds", transport::to_string(vendor), "--domain",
+                                std::to_string(a.domain.value_or(d.domain_id)), "--mode", transport::to_string(a.mode),
+                                "--port", port};
+  if (a.secure_dir) argv.insert(argv.end(), {"--secure", *a.secure_dir});
+  pid_ = spawn_child(argv, std::nullopt, "view");
+  if (pid_ < 0) throw std::runtime_error("--view: cannot start tandem view");
+}
+
+ViewChild::~ViewChild() {
+  if (pid_ <= 0) return;
+  ::kill(pid_, SIGTERM);
+  int status = 0;
+  ::waitpid(pid_, &status, 0);
+}
 
 Verb add_view_verb(CLI::App& app) {
   auto a = std::make_shared<ViewArgs>();

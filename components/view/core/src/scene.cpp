@@ -225,4 +225,47 @@ const std::string& SceneBuilder::json_schema() {
   return schema;
 }
 
+void LiveStatus::on_run_config(const msg::RunConfig& m) {
+  names_.clear();
+  for (const auto& e : m.roster) names_[e.component_id] = e.name;
+}
+
+std::string LiveStatus::json_text(uint64_t t_ns) const {
+  json j{{"t_s", static_cast<double>(t_ns) * 1e-9}, {"rho", rho_}};
+  if (telemetry_) {
+    const auto& m = *telemetry_;
+    j["e_xy_m"] = std::hypot(m.e_xy_m[0], m.e_xy_m[1]);
+    j["e_altitude_m"] = m.e_altitude_m;
+    j["d_m"] = m.d_m;
+    const double f = m.f_filtered_n[0] + m.f_filtered_n[1];
+    j["load_share"] = f > 0 ? m.f_filtered_n[0] / f : 0.0;
+    j["potential_V"] = m.potential_V;
+    j["active_obstacles"] = m.active_obstacles;
+    j["inputs_missing"] = (m.flags >> 31) & 1u;
+  }
+  json members = json::array();
+  for (const auto& [id, step] : steps_) {
+    const auto n = names_.find(id);
+    members.push_back({{"name", n == names_.end() ? "member " + std::to_string(id) : n->second}, {"step", step}});
+  }
+  j["members"] = members;
+  return j.dump();
+}
+
+const std::string& LiveStatus::json_schema() {
+  static const std::string schema = [] {
+    const json num{{"type", "number"}};
+    json s{{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+           {"title", "tandem.LiveStatus"},
+           {"type", "object"},
+           {"properties",
+            {{"t_s", num}, {"e_xy_m", num}, {"e_altitude_m", num}, {"d_m", num}, {"load_share", num}, {"rho", num},
+             {"potential_V", num}, {"active_obstacles", {{"type", "integer"}}}, {"inputs_missing", {{"type", "integer"}}},
+             {"members", {{"type", "array"}, {"items", {{"type", "object"}, {"properties", {{"name", {{"type", "string"}}}, {"step", {{"type", "integer"}}}}}}}}}}},
+           {"required", {"t_s", "members"}}};
+    return s.dump();
+  }();
+  return schema;
+}
+
 }  // namespace tandem::view

@@ -73,6 +73,27 @@ class SceneBuilder {
   double varsigma_ = 0.001;
 };
 
+/// The live page's status channel (tandem/live, JSON): the figures the page plots and its status
+/// line, from the controller's telemetry, the reference, Progress and the RunConfig roster.
+///   {"t_s", "e_xy_m" (|task-3 x-y error|), "e_altitude_m", "d_m", "load_share" (|F_1| / (|F_1| + |F_2|),
+///    filtered), "rho", "potential_V", "active_obstacles", "inputs_missing" (async: telemetry flag bit 31),
+///    "members": [{"name", "step"}]}
+class LiveStatus {
+ public:
+  void on_telemetry(const msg::FormationTelemetry& m) { telemetry_ = m; }
+  void on_reference(const msg::Reference& m) { rho_ = m.rho; }
+  void on_progress(const msg::Progress& m) { steps_[m.component_id] = m.last_completed_step; }
+  void on_run_config(const msg::RunConfig& m);
+  std::string json_text(uint64_t t_ns) const;
+  static const std::string& json_schema();
+
+ private:
+  std::optional<msg::FormationTelemetry> telemetry_;
+  double rho_ = 0;
+  std::map<uint32_t, int64_t> steps_;
+  std::map<uint32_t, std::string> names_;
+};
+
 /// W (NWU) to ENU.
 std::array<double, 3> enu_from_nwu(const std::array<double, 3>& p_w);
 /// q_enu_body = q_z(+90 deg) * q_w_body, both [w, x, y, z].
