@@ -24,3 +24,8 @@ report="$repo/components/report"
 if [ ! -f "$report/node_modules/.package-lock.json" ] || [ "$report/package-lock.json" -nt "$report/node_modules/.package-lock.json" ]; then
   (cd "$report" && npm ci --no-audit --no-fund --loglevel=error)
 fi
+# tandem view's live page: three.js (components/view/page/package-lock.json), served from there.
+page="$repo/components/view/page"
+if [ ! -f "$page/node_modules/.package-lock.json" ] || [ "$page/package-lock.json" -nt "$page/node_modules/.package-lock.json" ]; then
+  (cd "$page" && npm ci --no-audit --no-fund --loglevel=error)
+fi

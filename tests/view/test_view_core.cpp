@@ -194,3 +194,34 @@ TEST(ViewScene, UpdateHoldsTheRun) {
   const json schema = json::parse(SceneBuilder::json_schema());
   EXPECT_EQ(schema["title"], "foxglove.SceneUpdate");
 }
+
+TEST(ViewScene, LiveStatusFromTelemetry) {
+  LiveStatus live;
+  tandem::msg::RunConfig rc{};
+  tandem::msg::RosterEntry e{};
+  e.component_id = 3;
+  e.name = "cable";
+  rc.roster.push_back(e);
+  live.on_run_config(rc);
+  tandem::msg::Progress pr{};
+  pr.component_id = 3;
+  pr.last_completed_step = 120;
+  live.on_progress(pr);
+  tandem::msg::FormationTelemetry t{};
+  t.e_xy_m = {3, 4};
+  t.f_filtered_n = {30, 10};
+  t.d_m = 7.5;
+  t.flags = 1u << 31;
+  live.on_telemetry(t);
+  tandem::msg::Reference r{};
+  r.rho = 0.6;
+  live.on_reference(r);
+  const json j = json::parse(live.json_text(2'500'000'000));
+  EXPECT_DOUBLE_EQ(j["t_s"], 2.5);
+  EXPECT_DOUBLE_EQ(j["e_xy_m"], 5.0);
+  EXPECT_DOUBLE_EQ(j["load_share"], 0.75);
+  EXPECT_DOUBLE_EQ(j["rho"], 0.6);
+  EXPECT_EQ(j["inputs_missing"], 1);
+  EXPECT_EQ(j["members"][0], json({{"name", "cable"}, {"step", 120}}));
+  EXPECT_EQ(json::parse(LiveStatus::json_schema())["title"], "tandem.LiveStatus");
+}
