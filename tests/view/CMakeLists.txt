@@ -24,6 +24,8 @@ if(TANDEM_NODE)
                          COMMAND ${d}/view_live.sh launch per-component.json cyclonedds 20)
     tandem_add_view_test(view.live_page_chromium TIMEOUT 900 LABELS "view;integration"
                          COMMAND ${d}/view_page.sh cyclonedds)
+    tandem_add_view_test(view.secure_cyclonedds TIMEOUT 600 LABELS "view;integration;security"
+                         COMMAND ${d}/view_secure.sh cyclonedds)
     tandem_add_view_test(view.slow_and_late_clients TIMEOUT 900 LABELS "view;integration"
                          COMMAND ${d}/view_slow_client.sh cyclonedds)
   endif()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # view_page.sh DDS: tandem's live page (components/view/page, served by tandem view) in headless
-# Chromium during a lock-step run of figure-eight.json (one process, 6 s): no console error, no
+# Chromium during a lock-step run of figure-eight.json (one process; stopped after the check): no console error, no
 # request outside the view server, the status line shows the simulated time, and the 3D canvas
 # and the plots change between two screenshots 1 s apart (page_check.mjs). The screenshots stay in
 # the build tree (tests/view/page-*.png).
@@ -30,10 +30,15 @@ for _ in $(seq 1500); do
   sleep 0.1
 done
 [ -e "$WORK/shots/connected" ] || { cat "$WORK/page.txt"; fail "the page did not connect"; }
-"$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --duration-s 6 \
-  --runs-dir "$WORK/runs" --name run --no-progress >"$WORK/run.txt" 2>&1 || { cat "$WORK/run.txt"; fail "run failed"; }
+# A run longer than the check (60 s simulated); it is stopped once the page check is done.
+"$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --duration-s 60 \
+  --runs-dir "$WORK/runs" --name run --no-progress >"$WORK/run.txt" 2>&1 &
+run_pid=$!
+PIDS+=($run_pid)
 rc=0
 wait "$page_pid" || rc=$?
+kill -TERM "$run_pid" 2>/dev/null || true
+wait "$run_pid" 2>/dev/null || true
 cat "$WORK/page.txt"
 mkdir -p "$TANDEM_BINARY_DIR/tests/view"
 for f in "$WORK"/shots/*.png; do cp "$f" "$TANDEM_BINARY_DIR/tests/view/page-$(basename "$f")"; done

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# view_slow_client.sh DDS: a viewer never holds up a lock-step run. The same 3 s lock-step run
+# view_slow_client.sh DDS: a viewer never holds up a lock-step run. The same 6 s lock-step run
 # (figure-eight.json, one process) three times: without a viewer, with `tandem view` serving a
 # client that stops reading its socket for the whole run (every message, a 256 KiB queue), and
 # without again. The run with the stalled client must not take longer than 1.5 x the slower run
@@ -15,10 +15,10 @@ ntopics=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['t
 run() {  # run NAME: prints the wall time in seconds
   local t0 t1
   t0=$(date +%s.%N)
-  "$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --duration-s 3 \
+  "$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --duration-s 6 \
     --runs-dir "$WORK/runs" --name "$1" --no-progress >"$WORK/$1.txt" 2>&1 || { cat "$WORK/$1.txt" >&2; fail "run $1 failed"; }
   t1=$(date +%s.%N)
-  echo "$t1 - $t0" | bc
+  awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }'
 }
 
 base1=$(run base1)
@@ -37,7 +37,8 @@ node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --stall-s 300 --idle-ex
 slow_pid=$!
 PIDS+=($slow_pid)
 sleep 1
-( sleep 8; node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 3 --max-wait-s 600 --min-messages 100 \
+# The late client connects 3 s after the run started (the run takes longer than that in wall time).
+( sleep 3; node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 3 --max-wait-s 120 --min-messages 100 \
     --expect-channels $((ntopics + 2)) >"$WORK/late.txt" 2>&1; echo $? >"$WORK/late.rc" ) &
 late_pid=$!
 PIDS+=($late_pid)
@@ -52,7 +53,7 @@ wait "$view_pid" || true
 cat "$WORK/view.txt" "$WORK/slow.txt"
 echo "late client: $(cat "$WORK/late.txt")"
 [ "$(cat "$WORK/late.rc")" = 0 ] || fail "the late client's checks failed"
-echo "wall time of the 3 s run: without a viewer $base1 s and $base2 s, with a stalled client $slow s"
-[ "$(echo "$slow <= 1.5 * (if ($base1 > $base2) $base1 else $base2)" | bc -l)" = 1 ] ||
-  fail "the run with a stalled client took $slow s, more than 1.5 x the runs without ($base1, $base2)"
+echo "wall time of the 6 s run: without a viewer $base1 s and $base2 s, with a stalled client $slow s"
+awk -v s="$slow" -v a="$base1" -v b="$base2" 'BEGIN { m = a > b ? a : b; exit !(s <= 1.5 * m) }' ||
+  fail "the run with a stalled client took $slow s, more than 1.5 x the slower run without ($base1, $base2)"
 echo "view_slow_client: OK"

@@ -5,7 +5,7 @@
 // and passes every sample's wire bytes (the recorder's raw-sample path: 4-byte encapsulation
 // header + XCDR1 body, as the vendor received them) as a `cdr` message on a channel whose schema
 // is the same omgidl text the recorder writes into MCAP. It is no member of the run: nothing waits
-// for it, its readers' histories are the recorder's (deep, KEEP_LAST), and each client's queue
+// for it, its readers keep the latest 100 samples per instance (KEEP_LAST), and each client's queue
 // is bounded (ws_server.hpp), so a viewer never holds up a lock-step run. Message timestamps are
 // the recorder's log times (lock-step: simulated time, header.step x 1 ms; async: reception
 // time), and in lock-step runs `time` messages carry the simulated time.
@@ -69,6 +69,9 @@ struct ViewArgs {
   std::optional<std::string> page_dir;
   std::optional<std::string> qos_path;
 };
+
+/// [samples per instance] How deep the view's readers run (see view_live).
+constexpr int32_t kViewDepth = 100;
 
 /// What the view needs of one sample besides its bytes.
 struct Decoded {
@@ -268,8 +271,10 @@ int view_live(const ViewArgs& a) {
     c.decode = decoder_for(info->type_name);
     transport::TypeOps ops;
     transport::with_topic_type(info->type_name, [&](auto tag) { ops = transport::TypeOps::of<typename decltype(tag)::type>(); });
-    // The recorder's readers: deep and without lifespan, in every partition of the topic.
-    transport::QosProfile q = transport::recording_reader_qos(table.qos(info->name, mode, profiles), recorder::recording_depth(info->name));
+    // The recorder's readers (no lifespan, every partition of the topic), but only 100 samples
+    // deep per instance, not the recorder's 1,000-4,096: a viewer that falls behind on a loaded
+    // machine should lose old samples, not show the run seconds late (100 ms of a 1 kHz stream).
+    transport::QosProfile q = transport::recording_reader_qos(table.qos(info->name, mode, profiles), kViewDepth);
     q.partitions = info->reader_partitions();
     readers.push_back(participant->create_reader_erased(info->spec(), ops, q));
     channels.push_back(std::move(c));

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# view_secure.sh DDS: `tandem view --secure DIR` on a secured lock-step run (figure-eight.json,
+# one process, 10 s): with the recorder identity of `tandem security init` it serves the run, and
+# Foxglove's client decodes it (positions equal to timeseries.csv, time messages); an unsecured
+# `tandem view` on the same domain at the same time gets nothing (0 messages published).
+source "$(dirname "$0")/../integration/lib.sh"
+dds="$1"
+[ -d "$SRC/tests/view/node_modules/@foxglove/ws-protocol" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
+acquire_domain
+pki="$WORK/pki"
+"$TANDEM" security init "$pki" --deploy "$SRC/deploy/single-process.json" >/dev/null || fail "security init"
+start_view() {  # start_view NAME ARGS...: sets port
+  local name="$1"; shift
+  "$TANDEM" view --dds "$dds" --domain "$DOMAIN" --port 0 "$@" >"$WORK/$name.txt" 2>&1 &
+  PIDS+=($!)
+  eval "${name}_pid=$!"
+  port=""
+  for _ in $(seq 100); do
+    port=$(sed -n 's|.*ws://127.0.0.1:\([0-9]*\).*|\1|p' "$WORK/$name.txt" | head -1)
+    [ -n "$port" ] && break
+    sleep 0.1
+  done
+  [ -n "$port" ] || { cat "$WORK/$name.txt"; fail "tandem view ($name) did not start"; }
+}
+start_view plain
+start_view secure --secure "$pki"
+node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 600 --run-dir "$WORK/runs/run" \
+  --expect-time --min-messages 100 >"$WORK/client.txt" 2>&1 &
+client_pid=$!
+PIDS+=($client_pid)
+sleep 1
+"$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --duration-s 10 --secure "$pki" \
+  --runs-dir "$WORK/runs" --name run --no-progress >"$WORK/run.txt" 2>&1 || { cat "$WORK/run.txt"; fail "secured run failed"; }
+wait "$client_pid" || { cat "$WORK/client.txt" "$WORK/secure.txt"; fail "the client of the secured view failed"; }
+cat "$WORK/client.txt"
+kill -TERM "$plain_pid" "$secure_pid"
+wait "$plain_pid" "$secure_pid" || true
+cat "$WORK/secure.txt" "$WORK/plain.txt"
+grep -q "^view: 0 messages published" "$WORK/plain.txt" || fail "an unsecured view received data of a secured run"
+echo "view_secure: OK"
