@@ -15,8 +15,9 @@
 //     --expect-channels N exactly N channels advertised
 //     --mcap FILE         the messages must be the file's, in the file's order (tandem view FILE)
 //     --out FILE          write a summary (JSON)
-//     --publish-track     advertise tandem/obstacle_track (json) and send one track (see --expect-refused)
-//     --expect-refused    the server must refuse the advertise with a status error
+//     --publish-track     advertise tandem/obstacle_track (json) and send one track, and advertise
+//                         tandem/velocity_command, which the server must refuse with a status error
+//     --expect-refused    the obstacle track's advertise must be refused too (publishing is off)
 // Exit 0 = every check passed; any failure prints the reason and exits 1.
 import { readFile, writeFile } from "node:fs/promises";
 import path from "node:path";
@@ -123,6 +124,8 @@ function publishTrack() {
     extent_m: { x: 0, y: 0, z: 0 }, stamp_ns: 0, valid_from_ns: 0, valid_until_ns: 1e12, varsigma: 0, source: "client",
   };
   setTimeout(() => client.sendMessage(id, new TextEncoder().encode(JSON.stringify(track))), 200);
+  // a viewer must never command a vehicle: refused in every mode
+  client.advertise({ topic: "tandem/velocity_command", encoding: "json", schemaName: "tandem::msg::VelocityCommand" });
 }
 
 await new Promise((resolve) => {
@@ -233,8 +236,11 @@ if (flag("--expect-drops")) {
 }
 
 if (flag("--publish-track")) {
-  const refused = statuses.filter((s) => s.level === 2 && /refused/.test(s.message));
-  if (flag("--expect-refused") && refused.length === 0) fail(`advertise not refused; statuses ${JSON.stringify(statuses)}`);
+  const refused = (topic) => statuses.some((s) => s.level === 2 && s.message.includes(`'${topic}' refused`));
+  if (!refused("tandem/velocity_command")) fail(`a velocity command's advertise was not refused; statuses ${JSON.stringify(statuses)}`);
+  if (flag("--expect-refused") && !refused("tandem/obstacle_track"))
+    fail(`the obstacle track's advertise was not refused; statuses ${JSON.stringify(statuses)}`);
+  summary.refused = statuses.filter((s) => s.level === 2).map((s) => s.message);
 }
 
 if (mcapFile) {

@@ -5,7 +5,8 @@
 # schema; vehicle and payload positions equal to the run's timeseries.csv at the same steps;
 # time messages in lock-step (non-decreasing, timestamps = header.step x 1 ms); the scene against
 # the vehicle states. Then the run's recording served by `tandem view FILE` must deliver the
-# file's messages in the file's order.
+# file's messages in the file's order, and refuse the client's advertise of an obstacle track
+# (client publishing is off).
 source "$(dirname "$0")/../integration/lib.sh"
 how="$1" deploy="$2" dds="$3" seconds="${4:-3}"
 [ -d "$SRC/tests/view/node_modules/@foxglove/ws-protocol" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
@@ -49,7 +50,7 @@ for _ in $(seq 100); do
 done
 [ -n "$port" ] || { cat "$WORK/fview.txt"; fail "tandem view FILE did not start"; }
 node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 600 --mcap "$WORK/runs/run/run.mcap" \
-  --expect-time >"$WORK/fclient.txt" 2>&1 || { cat "$WORK/fclient.txt" "$WORK/fview.txt"; fail "the file client's checks failed"; }
+  --expect-time --publish-track --expect-refused >"$WORK/fclient.txt" 2>&1 || { cat "$WORK/fclient.txt" "$WORK/fview.txt"; fail "the file client's checks failed"; }
 cat "$WORK/fclient.txt"
 wait "$fview_pid" || { cat "$WORK/fview.txt"; fail "tandem view FILE failed"; }
 cat "$WORK/fview.txt"
