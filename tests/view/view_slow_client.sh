@@ -5,7 +5,8 @@
 # its socket for the whole run, and with no client again. The run with the stalled client must
 # not take longer than 1.5 x the slower run without (the machine's noise), the stalled client
 # must receive status messages about its drops once it reads again, and a client that connects
-# late (after that run) must get every channel's advertisement and the data of a further run.
+# late (after that run) must get every channel's advertisement and the data and time messages of a
+# further run (the view's clock starts anew with it).
 # (What the viewer itself costs a run, client or not, is what tests/bench/bench_view.sh measures.)
 source "$(dirname "$0")/../integration/lib.sh"
 dds="$1"
@@ -45,7 +46,7 @@ wait "$slow_pid" || { cat "$WORK/slow.txt" "$WORK/view.txt"; fail "the stalled c
 # A client that connects late (long after the channels were advertised and data flowed) gets
 # every advertisement and the data of the next run.
 node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 3 --max-wait-s 300 --min-messages 100 \
-  --expect-channels $((ntopics + 2)) >"$WORK/late.txt" 2>&1 &
+  --expect-channels $((ntopics + 2)) --expect-time >"$WORK/late.txt" 2>&1 &
 late_pid=$!
 PIDS+=($late_pid)
 sleep 1

@@ -165,6 +165,12 @@ class Feed {
       server_.publish(c.channel.id, log_time_ns, data, size);
       ++published_;
     }
+    // A log time more than 1 s before the newest is a new run on the domain (or a file played
+    // again): the clock of the time messages and the scene starts anew.
+    if (started_ && log_time_ns + 1'000'000'000u < now_ns_) {
+      now_ns_ = log_time_ns;
+      scene_.clear_path();
+    }
     if (log_time_ns > now_ns_ || !started_) {
       now_ns_ = log_time_ns;
       if (send_time_ && time_decimator_.keep(0, now_ns_)) server_.publish_time(now_ns_);

@@ -46,6 +46,8 @@ class SceneBuilder {
   void on_reference(const msg::Reference& m);
   void on_tracks(const msg::ObstacleTrackSet& m) { tracks_[m.source_id] = m; }
   void on_wind(const msg::WindField& m) { wind_ = m; }
+  /// Forgets the reference path (a new run, or a recording played again).
+  void clear_path() { path_w_m_.clear(); }
 
   /// One foxglove.SceneUpdate (JSON text) at log time t_ns. The moving entities (vehicles,
   /// cables, payload, reference, wind) always; the many and mostly still ones (obstacles with
