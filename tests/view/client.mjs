@@ -256,7 +256,7 @@ if (mcapFile) {
     if (rec.type === "Channel") topicOf.set(rec.id, rec.topic);
     if (rec.type === "Message") want.push([topicOf.get(rec.channelId), rec.logTime, Buffer.from(rec.data).toString("base64")]);
   }
-  const got = order.filter(([t]) => t !== "tandem/scene");
+  const got = order.filter(([t]) => topicOf.size === 0 || [...topicOf.values()].includes(t));  // not the derived channels
   if (got.length !== want.length) fail(`${got.length} messages from the view, the file has ${want.length}`);
   for (let i = 0; i < want.length; i++)
     if (got[i][0] !== want[i][0] || got[i][1] !== want[i][1] || got[i][2] !== want[i][2])

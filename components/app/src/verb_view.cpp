@@ -78,6 +78,7 @@ struct Decoded {
   uint64_t stream = 0;  // instance key (both keys of an obstacle track)
   int64_t step = -1;    // header.step; -1 without a FrameHeader
   int64_t stamp_ns = 0;
+  bool run_start = false;  // a RunConfig: a run publishes it once, as it starts
 };
 
 /// One channel of the view: a tandem topic (or a file's channel) with its decoder.
@@ -115,6 +116,7 @@ std::function<Decoded(const uint8_t*, std::size_t, view::SceneBuilder&, view::Li
       if constexpr (std::is_same_v<T, msg::ObstacleTrackSet>) scene.on_tracks(m);
       if constexpr (std::is_same_v<T, msg::WindField>) scene.on_wind(m);
       if constexpr (std::is_same_v<T, msg::RunConfig>) {
+        out.run_start = true;
         live.on_run_config(m);
         try {
           scene.set_config(nlohmann::json::parse(m.config_json));
@@ -165,11 +167,14 @@ class Feed {
       server_.publish(c.channel.id, log_time_ns, data, size);
       ++published_;
     }
-    // A log time more than 1 s before the newest is a new run on the domain (or a file played
-    // again): the clock of the time messages and the scene starts anew.
-    if (started_ && log_time_ns + 1'000'000'000u < now_ns_) {
-      now_ns_ = log_time_ns;
-      scene_.clear_path();
+    // A second RunConfig is a new run on the domain (a run publishes it once, before its first
+    // step; successive runs of one configuration share their run id; the first one seen may
+    // come late, transient-local, during its run): the clock of the time messages and the scene
+    // start anew. A log time that goes back says nothing by itself: the readers of different
+    // topics lag differently.
+    if (d.run_start) {
+      if (seen_run_config_ && started_) restart(log_time_ns);
+      seen_run_config_ = true;
     }
     if (log_time_ns > now_ns_ || !started_) {
       now_ns_ = log_time_ns;
@@ -186,6 +191,12 @@ class Feed {
       }
     }
     started_ = true;
+  }
+  /// The clock starts anew at `t_ns` (a new run; a recording played again).
+  void restart(uint64_t t_ns) {
+    now_ns_ = t_ns;
+    started_ = false;
+    scene_.clear_path();
   }
   uint64_t published() const { return published_; }
   uint64_t invalid() const { return invalid_; }
@@ -205,6 +216,7 @@ class Feed {
   uint32_t scene_id_ = 0;
   uint64_t now_ns_ = 0, published_ = 0, invalid_ = 0, scenes_ = 0;
   bool started_ = false;
+  bool seen_run_config_ = false;
 };
 
 std::string page_dir(const ViewArgs& a) {
@@ -348,7 +360,10 @@ int view_file(const ViewArgs& a) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   wait_until(std::chrono::steady_clock::now() +
              std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(a.start_delay_s)));
+  bool again = false;
   do {
+    if (again) feed.restart(msgs.empty() ? 0 : msgs.front().log_time);
+    again = true;
     const auto t0 = std::chrono::steady_clock::now();
     const uint64_t first = msgs.empty() ? 0 : msgs.front().log_time;
     uint64_t paced = first;  // log times in file order may step back a little (several writers): the pace never does
