@@ -38,8 +38,9 @@ kill -TERM "$view_pid"
 wait "$view_pid" || true
 cat "$WORK/view.txt"
 
-# The recording of the same run, from its file, every message (--max-rate-hz 0), 4x the pace.
-"$TANDEM" view "$WORK/runs/run/run.mcap" --port 0 --max-rate-hz 0 --rate 4 >"$WORK/fview.txt" 2>&1 &
+# The recording of the same run, from its file, every message (--max-rate-hz 0), 4x the pace, with
+# a queue that holds the whole file (the client decodes slower than 4x a 1 kHz run).
+"$TANDEM" view "$WORK/runs/run/run.mcap" --port 0 --max-rate-hz 0 --rate 4 --queue-bytes 536870912 >"$WORK/fview.txt" 2>&1 &
 PIDS+=($!)
 fview_pid=$!
 port=""
