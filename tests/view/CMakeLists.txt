@@ -9,7 +9,7 @@ tandem_add_gtest(test_view_core
 find_program(TANDEM_NODE node)
 set(view_env "TANDEM=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR}")
 function(tandem_add_view_test name)
-  cmake_parse_arguments(V "" "TIMEOUT;LABELS" "COMMAND" ${ARGN})
+  cmake_parse_arguments(V "" "TIMEOUT" "LABELS;COMMAND" ${ARGN})
   add_test(NAME ${name} COMMAND ${V_COMMAND})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${view_env}" TIMEOUT ${V_TIMEOUT} LABELS "${V_LABELS}"
                                           RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
