@@ -11,6 +11,7 @@ set(tandem_component_dirs
   scenario
   recorder
   ros2_bridge
+  view
   shells
   security
   app

@@ -18,6 +18,8 @@ packages=(
   # ROS 2's IDL toolchain (the ros2 tests check the generated tandem_msgs with ROS 2's own
   # msg2idl and rosidl parser; Debian 12 packages it, not ROS 2 itself)
   rosidl-tools python3-rosidl rosidl-cmake rosidl-generator-c-cpp
+  # tandem view: the WebSocket server (Boost.Beast, header-only)
+  libboost1.81-dev
 )
 # tandem campaign --executor slurm and its test (tests/campaign/slurm_cluster.sh starts a
 # single-node cluster of its own: munged, slurmctld, slurmd; the clients sbatch, squeue, scancel).

@@ -9,6 +9,8 @@ build="${TANDEM_BUILD_DIR:-$repo/build}"
 # pinned by its package-lock.json).
 if command -v npm >/dev/null; then (cd "$repo/tests/mcap" && npm ci --no-audit --no-fund --loglevel=error); fi
 if command -v npm >/dev/null; then (cd "$repo/tests/ros2" && npm ci --no-audit --no-fund --loglevel=error); fi  # ROS 2 checks
+# The view tests' clients: Foxglove's WebSocket client and decoders (tests/view/package-lock.json).
+if command -v npm >/dev/null; then (cd "$repo/tests/view" && npm ci --no-audit --no-fund --loglevel=error); fi
 cd "$build"
 start=$(date +%s)
 ctest --output-on-failure -j "${TANDEM_TEST_JOBS:-2}" -LE soak "$@"

@@ -17,6 +17,7 @@ set(tandem_test_dirs
   install
   house
   ros2
+  view
 )
 foreach(dir IN LISTS tandem_test_dirs)
   tandem_dir_selected(${dir} selected)
