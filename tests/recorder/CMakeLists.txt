@@ -70,4 +70,16 @@ if(TANDEM_NODE AND TANDEM_WITH_CYCLONEDDS)
     tandem_add_recorder_test(recorder.replay_controller_cyclone_to_fastdds TIMEOUT 300
                              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_reproduce.sh controller cyclonedds fastdds cyclonedds)
   endif()
+  # The same with undecodable payloads inserted into the recording, replayed on each vendor:
+  # each is left out and counted, and the controller's digests and outputs do not change.
+  add_executable(corrupt_payloads corrupt_payloads.cpp)
+  target_link_libraries(corrupt_payloads PRIVATE tandem_recorder_core)
+  tandem_add_recorder_test(recorder.replay_corrupted_cyclonedds TIMEOUT 300
+                           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_reproduce.sh controller cyclonedds cyclonedds)
+  set_property(TEST recorder.replay_corrupted_cyclonedds APPEND PROPERTY ENVIRONMENT "CORRUPT_TOOL=$<TARGET_FILE:corrupt_payloads>")
+  if(TANDEM_WITH_FASTDDS)
+    tandem_add_recorder_test(recorder.replay_corrupted_fastdds TIMEOUT 300
+                             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_reproduce.sh controller cyclonedds fastdds cyclonedds)
+    set_property(TEST recorder.replay_corrupted_fastdds APPEND PROPERTY ENVIRONMENT "CORRUPT_TOOL=$<TARGET_FILE:corrupt_payloads>")
+  endif()
 endif()

@@ -8,6 +8,9 @@
 #   3. Its per-step digests must equal the recorded run's, every step; its outputs must be
 #      byte-identical to the recorded ones (controller: every velocity command and telemetry
 #      frame; cable: every frame the observer got, which is outside the roster and may miss some).
+# CORRUPT_TOOL set (tests/recorder/corrupt_payloads): the file replayed is the recording with an
+# undecodable copy inserted after every 7th message of each topic; the replay must leave out
+# and count exactly those, per topic, and the digests and outputs must still be equal.
 source "$(dirname "$0")/../integration/lib.sh"
 comp="$1" rec_dds="$2" rep_dds="$3" obs_dds="${4:-$3}"
 seconds=3
@@ -23,6 +26,14 @@ acquire_domain
 orig="$WORK/runs/orig"
 run_id=$("$TANDEM" info "$orig/run.mcap" | sed -n 's/^    run_id = //p' | head -1)
 [ -n "$run_id" ] || fail "no run_id in the recording's metadata"
+replayed="$orig/run.mcap"
+if [ -n "${CORRUPT_TOOL:-}" ]; then
+  replayed="$WORK/corrupted.mcap"
+  "$CORRUPT_TOOL" "$orig/run.mcap" "$replayed" 7 insert >"$WORK/corrupted.txt" || fail "corrupt_payloads failed"
+  # Expected: the corrupted copies of the topics the replay sends (not the excluded outputs).
+  expected=$(awk -v ex=",$outputs," 'index(ex, "," $1 ",") == 0 && $3 > 0 { n += $3 } END { print n + 0 }' "$WORK/corrupted.txt")
+  [ "$expected" -gt 0 ] || fail "nothing corrupted: $(cat "$WORK/corrupted.txt")"
+fi
 echo "recorded run $run_id on $rec_dds; replaying into a fresh $comp on $rep_dds, observed on $obs_dds"
 
 "$TANDEM" record --dds "$obs_dds" --domain "$DOMAIN" --topics "$outputs" -o "$WORK/outputs.mcap" >"$WORK/rec.txt" 2>&1 &
@@ -34,9 +45,19 @@ PIDS+=("$recorder")
 live=$!
 PIDS+=("$live")
 sleep 1
-"$TANDEM" replay "$orig/run.mcap" --dds "$rep_dds" --domain "$DOMAIN" --asap --paced-by "$comp" --exclude-topics "$outputs" \
+"$TANDEM" replay "$replayed" --dds "$rep_dds" --domain "$DOMAIN" --asap --paced-by "$comp" --exclude-topics "$outputs" \
   >"$WORK/replay.txt" 2>&1 || { cat "$WORK/replay.txt" "$WORK/live.txt"; fail "replay failed"; }
 cat "$WORK/replay.txt"
+if [ -n "${CORRUPT_TOOL:-}" ]; then
+  got=$(sed -n 's/.*: \([0-9]*\) undecodable samples not sent.*/\1/p' "$WORK/replay.txt")
+  [ "$got" = "$expected" ] || fail "replay left out ${got:-no} undecodable samples, $expected were inserted"
+  while read -r topic valid bad; do
+    case ",$outputs," in *",$topic,"*) continue ;; esac
+    [ "$bad" -gt 0 ] || continue
+    grep -q "[(, ]$topic $bad[,)]" "$WORK/replay.txt" || fail "replay does not count $bad undecodable samples of $topic"
+  done <"$WORK/corrupted.txt"
+  echo "replay left out and counted the $expected undecodable samples"
+fi
 wait "$live" || { cat "$WORK/live.txt"; fail "the fresh $comp failed"; }
 sleep 0.5
 kill -INT "$recorder"

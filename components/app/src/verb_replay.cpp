@@ -11,7 +11,9 @@
 // The recorded payloads are decoded with the neutral XCDR1 decoder (tandem/transport/xcdr1.hpp)
 // and written through the typed path; since every type is @final XCDR1, the vendor puts the
 // recorded body back on the wire byte for byte (tests/transport/raw_sample_test.cpp, and the
-// replay tests compare what an external subscriber of the other vendor records).
+// replay tests compare what an external subscriber of the other vendor records). A payload
+// that does not decode (a corrupted recording) is not sent: it is counted per topic and the
+// count and the first error are printed; every other sample is replayed as recorded.
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -51,6 +53,7 @@ struct Channel {
   std::string topic;
   bool skip = false;
   std::function<void(const uint8_t*, std::size_t)> write;
+  std::function<void(const uint8_t*, std::size_t)> check;                 // throws DecodeError
   std::function<int64_t(const uint8_t*, std::size_t)> step_of;             // -1: no FrameHeader
   std::function<int64_t(const uint8_t*, std::size_t)> progress_component;  // Progress only
   std::unique_ptr<transport::ErasedWriter> writer;
@@ -89,6 +92,10 @@ void open_writer(Channel& ch, const std::string& type_name, transport::Participa
       T m;
       transport::xcdr1::decode(d, n, m);
       w->write(&m);
+    };
+    ch.check = [](const uint8_t* d, std::size_t n) {
+      T m;
+      transport::xcdr1::decode(d, n, m);
     };
     ch.step_of = [](const uint8_t* d, std::size_t n) -> int64_t {
       if constexpr (runtime::FramedMessage<T>) {
@@ -129,10 +136,21 @@ std::map<uint16_t, Channel> open_channels(const recorder::McapReader& r, const R
   return channels;
 }
 
-/// The messages to replay in log-time order (--start-s, --end-s), and the recorded roster
-/// (name -> component id, from the recorded RunConfig) for --paced-by.
+/// The samples left out because their payload does not decode: per topic, and the first error.
+struct Rejected {
+  std::map<std::string, uint64_t> per_topic;
+  std::string first_error;
+  uint64_t total() const {
+    uint64_t n = 0;
+    for (const auto& [topic, count] : per_topic) n += count;
+    return n;
+  }
+};
+
+/// The messages to replay in log-time order (--start-s, --end-s), the recorded roster (name ->
+/// component id, from the recorded RunConfig) for --paced-by, and the undecodable ones left out.
 std::vector<Msg> collect_messages(const recorder::McapReader& r, const std::map<uint16_t, Channel>& channels,
-                                  const ReplayArgs& a, std::map<std::string, uint32_t>& roster) {
+                                  const ReplayArgs& a, std::map<std::string, uint32_t>& roster, Rejected& rejected) {
   std::vector<Msg> msgs;
   uint64_t first = UINT64_MAX;
   r.for_each_message([&](const recorder::MessageView& m) { first = std::min(first, m.log_time); });
@@ -149,6 +167,14 @@ std::vector<Msg> collect_messages(const recorder::McapReader& r, const std::map<
     if (ch.skip) return;
     const double t = static_cast<double>(m.log_time - first) * 1e-9;
     if ((a.start_s && t < *a.start_s) || (a.end_s && t > *a.end_s)) return;
+    try {
+      ch.check(m.data, m.size);
+    } catch (const transport::xcdr1::DecodeError& e) {
+      ++rejected.per_topic[ch.topic];
+      if (rejected.first_error.empty())
+        rejected.first_error = "message " + std::to_string(m.sequence) + " of " + ch.topic + ": " + e.what();
+      return;
+    }
     msgs.push_back({m.log_time, m.channel_id, std::vector<uint8_t>(m.data, m.data + m.size)});
   });
   std::stable_sort(msgs.begin(), msgs.end(), [](const Msg& x, const Msg& y) { return x.log_time < y.log_time; });
@@ -233,7 +259,17 @@ int replay(const ReplayArgs& a) {
   auto participant = transport::make_participant(po);
   std::map<uint16_t, Channel> channels = open_channels(r, a, *participant, mode);
   std::map<std::string, uint32_t> roster;
-  const std::vector<Msg> msgs = collect_messages(r, channels, a, roster);
+  Rejected rejected;
+  const std::vector<Msg> msgs = collect_messages(r, channels, a, roster, rejected);
+  if (rejected.total() > 0) {
+    std::cerr << "replay: " << a.file << ": " << rejected.total() << " undecodable samples not sent (";
+    bool first = true;
+    for (const auto& [topic, count] : rejected.per_topic) {
+      std::cerr << (first ? "" : ", ") << topic << " " << count;
+      first = false;
+    }
+    std::cerr << "); first: " << rejected.first_error << "\n";
+  }
   LivePacing live(a, roster, *participant, mode);
 
   std::cerr << "replay: " << msgs.size() << " messages on " << transport::to_string(vendor) << " domain " << a.domain
