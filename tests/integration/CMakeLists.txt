@@ -130,8 +130,9 @@ endif()
 tandem_add_it(smoke.kinematic_vehicles_20s TIMEOUT 300
               COMMAND ${it_dir}/smoke.sh figure-eight.json 20 lockstep local kinematic-single-process.json)
 
-# The full 240 s figure-eight: long, so not in the default set (ctest -L soak runs it).
-tandem_add_it(soak.figure_eight_240s TIMEOUT 3600 LABELS soak COMMAND ${it_dir}/smoke.sh figure-eight.json 240 lockstep local)
+# The full 240 s figure-eight in one process on the local transport: 27-38 s of wall time at
+# load 25-30 on 2 cores (tests/stress/soak.sh), so in the default set.
+tandem_add_it(smoke.figure_eight_240s TIMEOUT 600 COMMAND ${it_dir}/smoke.sh figure-eight.json 240 lockstep local)
 
 # Three hosts: deploy/three-hosts.json on three network-namespace hosts that the test makes and
 # removes (tests/integration/netns_hosts.sh), discovery by unicast peers only, one
