@@ -30,6 +30,25 @@ set(TANDEM_ONLY "" CACHE STRING "Configure only these areas (empty = all)")
 # Designated initialisers that leave fields at their defaults are intended (InputOptions).
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers -ffp-contract=off -fno-fast-math)
 
+# Robustness builds (docs/robustness.md), each in a build directory of its own, never the
+# Release one. TANDEM_SANITIZE: sanitizers over everything built ("address,undefined" or
+# "thread"); a report stops the process (no recovery), so a test that triggers one fails.
+# TANDEM_FUZZ (clang only): every library instrumented for libFuzzer with ASan and UBSan, and
+# only the fuzz targets of tests/fuzz configured (tests/fuzz/run.sh drives it).
+set(TANDEM_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread (empty = none)")
+option(TANDEM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; its own build directory)" OFF)
+if(TANDEM_SANITIZE)
+  add_compile_options(-fsanitize=${TANDEM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${TANDEM_SANITIZE})
+endif()
+if(TANDEM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TANDEM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -50,6 +69,8 @@ if(TARGET tandem)
   include(cmake/TandemInstall.cmake)
 endif()
 
-if(TANDEM_BUILD_TESTS)
+if(TANDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(TANDEM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -14,6 +14,9 @@ packages=(
   libddsc0debian openssl libssl-dev   # DDS Security: Cyclone's libdds_security_* plugins; the test PKI
   iproute2 procps nftables
   nodejs chromium
+  # Fuzzing and sanitizer builds (tests/fuzz/run.sh, docs/robustness.md): clang with libFuzzer
+  # and the ASan/UBSan/TSan runtimes.
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

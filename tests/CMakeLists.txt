@@ -16,6 +16,7 @@ set(tandem_test_dirs
   report
   install
   house
+  fuzz
 )
 foreach(dir IN LISTS tandem_test_dirs)
   tandem_dir_selected(${dir} selected)
