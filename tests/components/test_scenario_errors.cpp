@@ -126,6 +126,27 @@ TEST(Scenario, InvalidJsonAndMissingFileAreNamed) {
   EXPECT_THROW(tandem::scenario::load_scenario(path), tandem::config::ConfigError);
 }
 
+// Found by tests/fuzz (regressions/scenario, regressions/campaign).
+TEST(Scenario, MissingBlockFileNamesTheScenarioAndTheBlock) {
+  auto j = figure_eight();
+  j["cable"] = {{"file", "../components/cable/core/params/no-such-table.json"}};
+  const auto m = load_error(j);
+  EXPECT_NE(m.find("$.cable.file: "), std::string::npos) << m;
+  EXPECT_NE(m.find("no-such-table.json: cannot open file"), std::string::npos) << m;
+}
+
+TEST(Scenario, NumberBeyondDoubleRangeIsNamed) {
+  const std::string path = kSrc + "/scenarios/.test-range-" + std::to_string(::getpid()) + ".json";
+  std::ofstream(path) << "{ \"name\": 1e400 }";
+  try {
+    tandem::scenario::load_scenario(path);
+    FAIL() << "1e400 loaded";
+  } catch (const tandem::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": invalid JSON"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 // The wind-tolerance campaign's keys: a constant wind over the whole run, and the payload mass.
 TEST(Scenario, ConstantWindAndPayloadMass) {
   auto j = figure_eight();

@@ -74,6 +74,10 @@ TEST(TrackFile, BadLinesNameTheLineAndTheField) {
                 .find("speed"),
             std::string::npos);
   EXPECT_NE(error_of("{\"t_s\": 0,\n").find("tracks.csv:1: invalid JSON"), std::string::npos);
+  // A number beyond double's range is refused by the JSON parser itself (tests/fuzz).
+  EXPECT_NE(error_of("{\"t_s\": 1e400, \"source_id\": 7, \"track_id\": 1, \"p_world_m\": [0, 0, 0]}\n")
+                .find("tracks.csv:1: invalid JSON"),
+            std::string::npos);
 }
 
 TEST(TrackFile, ConstantVelocityPattern) {

@@ -110,3 +110,19 @@ TEST(TrackFusion, LiveSourcesUseTheWallClockAndTolerateSkew) {
   f.accept_single(track(7, 2, 1.0, wall + kS), run, wall);  // 1 s ahead
   EXPECT_EQ(f.rejected()[static_cast<std::size_t>(TrackReject::FutureStamp)], 1u);
 }
+
+// Stamps and validity come from the wire: extreme values neither overflow (UBSan in the fuzz
+// build, tests/fuzz/regressions/track_fusion) nor hand the controller a non-finite obstacle.
+TEST(TrackFusion, ExtremeStampsAndVelocitiesStayFinite) {
+  TrackFusion f = fusion();
+  TrackObservation old = track(1, 1, 0.0, std::numeric_limits<int64_t>::min() + 5);
+  old.valid_from_ns = old.stamp_ns;
+  old.valid_until_ns = std::numeric_limits<int64_t>::max();
+  old.v_world_m_s = Eigen::Vector3d(1e300, 0, 0);  // finite, but 1e300 m/s for 292 years is not
+  f.accept_single(old, 10 * kS, 10 * kS);
+  f.accept_single(track(1, 2, 3.0, 10 * kS), 10 * kS, 10 * kS);
+  const auto out = picture(f, 10 * kS);
+  ASSERT_EQ(out.size(), 1u);  // the one that extrapolates beyond double's range is left out
+  EXPECT_TRUE(out[0].p_world_m.allFinite());
+  EXPECT_EQ(out[0].p_world_m.x(), 3.0);
+}

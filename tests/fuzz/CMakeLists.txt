@@ -35,7 +35,10 @@ endif()
 # Default build: the `fuzz` label. One test builds the fuzz build (its own directory under this
 # build tree, ccache if present), replays every regression input and runs each target for
 # TANDEM_FUZZ_SECONDS; any finding fails it.
-set(TANDEM_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz target runs in the fuzz ctest")
+# 5 s: the fuzz build from scratch takes about 9 CPU-minutes (clang, ASan, UBSan; measured with
+# `time tests/fuzz/run.sh`), so on 2 idle cores the test adds about 4.5 min of build and 25 s of
+# fuzzing (two targets at a time) to the default set.
+set(TANDEM_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz target runs in the fuzz ctest")
 find_program(TANDEM_CLANGXX clang++-14)
 if(TANDEM_CLANGXX)
   add_test(NAME fuzz.all

@@ -32,7 +32,11 @@ nlohmann::json inline_block(JsonReader r, const std::string& scenario_file) {
   if (r.json().is_object() && r.json().size() == 1 && r.json().contains("file")) {
     const std::string rel = r.string("file");
     const fs::path p = fs::path(scenario_file).parent_path() / rel;
-    return config::read_json_file(p.string());
+    try {
+      return config::read_json_file(p.string());
+    } catch (const ConfigError& e) {
+      r.fail_key("file", e.what());  // names the scenario and the block that points there
+    }
   }
   if (!r.json().is_object()) r.fail("expected an object or {\"file\": ...}");
   return r.json();
@@ -460,8 +464,8 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
     nlohmann::json value;
     try {
       value = nlohmann::json::parse(value_text);
-    } catch (const nlohmann::json::parse_error&) {
-      value = value_text;  // a bare word is a string
+    } catch (const nlohmann::json::exception&) {
+      value = value_text;  // a bare word (or a number beyond double's range) is a string
     }
     set_path(j, o.substr(0, eq), value, path);
   }

@@ -4,6 +4,19 @@
 
 namespace tandem::controller {
 
+namespace {
+// Stamps and validity times come from the wire (any source may send any int64): sums and
+// differences with them saturate instead of overflowing.
+int64_t add_sat(int64_t a, int64_t b) {
+  int64_t r;
+  return __builtin_add_overflow(a, b, &r) ? (b > 0 ? INT64_MAX : INT64_MIN) : r;
+}
+int64_t sub_sat(int64_t a, int64_t b) {
+  int64_t r;
+  return __builtin_sub_overflow(a, b, &r) ? (b < 0 ? INT64_MAX : INT64_MIN) : r;
+}
+}  // namespace
+
 TrackFusion::TrackFusion(std::vector<TrackSourceRule> sources, int64_t tolerance_ns) : tolerance_ns_(tolerance_ns) {
   for (auto& r : sources) rules_[r.source_id] = std::move(r);
 }
@@ -29,15 +42,15 @@ std::optional<TrackReject> TrackFusion::check(uint32_t carrier_source_id, const 
   if (r->bounds && !((t.p_world_m.array() >= r->bounds->first.array()).all() &&
                      (t.p_world_m.array() <= r->bounds->second.array()).all()))
     return TrackReject::OutOfBounds;
-  if (t.stamp_ns > now_ns + tolerance_ns_) return TrackReject::FutureStamp;
+  if (t.stamp_ns > add_sat(now_ns, tolerance_ns_)) return TrackReject::FutureStamp;
   if (!usable(t, now_ns)) return TrackReject::Stale;
   return std::nullopt;
 }
 
 bool TrackFusion::usable(const TrackObservation& t, int64_t now_ns) const {
-  if (now_ns > t.valid_until_ns + tolerance_ns_) return false;
+  if (now_ns > add_sat(t.valid_until_ns, tolerance_ns_)) return false;
   const TrackSourceRule* r = rule(t.source_id);
-  if (r && r->max_age_ns && now_ns - t.stamp_ns > *r->max_age_ns + tolerance_ns_) return false;
+  if (r && r->max_age_ns && sub_sat(now_ns, t.stamp_ns) > add_sat(*r->max_age_ns, tolerance_ns_)) return false;
   return true;
 }
 
@@ -83,8 +96,11 @@ void TrackFusion::obstacles_at(int64_t run_now_ns, int64_t wall_now_ns, std::vec
     if (now < t.valid_from_ns) continue;  // not yet valid: kept for later
     ObstacleInput o;
     o.v_world_m_s = t.v_world_m_s;
-    o.p_world_m = t.p_world_m + t.v_world_m_s * (static_cast<double>(now - t.stamp_ns) * 1e-9);
+    o.p_world_m = t.p_world_m + t.v_world_m_s * (static_cast<double>(sub_sat(now, t.stamp_ns)) * 1e-9);
     o.varsigma = t.varsigma;
+    // Finite fields can still extrapolate beyond double's range (a huge velocity, an old stamp):
+    // such an obstacle is nowhere the vehicles can reach, and the controller takes finite ones only.
+    if (!o.p_world_m.allFinite()) continue;
     out.push_back(o);
     if (keys) keys->emplace_back(t.source_id, t.track_id);
   }

@@ -39,7 +39,7 @@ RowTimes read_json_row(const std::string& text, const std::string& where, TrackR
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw TrackFileError(where + ": invalid JSON: " + e.what());
   }
   try {

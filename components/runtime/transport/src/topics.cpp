@@ -159,7 +159,7 @@ TopicTable parse_topic_table(std::string_view text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw TransportError(source + ": malformed JSON: " + e.what());
   }
   const TableError fail{source};

@@ -29,6 +29,9 @@ inline nlohmann::json read_json_file(const std::string& path) {
     return nlohmann::json::parse(buffer.str());
   } catch (const nlohmann::json::parse_error& e) {
     throw ConfigError(path + ": invalid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // Well-formed text the parser still refuses: a number beyond double's range (1e400).
+    throw ConfigError(path + ": invalid JSON: " + e.what());
   }
 }
 
