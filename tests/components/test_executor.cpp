@@ -147,28 +147,34 @@ TEST(LockstepExecutor, MissingMemberIsNamedAtStart) {
   EXPECT_NE(r.message.find("ghost (id 3)"), std::string::npos) << r.message;
 }
 
-/// A Producer that reports, at the end of the run, what the executor told it.
-class ReportingProducer : public Producer {
- public:
-  explicit ReportingProducer(bool duplicate, bool fail) : Producer(duplicate), fail_(fail) {}
-  rt::EndReport end_run(const rt::RunEnd& end) override {
-    ++calls;
-    status = end.result.status;
-    whole_run_here = end.whole_run_here;
-    const auto it = end.result.written.find({"tandem/reference", 0});
-    written = it == end.result.written.end() ? 0 : it->second;
-    rt::EndReport report;
-    report.log.push_back("producer wrote " + std::to_string(written));
-    if (fail_) report.failure = "the producer's own check failed";
-    return report;
-  }
+/// What the executor told a ReportingProducer at the end of the run. Owned by the test: the
+/// executor owns (and destroys) the component itself.
+struct Heard {
   int calls = 0;
   rt::RunStatus status = rt::RunStatus::Done;
   bool whole_run_here = false;
   uint64_t written = 0;
+};
+
+/// A Producer that reports, at the end of the run, what the executor told it.
+class ReportingProducer : public Producer {
+ public:
+  ReportingProducer(bool duplicate, bool fail, Heard& heard) : Producer(duplicate), fail_(fail), heard_(heard) {}
+  rt::EndReport end_run(const rt::RunEnd& end) override {
+    ++heard_.calls;
+    heard_.status = end.result.status;
+    heard_.whole_run_here = end.whole_run_here;
+    const auto it = end.result.written.find({"tandem/reference", 0});
+    heard_.written = it == end.result.written.end() ? 0 : it->second;
+    rt::EndReport report;
+    report.log.push_back("producer wrote " + std::to_string(heard_.written));
+    if (fail_) report.failure = "the producer's own check failed";
+    return report;
+  }
 
  private:
   bool fail_;
+  Heard& heard_;
 };
 
 /// A 300-step run of `producer` and, with `with_consumer`, a consumer in the same process
@@ -186,8 +192,9 @@ rt::RunResult run_reporting(std::unique_ptr<ReportingProducer> producer, uint64_
 }
 
 TEST(LockstepExecutor, EveryComponentHearsTheEndOfTheRunOnceWithWhatItsProcessWrote) {
-  auto producer = std::make_unique<ReportingProducer>(false, true);
-  ReportingProducer* p = producer.get();
+  Heard heard;
+  Heard* p = &heard;
+  auto producer = std::make_unique<ReportingProducer>(false, true, heard);
   const rt::RunResult r = run_reporting(std::move(producer), 48);
   ASSERT_EQ(r.status, rt::RunStatus::Done) << r.message;
   EXPECT_EQ(p->calls, 1);
@@ -207,8 +214,9 @@ TEST(LockstepExecutor, EveryComponentHearsTheEndOfTheRunOnceWithWhatItsProcessWr
 }
 
 TEST(LockstepExecutor, AnAbortedRunStillCallsTheEndOfRunHookWithItsStatus) {
-  auto producer = std::make_unique<ReportingProducer>(true, false);  // a duplicate frame aborts
-  ReportingProducer* p = producer.get();
+  Heard heard;
+  Heard* p = &heard;
+  auto producer = std::make_unique<ReportingProducer>(true, false, heard);  // a duplicate frame aborts
   const rt::RunResult r = run_reporting(std::move(producer), 49);
   ASSERT_EQ(r.status, rt::RunStatus::Aborted);
   EXPECT_EQ(p->calls, 1);
@@ -217,8 +225,9 @@ TEST(LockstepExecutor, AnAbortedRunStillCallsTheEndOfRunHookWithItsStatus) {
 }
 
 TEST(LockstepExecutor, AMemberInAnotherProcessMeansTheRunIsNotWholeHere) {
-  auto producer = std::make_unique<ReportingProducer>(false, false);
-  ReportingProducer* p = producer.get();
+  Heard heard;
+  Heard* p = &heard;
+  auto producer = std::make_unique<ReportingProducer>(false, false, heard);
   const rt::RunResult r = run_reporting(std::move(producer), 50, false);
   EXPECT_EQ(r.status, rt::RunStatus::Aborted);
   EXPECT_EQ(p->calls, 1);
