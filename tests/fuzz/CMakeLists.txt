@@ -44,7 +44,8 @@ if(TANDEM_CLANGXX)
   add_test(NAME fuzz.all
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh --seconds ${TANDEM_FUZZ_SECONDS}
                    --build-dir ${PROJECT_BINARY_DIR}/fuzz-build --jobs 2)
-  set_tests_properties(fuzz.all PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE)
+  # The timeout allows for a loaded machine: the cold build took 55 min of wall time at load 20-48.
+  set_tests_properties(fuzz.all PROPERTIES LABELS fuzz TIMEOUT 3600 RUN_SERIAL TRUE)
 else()
   message(STATUS "clang++-14 not found: the fuzz test is not registered (deploy/install-deps.sh installs it)")
 endif()
