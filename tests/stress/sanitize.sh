@@ -46,6 +46,8 @@ case "$mode" in
     ;;
   *) echo "sanitize.sh: mode is address or thread" >&2; exit 2 ;;
 esac
+# --tests without CTEST_ARGS: the tests of those binaries (their gtest suites, below).
+[ -n "$bins" ] && ctest_args=()
 bins=${bins:-$default_bins}
 (($#)) && ctest_args=("$@")
 launcher=()
