@@ -20,6 +20,9 @@ packages=(
   rosidl-tools python3-rosidl rosidl-cmake rosidl-generator-c-cpp
   # tandem view: the WebSocket server (Boost.Beast, header-only)
   libboost1.81-dev
+  # Fuzzing and sanitizer builds (tests/fuzz/run.sh, docs/robustness.md): clang with libFuzzer
+  # and the ASan/UBSan/TSan runtimes.
+  clang-14 libclang-rt-14-dev
 )
 # tandem campaign --executor slurm and its test (tests/campaign/slurm_cluster.sh starts a
 # single-node cluster of its own: munged, slurmctld, slurmd; the clients sbatch, squeue, scancel).

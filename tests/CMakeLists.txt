@@ -18,6 +18,7 @@ set(tandem_test_dirs
   house
   ros2
   view
+  fuzz
 )
 foreach(dir IN LISTS tandem_test_dirs)
   tandem_dir_selected(${dir} selected)
