@@ -28,6 +28,9 @@ if(TANDEM_NODE)
                          COMMAND ${d}/view_secure.sh cyclonedds)
     tandem_add_view_test(view.slow_and_late_clients TIMEOUT 900 LABELS "view;integration"
                          COMMAND ${d}/view_slow_client.sh cyclonedds)
+    # a Foxglove client publishes an obstacle track into an async run (--allow-publish)
+    tandem_add_view_test(view.publish_obstacle_track TIMEOUT 300 LABELS "view;integration"
+                         COMMAND ${d}/view_publish.sh cyclonedds)
   endif()
   if(TANDEM_WITH_FASTDDS)
     tandem_add_view_test(view.live_fastdds_single_process TIMEOUT 600 LABELS "view;integration"

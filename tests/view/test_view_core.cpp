@@ -1,12 +1,14 @@
 // The live view's core (label "core"): the foxglove.websocket.v1 messages byte for byte and as
 // JSON, client message parsing with its errors, the drop-oldest queue's bound and order, the
-// log-time decimator, and the scene builder's frame conversion (NWU -> ENU) and contents.
+// log-time decimator, the scene builder's frame conversion (NWU -> ENU) and contents, and the
+// client tracks of --allow-publish (which topics, the strict reader, the controller's check).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "tandem/view/client_queue.hpp"
+#include "tandem/view/client_tracks.hpp"
 #include "tandem/view/protocol.hpp"
 #include "tandem/view/scene.hpp"
 
@@ -224,4 +226,60 @@ TEST(ViewScene, LiveStatusFromTelemetry) {
   EXPECT_EQ(j["inputs_missing"], 1);
   EXPECT_EQ(j["members"][0], json({{"name", "cable"}, {"step", 120}}));
   EXPECT_EQ(json::parse(LiveStatus::json_schema())["title"], "tandem.LiveStatus");
+}
+
+TEST(ViewClientTracks, OnlyObstacleTracksInJsonAndOnlyWhenAllowed) {
+  const ClientChannel track{1, "tandem/obstacle_track", "json", "tandem::msg::ObstacleTrack"};
+  EXPECT_EQ(client_channel_refusal(track, true), "");
+  EXPECT_NE(client_channel_refusal(track, false).find("--allow-publish"), std::string::npos);
+  EXPECT_NE(client_channel_refusal({2, "tandem/obstacle_track", "cdr", ""}, true).find("JSON"), std::string::npos);
+  for (const bool allow : {false, true}) {
+    EXPECT_NE(client_channel_refusal({3, "tandem/velocity_command", "json", ""}, allow).find("never commands"), std::string::npos);
+    EXPECT_NE(client_channel_refusal({4, "tandem/obstacle_tracks", "json", ""}, allow), "");
+  }
+}
+
+TEST(ViewClientTracks, ParsedStampedOnArrivalAndChecked) {
+  const int64_t now = 1'700'000'000'000'000'000;
+  const ClientTrackResult ok = client_track(
+      R"({"source_id": 7, "track_id": 2, "p_world_m": [6, 12, 4], "v_world_m_s": [0, -1, 0], "valid_s": 0.5})", "m1", 3, now);
+  ASSERT_TRUE(ok.track) << ok.error;
+  EXPECT_EQ(ok.track->source_id, 7u);
+  EXPECT_EQ(ok.track->track_id, 2u);
+  EXPECT_EQ(ok.track->p_world_m.y, 12.0);
+  EXPECT_EQ(ok.track->v_world_m_s.y, -1.0);
+  EXPECT_EQ(ok.track->stamp_ns, now);
+  EXPECT_EQ(ok.track->valid_until_ns, now + 500'000'000);
+  EXPECT_EQ(ok.track->source, "view-client-3");
+  // stamp_s relative to t_s, the client's time of sending
+  const ClientTrackResult earlier = client_track(R"({"source_id": 7, "track_id": 1, "p_world_m": [0, 0, 0], "t_s": 10, "stamp_s": 9.75})", "m", 1, now);
+  ASSERT_TRUE(earlier.track) << earlier.error;
+  EXPECT_EQ(earlier.track->stamp_ns, now - 250'000'000);
+
+  ClientTrackCounts counts;
+  counts.count(ok);
+  const std::pair<const char*, const char*> bad[] = {
+      {"not json", "invalid JSON"},
+      {R"({"source_id": 7, "track_id": 1, "p_world_m": [1, 2]})", "p_world_m"},
+      {R"({"source_id": 7, "track_id": 1, "p_world_m": [1, 2, 3], "colour": "red"})", "colour"},
+      {R"({"source_id": -1, "track_id": 1, "p_world_m": [1, 2, 3]})", "source_id"},
+      {R"({"track_id": 1, "p_world_m": [1, 2, 3]})", "source_id"},
+  };
+  for (const auto& [text, field] : bad) {
+    const ClientTrackResult r = client_track(text, "client 1 message 9", 1, now);
+    EXPECT_FALSE(r.track) << text;
+    EXPECT_EQ(r.cause, ClientTrackCause::BadMessage) << text;
+    EXPECT_NE(r.error.find("client 1 message 9"), std::string::npos) << r.error;
+    EXPECT_NE(r.error.find(field), std::string::npos) << r.error;
+    counts.count(r);
+  }
+  const ClientTrackResult future = client_track(R"({"source_id": 7, "track_id": 1, "p_world_m": [0, 0, 0], "stamp_s": 5})", "m", 1, now);
+  EXPECT_FALSE(future.track);
+  EXPECT_EQ(future.cause, ClientTrackCause::FutureStamp);
+  counts.count(future);
+  const ClientTrackResult stale = client_track(R"({"source_id": 7, "track_id": 1, "p_world_m": [0, 0, 0], "t_s": 5, "stamp_s": 1, "valid_s": 1})", "m", 1, now);
+  EXPECT_FALSE(stale.track);
+  EXPECT_EQ(stale.cause, ClientTrackCause::Stale);
+  counts.count(stale);
+  EXPECT_EQ(counts.text(), "1 written, 7 refused (bad_message 5, future_stamp 1, stale 1)");
 }

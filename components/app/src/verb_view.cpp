@@ -17,6 +17,11 @@
 // time and tandem/live (the live page's plots and status, JSON) at 10 Hz (core:
 // tandem/view/scene.hpp), and decimate every (channel, instance key) to
 // --max-rate-hz of log time (0 = everything).
+//
+// Client publishing (live, --allow-publish): a client may advertise tandem/obstacle_track (JSON)
+// and nothing else (core: tandem/view/client_tracks.hpp); each of its messages is parsed and
+// checked there, and written to the domain with the writer QoS `tandem inject` uses; a refused
+// message is answered with a status error naming the field, and counted by cause.
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -36,7 +41,10 @@
 #include "tandem/runtime/ports.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/topic_types.hpp"
+#include "tandem/transport/topics.hpp"
 #include "tandem/transport/vendor.hpp"
+#include "tandem/transport/wall_clock.hpp"
+#include "tandem/view/client_tracks.hpp"
 #include "tandem/view/scene.hpp"
 #include "tandem/view/ws_server.hpp"
 #include "verb.hpp"
@@ -68,6 +76,7 @@ struct ViewArgs {
   double start_delay_s = 1.0;
   std::optional<std::string> page_dir;
   std::optional<std::string> qos_path;
+  bool allow_publish = false;
 };
 
 /// [samples per instance] How deep the view's readers run (see view_live).
@@ -227,6 +236,14 @@ std::string page_dir(const ViewArgs& a) {
 
 std::unique_ptr<view::WsServer> make_server(const ViewArgs& a, bool time_capability, const std::string& source) {
   view::ServerOptions o;
+  // Client advertises: obstacle tracks with --allow-publish (live only), nothing else ever.
+  o.accept_client_topic = [allow = a.allow_publish](const view::ClientChannel& c) {
+    return view::client_channel_refusal(c, allow);
+  };
+  if (a.allow_publish) {
+    o.info.capabilities.push_back("clientPublish");
+    o.info.supported_encodings = {"json"};
+  }
   o.bind = a.bind;
   o.port = a.port;
   o.client_queue_bytes = a.queue_bytes;
@@ -298,8 +315,29 @@ int view_live(const ViewArgs& a) {
     channels.push_back(std::move(c));
   }
   install_signals();
+  // Client tracks go out as `tandem inject` writes them: tandem/obstacle_track, the async QoS.
+  transport::Writer<msg::ObstacleTrack> track_writer;
+  if (a.allow_publish)
+    track_writer = participant->create_writer<msg::ObstacleTrack>(
+        view::kClientTrackTopic, table.qos(view::kClientTrackTopic, transport::RunMode::Async, profiles));
+  view::ClientTrackCounts client_tracks;
+  std::map<uint64_t, uint64_t> client_messages;  // per client: messages so far (to name one in errors)
+  auto take_client_tracks = [&](view::WsServer& server) {
+    for (const view::ClientMessageIn& m : server.take_client_messages()) {
+      const std::string where = "client " + std::to_string(m.client) + " message " + std::to_string(++client_messages[m.client]) +
+                                " on " + m.channel.topic;
+      const view::ClientTrackResult r = view::client_track(m.payload, where, m.client, transport::realtime_ns());
+      client_tracks.count(r);
+      if (r.track)
+        track_writer.write(*r.track);
+      else
+        server.status_to(m.client, view::StatusLevel::Error, r.error);
+    }
+  };
   auto server = make_server(a, mode == transport::RunMode::Lockstep,
                             std::string(transport::to_string(vendor)) + " domain " + std::to_string(a.domain));
+  if (a.allow_publish)
+    std::cerr << "view: client publishing on: clients may publish " << view::kClientTrackTopic << " (JSON) only\n";
   const bool lockstep = mode == transport::RunMode::Lockstep;
   Feed feed(*server, std::move(channels), a, lockstep, lockstep);
   const auto until = deadline(a);
@@ -311,12 +349,14 @@ int view_live(const ViewArgs& a) {
             feed.on_message(i, raw.data, raw.size, static_cast<uint64_t>(std::max<int64_t>(raw.reception_timestamp_ns, 0)));
           },
           SIZE_MAX);
-    participant->notifier().wait_for(gen, std::chrono::milliseconds(100));
+    if (a.allow_publish) take_client_tracks(*server);
+    participant->notifier().wait_for(gen, std::chrono::milliseconds(a.allow_publish ? 20 : 100));
   }
   const view::ServerStats st = server->stats();
   std::cerr << "view: " << feed.published() << " messages published, " << feed.scenes() << " scenes, " << st.clients_total
             << " clients, " << st.data_dropped << " data frames dropped for slow clients, " << feed.invalid()
             << " undecodable samples\n";
+  if (a.allow_publish) std::cerr << "view: client tracks: " << client_tracks.text() << "\n";
   return 0;
 }
 
@@ -434,11 +474,15 @@ Verb add_view_verb(CLI::App& app) {
   cmd->add_option("--start-delay-s", a->start_delay_s, "file: wait this long after the first client connects")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--page-dir", a->page_dir, "the live page's files (default: the shipped page)")->check(CLI::ExistingDirectory);
+  cmd->add_flag("--allow-publish", a->allow_publish,
+                "live: clients may publish obstacle tracks (tandem/obstacle_track, JSON; checked like every outside "
+                "track) and nothing else");
   cmd->add_option("--qos", a->qos_path, "QoS profile file (default: the embedded qos/profiles.xml)")->check(CLI::ExistingFile);
   return {cmd, [a] {
             try {
               if (!a->file.empty()) {
                 if (a->dds || a->secure_dir) throw std::runtime_error("FILE and --dds/--secure exclude each other");
+                if (a->allow_publish) throw std::runtime_error("--allow-publish is for live runs: a recording takes no tracks");
                 return view_file(*a);
               }
               return view_live(*a);

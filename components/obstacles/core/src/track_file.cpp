@@ -34,8 +34,9 @@ struct RowTimes {
   double t_s = 0, stamp_s = 0, valid_s = 1.0;
 };
 
-/// A JSON-lines row ({"t_s": ..., "source_id": ..., ...}).
-RowTimes read_json_row(const std::string& text, const std::string& where, TrackRow& row) {
+/// A JSON-lines row ({"t_s": ..., "source_id": ..., ...}); t_s optional (default 0) unless
+/// `t_s_required`.
+RowTimes read_json_row(const std::string& text, const std::string& where, TrackRow& row, bool t_s_required = true) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -53,7 +54,7 @@ RowTimes read_json_row(const std::string& text, const std::string& where, TrackR
       return v;
     };
     RowTimes t;
-    t.t_s = r.number_in("t_s", 0.0, 1e7);
+    t.t_s = t_s_required ? r.number_in("t_s", 0.0, 1e7) : r.number_in("t_s", 0.0, 1e7, 0.0);
     row.source_id = static_cast<uint32_t>(r.integer_in("source_id", 0, 4294967295LL));
     row.track_id = static_cast<uint32_t>(r.integer_in("track_id", 0, 4294967295LL));
     row.p_world_m = vec("p_world_m", true);
@@ -145,6 +146,15 @@ std::optional<TrackRow> TrackReader::next() {
     return row;
   }
   return std::nullopt;
+}
+
+TrackRow read_json_track(const std::string& text, const std::string& where) {
+  TrackRow row;
+  const RowTimes t = read_json_row(trim(text), where, row, /*t_s_required=*/false);
+  row.t_ns = seconds_to_ns(t.t_s);
+  row.stamp_ns = seconds_to_ns(t.stamp_s);
+  row.valid_ns = seconds_to_ns(t.valid_s);
+  return row;
 }
 
 std::vector<TrackRow> read_track_file(const std::string& path) {

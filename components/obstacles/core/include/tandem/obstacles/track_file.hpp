@@ -54,6 +54,11 @@ class TrackReader {
   int64_t last_t_ns_ = 0;
 };
 
+/// One JSON track on its own (a live client's message, `tandem view --allow-publish`): the JSON
+/// form above, with t_s optional (default 0), the same strict checks (unknown keys, ranges) and
+/// errors naming `where` and the field. Its times stay on the sender's axis (t_ns, stamp_ns).
+TrackRow read_json_track(const std::string& text, const std::string& where);
+
 /// Every row of a file (throws TrackFileError, also when the file cannot be opened).
 std::vector<TrackRow> read_track_file(const std::string& path);
 
