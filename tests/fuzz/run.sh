@@ -52,7 +52,7 @@ rm -rf "$seeds"
 mkdir -p "$seeds"/{scenario,deployment,campaign,qos_xml,topics}
 "$build/tests/fuzz/fuzz_seeds" "$seeds" >/dev/null
 for f in "$src"/scenarios/*.json; do
-  if grep -q '"wind_speeds_km_h"' "$f"; then cp "$f" "$seeds/campaign/"; else cp "$f" "$seeds/scenario/"; fi
+  if grep -q '"measures"' "$f"; then cp "$f" "$seeds/campaign/"; else cp "$f" "$seeds/scenario/"; fi
 done
 cp "$src"/deploy/*.json "$src"/tests/security/*.json "$seeds/deployment/"
 cp "$src"/qos/profiles.xml "$src"/qos/vendor/*.xml "$seeds/qos_xml/"

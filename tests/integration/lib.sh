@@ -82,6 +82,16 @@ bounded() {
   wait "$pid"
 }
 
+# wait_for_line FILE PATTERN SECONDS: waits until FILE holds a line matching PATTERN (grep -E);
+# fails the test naming both when it has not after SECONDS.
+wait_for_line() {
+  local file="$1" pattern="$2" limit="$3" start=$SECONDS
+  until grep -qE "$pattern" "$file" 2>/dev/null; do
+    ((SECONDS - start < limit)) || { cat "$file" 2>/dev/null; fail "no line '$pattern' in $file within $limit s"; }
+    sleep 0.1
+  done
+}
+
 # compare_digests DIR_A DIR_B: every component's per-step digest stream must be identical.
 compare_digests() {
   local a="$1" b="$2" n=0

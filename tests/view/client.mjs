@@ -78,6 +78,9 @@ client.on("advertise", (list) => {
     channels.set(ch.id, { channel: ch, decode });
     subs.set(client.subscribe(ch.id), ch.id);
   }
+  // The tests start their run once this line is out: what a run writes before a subscription
+  // exists is not the view's to deliver.
+  console.log(`client: subscribed to ${list.length} channels`);
   if (flag("--publish-track")) publishTrack();
   if (stallS > 0 && !stalled) {
     stalled = true;

@@ -25,7 +25,7 @@ node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-w
   --expect-time --expect-scene --min-messages 100 >"$WORK/client.txt" 2>&1 &
 client_pid=$!
 PIDS+=($client_pid)
-sleep 1
+wait_for_line "$WORK/client.txt" "^client: subscribed" 60
 if [ "$how" = launch ]; then where=("$SRC/deploy/$deploy"); else where=(--deploy "$SRC/deploy/$deploy"); fi
 start=$(date +%s.%N)
 "$TANDEM" "$how" "${where[@]}" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" \

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # view_secure.sh DDS: `tandem view --secure DIR` on a secured lock-step run (figure-eight.json,
-# one process, 10 s): with the recorder identity of `tandem security init` it serves the run, and
+# one process per component, 10 s; one process would end before a viewer's handshake, since a
+# lock-step run never waits for a viewer): with the recorder identity of `tandem security init` it serves the run, and
 # Foxglove's client decodes it (positions equal to timeseries.csv, time messages); an unsecured
 # `tandem view` on the same domain at the same time gets nothing (0 messages published).
 source "$(dirname "$0")/../integration/lib.sh"
@@ -8,7 +9,7 @@ dds="$1"
 [ -d "$SRC/tests/view/node_modules/@foxglove/ws-protocol" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
 acquire_domain
 pki="$WORK/pki"
-"$TANDEM" security init "$pki" --deploy "$SRC/deploy/single-process.json" >/dev/null || fail "security init"
+"$TANDEM" security init "$pki" --deploy "$SRC/deploy/per-component.json" >/dev/null || fail "security init"
 start_view() {  # start_view NAME ARGS...: sets port
   local name="$1"; shift
   "$TANDEM" view --dds "$dds" --domain "$DOMAIN" --port 0 "$@" >"$WORK/$name.txt" 2>&1 &
@@ -28,8 +29,8 @@ node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-w
   --expect-time --min-messages 100 >"$WORK/client.txt" 2>&1 &
 client_pid=$!
 PIDS+=($client_pid)
-sleep 1
-"$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --duration-s 10 --secure "$pki" \
+wait_for_line "$WORK/client.txt" "^client: subscribed" 60
+"$TANDEM" launch "$SRC/deploy/per-component.json" --scenario "$SRC/scenarios/figure-eight.json" --dds "$dds" --domain "$DOMAIN" --duration-s 10 --secure "$pki" \
   --runs-dir "$WORK/runs" --name run --no-progress >"$WORK/run.txt" 2>&1 || { cat "$WORK/run.txt"; fail "secured run failed"; }
 wait "$client_pid" || { cat "$WORK/client.txt" "$WORK/secure.txt"; fail "the client of the secured view failed"; }
 cat "$WORK/client.txt"

@@ -38,7 +38,7 @@ node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --stall-s 300 --idle-ex
   --out "$WORK/slow.json" >"$WORK/slow.txt" 2>&1 &
 slow_pid=$!
 PIDS+=($slow_pid)
-sleep 1
+wait_for_line "$WORK/slow.txt" "^client: subscribed" 60
 slow=$(run slow)
 # The run is over: the stalled client (its stall outlasts any run) reads again on SIGUSR2.
 kill -USR2 "$slow_pid" 2>/dev/null || true
@@ -49,7 +49,7 @@ node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 3 --max-w
   --expect-channels $((ntopics + 2)) --expect-time >"$WORK/late.txt" 2>&1 &
 late_pid=$!
 PIDS+=($late_pid)
-sleep 1
+wait_for_line "$WORK/late.txt" "^client: subscribed" 60
 run late >/dev/null
 late_rc=0
 wait "$late_pid" || late_rc=$?

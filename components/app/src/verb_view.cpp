@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -185,15 +186,10 @@ class Feed {
       if (seen_run_config_ && started_) restart(log_time_ns);
       seen_run_config_ = true;
     }
+    if (c.channel.topic == kVehicleStateTopic && d.step >= 0) on_vehicle_time(log_time_ns);
     if (log_time_ns > now_ns_ || !started_) {
       now_ns_ = log_time_ns;
       if (send_time_ && time_decimator_.keep(0, now_ns_)) server_.publish_time(now_ns_);
-      if (scene_decimator_.keep(0, now_ns_) && server_.subscribed(scene_id_)) {
-        const bool with_static = scenes_ % std::max<uint64_t>(1, static_cast<uint64_t>(scene_rate_)) == 0;
-        const std::string s = scene_.update_json(now_ns_, with_static);
-        server_.publish(scene_id_, now_ns_, reinterpret_cast<const uint8_t*>(s.data()), s.size());
-        ++scenes_;
-      }
       if (live_decimator_.keep(0, now_ns_) && server_.subscribed(scene_id_ + 1)) {
         const std::string s = live_.json_text(now_ns_);
         server_.publish(scene_id_ + 1, now_ns_, reinterpret_cast<const uint8_t*>(s.data()), s.size());
@@ -205,6 +201,7 @@ class Feed {
   void restart(uint64_t t_ns) {
     now_ns_ = t_ns;
     started_ = false;
+    vehicle_time_ns_ = 0;
     scene_.clear_path();
   }
   uint64_t published() const { return published_; }
@@ -212,6 +209,22 @@ class Feed {
   uint64_t scenes() const { return scenes_; }
 
  private:
+  static constexpr const char* kVehicleStateTopic = "tandem/vehicle_state";
+
+  /// The scene is a snapshot of the physics: its clock is the vehicles' time, the newest of their
+  /// states (each vehicle shown at its latest state, at or before it), never the newest sample
+  /// of any topic (in lock-step the mission and the controller may run ahead of the vehicles by
+  /// the flow-control window, so a scene stamped with their time would show the vehicles of an
+  /// earlier step than its stamp says).
+  void on_vehicle_time(uint64_t t_ns) {
+    vehicle_time_ns_ = std::max(vehicle_time_ns_, t_ns);
+    if (!scene_decimator_.keep(0, vehicle_time_ns_) || !server_.subscribed(scene_id_)) return;
+    const bool with_static = scenes_ % std::max<uint64_t>(1, static_cast<uint64_t>(scene_rate_)) == 0;
+    const std::string s = scene_.update_json(vehicle_time_ns_, with_static);
+    server_.publish(scene_id_, vehicle_time_ns_, reinterpret_cast<const uint8_t*>(s.data()), s.size());
+    ++scenes_;
+  }
+
   view::WsServer& server_;
   std::vector<ViewChannel> channels_;
   view::Decimator decimator_;
@@ -224,6 +237,7 @@ class Feed {
   bool frame_time_, send_time_;
   uint32_t scene_id_ = 0;
   uint64_t now_ns_ = 0, published_ = 0, invalid_ = 0, scenes_ = 0;
+  uint64_t vehicle_time_ns_ = 0;  // the log time of the newest vehicle state
   bool started_ = false;
   bool seen_run_config_ = false;
 };
