@@ -8,19 +8,11 @@
 # file's messages in the file's order, and refuse the client's advertise of an obstacle track
 # (client publishing is off).
 source "$(dirname "$0")/../integration/lib.sh"
+source "$(dirname "$0")/view_lib.sh"
 how="$1" deploy="$2" dds="$3" seconds="${4:-3}"
 [ -d "$SRC/tests/view/node_modules/@foxglove/ws-protocol" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
 acquire_domain
-"$TANDEM" view --dds "$dds" --domain "$DOMAIN" --port 0 >"$WORK/view.txt" 2>&1 &
-PIDS+=($!)
-view_pid=$!
-port=""
-for _ in $(seq 100); do
-  port=$(sed -n 's|.*ws://127.0.0.1:\([0-9]*\).*|\1|p' "$WORK/view.txt" | head -1)
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { cat "$WORK/view.txt"; fail "tandem view did not start"; }
+serve_view "$WORK/view.txt" view --dds "$dds" --domain "$DOMAIN" --port 0
 node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 900 --run-dir "$WORK/runs/run" \
   --expect-time --expect-scene --min-messages 100 >"$WORK/client.txt" 2>&1 &
 client_pid=$!
@@ -40,16 +32,8 @@ cat "$WORK/view.txt"
 
 # The recording of the same run, from its file, every message (--max-rate-hz 0), 4x the pace, with
 # a queue that holds the whole file (the client decodes slower than 4x a 1 kHz run).
-"$TANDEM" view "$WORK/runs/run/run.mcap" --port 0 --max-rate-hz 0 --rate 4 --queue-bytes 536870912 >"$WORK/fview.txt" 2>&1 &
-PIDS+=($!)
-fview_pid=$!
-port=""
-for _ in $(seq 100); do
-  port=$(sed -n 's|.*ws://127.0.0.1:\([0-9]*\).*|\1|p' "$WORK/fview.txt" | head -1)
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { cat "$WORK/fview.txt"; fail "tandem view FILE did not start"; }
+serve_view "$WORK/fview.txt" view "$WORK/runs/run/run.mcap" --port 0 --max-rate-hz 0 --rate 4 --queue-bytes 536870912
+fview_pid=$view_pid
 node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 600 --mcap "$WORK/runs/run/run.mcap" \
   --expect-time --publish-track --expect-refused >"$WORK/fclient.txt" 2>&1 || { cat "$WORK/fclient.txt" "$WORK/fview.txt"; fail "the file client's checks failed"; }
 cat "$WORK/fclient.txt"

@@ -5,20 +5,12 @@
 # and the plots change between two screenshots 1 s apart (page_check.mjs). The screenshots stay in
 # the build tree (tests/view/page-*.png).
 source "$(dirname "$0")/../integration/lib.sh"
+source "$(dirname "$0")/view_lib.sh"
 dds="$1"
 [ -d "$SRC/tests/view/node_modules/playwright-core" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
 [ -f "$SRC/components/view/page/node_modules/three/build/three.module.js" ] || { echo "SKIPPED: npm ci in components/view/page first"; exit 77; }
 acquire_domain
-"$TANDEM" view --dds "$dds" --domain "$DOMAIN" --port 0 >"$WORK/view.txt" 2>&1 &
-PIDS+=($!)
-view_pid=$!
-port=""
-for _ in $(seq 100); do
-  port=$(sed -n 's|.*ws://127.0.0.1:\([0-9]*\).*|\1|p' "$WORK/view.txt" | head -1)
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { cat "$WORK/view.txt"; fail "tandem view did not start"; }
+serve_view "$WORK/view.txt" view --dds "$dds" --domain "$DOMAIN" --port 0
 grep -q "live page on http://127.0.0.1:$port/" "$WORK/view.txt" || { cat "$WORK/view.txt"; fail "no live page served"; }
 mkdir -p "$WORK/shots"
 node "$SRC/tests/view/page_check.mjs" "http://127.0.0.1:$port/" "$WORK/shots" >"$WORK/page.txt" 2>&1 &

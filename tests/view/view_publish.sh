@@ -9,6 +9,7 @@
 # client's track of source 7 comes into the formation's path: task 1 activates and the run's
 # summary lists a detection of source 7.
 source "$(dirname "$0")/../integration/lib.sh"
+source "$(dirname "$0")/view_lib.sh"
 dds="$1"
 [ -d "$SRC/tests/view/node_modules/@foxglove/ws-protocol" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
 acquire_domain
@@ -16,16 +17,7 @@ acquire_domain
 start_view() {  # start_view NAME [ARGS...]: starts tandem view on the domain; sets view_pid and port
   local name="$1"
   shift
-  "$TANDEM" view --dds "$dds" --domain "$DOMAIN" --mode async --port 0 "$@" >"$WORK/$name.txt" 2>&1 &
-  view_pid=$!
-  PIDS+=($view_pid)
-  port=""
-  for _ in $(seq 100); do
-    port=$(sed -n 's|.*ws://127.0.0.1:\([0-9]*\).*|\1|p' "$WORK/$name.txt" | head -1)
-    [ -n "$port" ] && break
-    sleep 0.1
-  done
-  [ -n "$port" ] || { cat "$WORK/$name.txt"; fail "tandem view $* did not start"; }
+  serve_view "$WORK/$name.txt" view --dds "$dds" --domain "$DOMAIN" --mode async --port 0 "$@"
 }
 
 # Publishing off (the default): both advertises refused.

@@ -5,23 +5,16 @@
 # Foxglove's client decodes it (positions equal to timeseries.csv, time messages); an unsecured
 # `tandem view` on the same domain at the same time gets nothing (0 messages published).
 source "$(dirname "$0")/../integration/lib.sh"
+source "$(dirname "$0")/view_lib.sh"
 dds="$1"
 [ -d "$SRC/tests/view/node_modules/@foxglove/ws-protocol" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
 acquire_domain
 pki="$WORK/pki"
 "$TANDEM" security init "$pki" --deploy "$SRC/deploy/per-component.json" >/dev/null || fail "security init"
-start_view() {  # start_view NAME ARGS...: sets port
+start_view() {  # start_view NAME ARGS...: sets NAME_pid and port
   local name="$1"; shift
-  "$TANDEM" view --dds "$dds" --domain "$DOMAIN" --port 0 "$@" >"$WORK/$name.txt" 2>&1 &
-  PIDS+=($!)
-  eval "${name}_pid=$!"
-  port=""
-  for _ in $(seq 100); do
-    port=$(sed -n 's|.*ws://127.0.0.1:\([0-9]*\).*|\1|p' "$WORK/$name.txt" | head -1)
-    [ -n "$port" ] && break
-    sleep 0.1
-  done
-  [ -n "$port" ] || { cat "$WORK/$name.txt"; fail "tandem view ($name) did not start"; }
+  serve_view "$WORK/$name.txt" view --dds "$dds" --domain "$DOMAIN" --port 0 "$@"
+  eval "${name}_pid=$view_pid"
 }
 start_view plain
 start_view secure --secure "$pki"

@@ -9,6 +9,7 @@
 # further run (the view's clock starts anew with it).
 # (What the viewer itself costs a run, client or not, is what tests/bench/bench_view.sh measures.)
 source "$(dirname "$0")/../integration/lib.sh"
+source "$(dirname "$0")/view_lib.sh"
 dds="$1"
 [ -d "$SRC/tests/view/node_modules/@foxglove/ws-protocol" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
 acquire_domain
@@ -23,16 +24,7 @@ run() {  # run NAME: prints the wall time in seconds
   awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }'
 }
 
-"$TANDEM" view --dds "$dds" --domain "$DOMAIN" --port 0 --queue-bytes 65536 >"$WORK/view.txt" 2>&1 &
-view_pid=$!
-PIDS+=($view_pid)
-port=""
-for _ in $(seq 100); do
-  port=$(sed -n 's|.*ws://127.0.0.1:\([0-9]*\).*|\1|p' "$WORK/view.txt" | head -1)
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { cat "$WORK/view.txt"; fail "tandem view did not start"; }
+serve_view "$WORK/view.txt" view --dds "$dds" --domain "$DOMAIN" --port 0 --queue-bytes 65536
 base1=$(run base1)
 node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --stall-s 300 --idle-exit-s 3 --max-wait-s 900 --expect-drops \
   --out "$WORK/slow.json" >"$WORK/slow.txt" 2>&1 &
