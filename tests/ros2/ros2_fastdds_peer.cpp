@@ -19,6 +19,7 @@
 // hygiene"). Exit 0 when done, 1 on a DDS error, 2 on bad arguments.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -67,6 +68,21 @@ bool parse_double(const char* s, double& out) {
   return end != s && *end == '\0';
 }
 
+// Discovery events on stderr with their CLOCK_REALTIME second, for a test that failed to see a run.
+class DiscoveryLog final : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT)
+      std::fprintf(stderr, "ros2_fastdds_peer: %.3f discovered participant %s\n", realtime_ns() * 1e-9,
+                   info.info.m_participantName.c_str());
+  }
+  void on_subscription_matched(fdds::DataReader* r, const fdds::SubscriptionMatchedStatus& s) override {
+    if (s.current_count_change > 0)
+      std::fprintf(stderr, "ros2_fastdds_peer: %.3f %s matched a writer\n", realtime_ns() * 1e-9,
+                   r->get_topicdescription()->get_name().c_str());
+  }
+};
+
 fdds::DomainParticipant* make_participant(uint32_t domain) {
   fdds::DomainParticipantQos pq;
   pq.name("ros2-fastdds-peer");
@@ -86,7 +102,8 @@ fdds::DomainParticipant* make_participant(uint32_t domain) {
   udp->maxInitialPeersRange = 32;
   pq.transport().use_builtin_transports = false;
   pq.transport().user_transports.push_back(udp);
-  return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pq);
+  static DiscoveryLog log;
+  return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pq, &log, fdds::StatusMask::subscription_matched());
 }
 
 // ROS 2's default QoS (rmw_qos_profile_default); a writer writes XCDR1, as rmw_fastrtps does.
