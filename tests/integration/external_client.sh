@@ -33,7 +33,7 @@ cat "$WORK/client.txt"
 "$TANDEM" run --scenario "$SRC/scenarios/figure-eight.json" --deploy "$SRC/deploy/single-process.json" --dds local --duration-s 16 --runs-dir "$WORK/runs" \
   --name undisturbed --no-progress >"$WORK/undisturbed.txt" 2>&1 || { cat "$WORK/undisturbed.txt"; fail "undisturbed run failed"; }
 python3 - "$WORK" "$BOUND_M" <<'PY' || fail "check"
-import csv, json, math, sys
+import csv, math, sys
 work, bound = sys.argv[1], float(sys.argv[2])
 def centre_distance(row, p):
     c = [(float(row[f"v1_{a}_m"]) + float(row[f"v2_{a}_m"]) + float(row[f"payload_{a}_m"])) / 3 for a in "xyz"]
@@ -42,17 +42,5 @@ rows = list(csv.DictReader(open(f"{work}/runs/undisturbed/timeseries.csv")))
 undisturbed = min(centre_distance(r, (6, 4, 4)) for r in rows if float(r["t_s"]) >= 6)
 print(f"undisturbed formation centre to (6, 4, 4): {undisturbed:.2f} m")
 assert undisturbed < bound, f"the undisturbed formation passes {undisturbed:.2f} m away: the bound {bound} m tests nothing"
-rows = list(csv.DictReader(open(f"{work}/runs/run/timeseries.csv")))
-v_max = max(float(r["potential_V"]) for r in rows)
-print(f"largest V: {v_max:.4f} (varsigma 0.001)")
-assert v_max > 0.001, "task 1 never activated"
-s = json.load(open(f"{work}/runs/run/summary.json"))
-det = [d for d in s["obstacle_detections"] if d["source_id"] == 7]
-print("detections of source 7:", json.dumps(det))
-assert det, f"no detection of source 7: {s['obstacle_detections']}"
-mins = [o for o in s["obstacle_min_distance_to_formation_centre"] if o["source_id"] == 7]
-assert mins, "the monitor saw no track of source 7"
-print(f"formation centre to the external obstacle: at least {mins[0]['min_distance_m']:.2f} m (bound {bound} m)")
-assert mins[0]["min_distance_m"] > bound, f"came within {mins[0]['min_distance_m']:.2f} m"
-print("rejected by cause:", s["obstacle_tracks"]["rejected_by_cause"])
 PY
+python3 "$SRC/tests/integration/outside_detection.py" "$WORK/runs/run" 7 --clear-of "$BOUND_M" || fail "the run and its outside obstacle"

@@ -28,19 +28,4 @@ wait "$peer" || { cat "$WORK/peer.txt"; fail "ros2_fastdds_peer failed"; }
 cat "$WORK/peer.txt"
 grep "ros2_bridge" "$WORK/out.txt" || fail "the bridge reported nothing"
 grep -Eq "ros2_bridge .* [1-9][0-9]* obstacle track sets from ROS 2" "$WORK/out.txt" || fail "no set came from ROS 2"
-python3 - "$WORK" <<'PY' || fail "check"
-import csv, json, sys
-work = sys.argv[1]
-rows = list(csv.DictReader(open(f"{work}/runs/run/timeseries.csv")))
-v_max = max(float(r["potential_V"]) for r in rows)
-print(f"largest V: {v_max:.4f} (varsigma 0.001)")
-assert v_max > 0.001, "task 1 never activated"
-s = json.load(open(f"{work}/runs/run/summary.json"))
-print("tracks:", json.dumps(s["obstacle_tracks"]))
-det = [d for d in s["obstacle_detections"] if d["source_id"] == 7]
-print("detections of source 7:", json.dumps(det))
-assert det, f"no detection of source 7: {s['obstacle_detections']}"
-mins = [o for o in s["obstacle_min_distance_to_formation_centre"] if o["source_id"] == 7]
-assert mins, "the monitor saw no track of source 7"
-print(f"formation centre to the ROS 2 obstacle: at least {mins[0]['min_distance_m']:.2f} m")
-PY
+python3 "$SRC/tests/integration/outside_detection.py" "$WORK/runs/run" 7 || fail "the run and the ROS 2 obstacle"

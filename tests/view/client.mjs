@@ -23,17 +23,11 @@ import { readFile, writeFile } from "node:fs/promises";
 import path from "node:path";
 import WebSocket from "ws";
 import wsProtocol from "@foxglove/ws-protocol";
+import { flag, opt, url } from "./cli.mjs";
 const { FoxgloveClient } = wsProtocol;
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 
-const args = process.argv.slice(2);
-const url = args[0];
-const opt = (name, dflt) => {
-  const i = args.indexOf(name);
-  return i > 0 ? args[i + 1] : dflt;
-};
-const flag = (name) => args.includes(name);
 const idleExitS = Number(opt("--idle-exit-s", "4"));
 const maxWaitS = Number(opt("--max-wait-s", "180"));
 const runDir = opt("--run-dir");

@@ -17,15 +17,9 @@
 import { writeFile } from "node:fs/promises";
 import WebSocket from "ws";
 import wsProtocol from "@foxglove/ws-protocol";
+import { flag, opt, url } from "./cli.mjs";
 const { FoxgloveClient } = wsProtocol;
 
-const args = process.argv.slice(2);
-const url = args[0];
-const opt = (name, dflt) => {
-  const i = args.indexOf(name);
-  return i > 0 ? args[i + 1] : dflt;
-};
-const flag = (name) => args.includes(name);
 const sourceId = Number(opt("--source-id", "7"));
 const forS = Number(opt("--for-s", "16"));
 const outFile = opt("--out");

@@ -42,19 +42,6 @@ wait "$view_pid" || true
 cat "$WORK/on.txt" "$WORK/view_on.txt"
 grep -q "client tracks: [1-9][0-9]* written, 3 refused (bad_message 3)" "$WORK/view_on.txt" ||
   fail "the view did not count the client's tracks and its 3 malformed messages"
-python3 - "$WORK" <<'PY' || fail "check"
-import csv, json, sys
-work = sys.argv[1]
-rows = list(csv.DictReader(open(f"{work}/runs/run/timeseries.csv")))
-v_max = max(float(r["potential_V"]) for r in rows)
-print(f"largest V: {v_max:.4f} (varsigma 0.001)")
-assert v_max > 0.001, "task 1 never activated"
-s = json.load(open(f"{work}/runs/run/summary.json"))
-det = [d for d in s["obstacle_detections"] if d["source_id"] == 7]
-print("detections of source 7:", json.dumps(det))
-assert det, f"no detection of source 7: {s['obstacle_detections']}"
-rej = s["obstacle_tracks"]["rejected_by_cause"]
-print("rejected by cause:", rej)
-assert rej.get("undeclared_source", 0) == 0, "a malformed client message (source 9) reached the run"
-PY
+python3 "$SRC/tests/integration/outside_detection.py" "$WORK/runs/run" 7 --no-undeclared ||
+  fail "the run and the client's obstacle (a malformed client message, source 9, must not reach it)"
 echo "view_publish: OK"

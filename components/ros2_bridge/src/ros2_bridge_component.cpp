@@ -8,20 +8,11 @@ namespace tandem::ros2_bridge {
 namespace {
 constexpr uint32_t kVehicles = 2;
 constexpr int32_t kTapDepth = 1000;  // [samples per instance] as the recorder's readers
-
-bool roster_writes(const std::vector<runtime::RosterMember>& roster, const std::string& topic) {
-  const transport::TopicInfo* t = transport::default_topic_table().find(topic);
-  if (!t || !t->writers) return false;
-  for (const auto& m : roster)
-    for (const auto& kind : *t->writers)
-      if (m.kind == kind) return true;
-  return false;
-}
 }  // namespace
 
 Ros2BridgeComponent::Ros2BridgeComponent(const runtime::ComponentContext& ctx)
     : name_(ctx.name), config_(parse_settings(ctx.settings, "ros2_bridge " + ctx.name, ctx.mode)) {
-  has_vehicles_ = roster_writes(ctx.roster, "tandem/vehicle_state");
+  has_vehicles_ = runtime::roster_writes(ctx.roster, "tandem/vehicle_state");
 }
 
 Ros2BridgeComponent::~Ros2BridgeComponent() = default;

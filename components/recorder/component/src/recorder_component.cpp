@@ -11,16 +11,6 @@ namespace tandem::recorder {
 
 namespace {
 constexpr uint32_t kVehicles = 2;
-
-/// Whether a member of `roster` is of a kind the topic table names as a writer of `topic`.
-bool roster_writes(const std::vector<runtime::RosterMember>& roster, const std::string& topic) {
-  const transport::TopicInfo* t = transport::default_topic_table().find(topic);
-  if (!t || !t->writers) return false;
-  for (const auto& m : roster)
-    for (const auto& kind : *t->writers)
-      if (m.kind == kind) return true;
-  return false;
-}
 }  // namespace
 
 RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
@@ -53,8 +43,8 @@ RecorderComponent::RecorderComponent(const runtime::ComponentContext& ctx) {
     config_.extra_metadata.push_back({"qos", {{"file", h.qos_file}, {"hash64", std::to_string(h.qos_hash)}}});
   // The gate waits for a topic only if a roster member writes it: the topic table's writers
   // (idl/topics.json) say which component kinds do.
-  has_vehicles_ = roster_writes(ctx.roster, "tandem/vehicle_state");
-  has_cable_ = roster_writes(ctx.roster, "tandem/hook_state");
+  has_vehicles_ = runtime::roster_writes(ctx.roster, "tandem/vehicle_state");
+  has_cable_ = runtime::roster_writes(ctx.roster, "tandem/hook_state");
   std::filesystem::create_directories(std::filesystem::path(config_.path).parent_path().empty()
                                           ? std::filesystem::path(".")
                                           : std::filesystem::path(config_.path).parent_path());

@@ -8,6 +8,7 @@
 
 #include "tandem/common/digest.hpp"
 #include "tandem/runtime/process_probe.hpp"
+#include "tandem/transport/topics.hpp"
 #include "tandem/transport/wall_clock.hpp"
 
 namespace tandem::runtime {
@@ -194,6 +195,15 @@ uint64_t Membership::final_digest() const {
   common::Digest all;
   for (const auto& m : roster_) all.u64(members_.at(m.component_id).status.digest);
   return all.value();
+}
+
+bool roster_writes(const std::vector<RosterMember>& roster, const std::string& topic) {
+  const transport::TopicInfo* t = transport::default_topic_table().find(topic);
+  if (!t || !t->writers) return false;
+  for (const auto& m : roster)
+    for (const auto& kind : *t->writers)
+      if (m.kind == kind) return true;
+  return false;
 }
 
 }  // namespace tandem::runtime

@@ -19,6 +19,10 @@ struct RosterMember {
   std::string kind;  // registered kind, e.g. "helicopter"
 };
 
+/// Whether a member of `roster` is of a kind that idl/topics.json names as a writer of `topic`
+/// (false for a topic the table does not have or whose writers it does not name).
+bool roster_writes(const std::vector<RosterMember>& roster, const std::string& topic);
+
 enum class RunStatus {
   Done,     // every member completed every step
   Aborted,  // a member, the protocol or a timeout ended the run; RunResult::message names why
