@@ -20,3 +20,10 @@ if(TANDEM_WITH_FASTDDS)
   target_include_directories(fastdds_obstacle_client PRIVATE ${ext_fdds_dir})
   target_link_libraries(fastdds_obstacle_client PRIVATE fastrtps fastcdr)
 endif()
+if(TANDEM_WITH_FASTDDS)
+  # A raw writer of tandem's type names that sends garbage (robustness.md, "Garbage from a raw
+  # DDS writer"): its own TopicDataType copies the bytes it is given; tandem's header-only XCDR1
+  # codec only makes the valid samples the garbage is cut from.
+  add_executable(fastdds_garbage_writer fastdds_garbage_writer.cpp)
+  target_link_libraries(fastdds_garbage_writer PRIVATE fastrtps fastcdr tandem_transport_api)
+endif()

@@ -116,6 +116,17 @@ if(TANDEM_WITH_CYCLONEDDS AND TANDEM_WITH_FASTDDS)
                 COMMAND ${it_dir}/external_client.sh cyclonedds $<TARGET_FILE:fastdds_obstacle_client>)
 endif()
 
+# Garbage from a raw DDS writer of tandem's type names into a lock-step run, on each vendor
+# (robustness.md): rejected and counted per sample, the digests those of a clean run (4 s).
+if(TANDEM_WITH_FASTDDS)
+  tandem_add_it(robustness.garbage_writer_fastdds TIMEOUT 180 LABELS robustness
+                COMMAND ${it_dir}/garbage_writer.sh fastdds $<TARGET_FILE:fastdds_garbage_writer> 4)
+endif()
+if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
+  tandem_add_it(robustness.garbage_writer_cyclonedds TIMEOUT 180 LABELS robustness
+                COMMAND ${it_dir}/garbage_writer.sh cyclonedds $<TARGET_FILE:fastdds_garbage_writer> 4)
+endif()
+
 # Smoke runs: the city for 20 s (500 wall points as obstacles), an asynchronous run of 10 s,
 # and the kinematic vehicles in place of the helicopters.
 tandem_add_it(smoke.city_20s TIMEOUT 300 COMMAND ${it_dir}/smoke.sh city.json 20 lockstep local)

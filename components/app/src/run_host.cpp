@@ -186,6 +186,21 @@ void report_async(const RunPlan& plan, const runtime::RunResult& result, const s
   write_async_input_counts(plan.run_dir, plan.process.name, plan.run_id, result.inputs);
 }
 
+/// The inputs of a lock-step run whose readers rejected samples. tandem's own writers put only
+/// samples of the topic's type on the wire, so these came from outside the run: payloads that
+/// did not decode or broke the IDL's bounds (robustness.md, "Garbage from a raw DDS writer").
+/// None of them was filed: the run computed what it would have computed without them.
+void report_rejected_lockstep(const runtime::RunResult& result, const std::string& pfx) {
+  std::set<std::pair<std::string, std::string>> readers;  // one reader per component and topic, all keys
+  for (const auto& in : result.inputs) {
+    if (in.samples_rejected_total == 0 || !readers.emplace(in.component, in.topic).second) continue;
+    std::ostringstream line;
+    line << "lock-step: input " << in.component << " " << in.topic << ": " << in.samples_rejected_total
+         << " samples rejected by the reader (not decodable as the topic's type, or outside its bounds)";
+    log_line(pfx, line.str());
+  }
+}
+
 /// The components' end reports, in the order they were added; true if one failed.
 bool print_end_reports(const runtime::RunResult& result, const std::string& pfx) {
   bool failed = false;
@@ -275,6 +290,7 @@ int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& dep
   if (ignored_live_tracks)
     if (const std::string w = ignored_live_tracks->finish(); !w.empty()) log_line(pfx, "warning: " + w);
   if (plan.mode == transport::RunMode::Async) report_async(plan, result, pfx);
+  if (plan.mode == transport::RunMode::Lockstep) report_rejected_lockstep(result, pfx);
   for (const auto& e : result.late_members) log_line(pfx, "lock-step: " + e);
   if (result.status != runtime::RunStatus::Done) {
     print_end_reports(result, pfx);

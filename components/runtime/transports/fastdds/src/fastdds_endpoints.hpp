@@ -171,6 +171,7 @@ class FastReader final : public ErasedReader, public FastEndpoint<dds::Subscribe
 
  private:
   void* project_sample_;
+  // Samples take() dropped: payloads that do not decode (raw_capture.hpp) and samples outside the IDL.
   std::atomic<int32_t> rejected_by_backend_{0};
   bool infinite_lease_ = false;
   std::vector<uint8_t> raw_buffer_;
