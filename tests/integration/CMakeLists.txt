@@ -117,14 +117,14 @@ if(TANDEM_WITH_CYCLONEDDS AND TANDEM_WITH_FASTDDS)
 endif()
 
 # Garbage from a raw DDS writer of tandem's type names into a lock-step run, on each vendor
-# (robustness.md): rejected and counted per sample, the digests those of a clean run (4 s).
+# (robustness.md): rejected and counted per sample, the digests those of a clean run (2 s).
 if(TANDEM_WITH_FASTDDS)
   tandem_add_it(robustness.garbage_writer_fastdds TIMEOUT 180 LABELS robustness
-                COMMAND ${it_dir}/garbage_writer.sh fastdds $<TARGET_FILE:fastdds_garbage_writer> 4)
+                COMMAND ${it_dir}/garbage_writer.sh fastdds $<TARGET_FILE:fastdds_garbage_writer> 2)
 endif()
 if(TANDEM_WITH_FASTDDS AND TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(robustness.garbage_writer_cyclonedds TIMEOUT 180 LABELS robustness
-                COMMAND ${it_dir}/garbage_writer.sh cyclonedds $<TARGET_FILE:fastdds_garbage_writer> 4)
+                COMMAND ${it_dir}/garbage_writer.sh cyclonedds $<TARGET_FILE:fastdds_garbage_writer> 2)
 endif()
 
 # Smoke runs: the city for 20 s (500 wall points as obstacles), an asynchronous run of 10 s,

@@ -54,7 +54,7 @@ run_id=$((run_id + 1))
 "$writer" "$DOMAIN" 2 "$REPEAT" 120 >"$WORK/writer.txt" 2>&1 &
 PIDS+=($!)
 start garbage consumers
-wait_for_line "$WORK/writer.txt" "^garbage-writer: tandem/obstacle_tracks: " 90
+wait_for_line "$WORK/writer.txt" "^garbage-writer: encapsulation 12 34: " 90
 start garbage physics
 finish garbage
 cat "$WORK/writer.txt"
