@@ -10,7 +10,8 @@ It builds tandem in Release (cmake -DCMAKE_BUILD_TYPE=Release on $TANDEM_BUILD_D
 build/), then, --repeats times and interleaved (so a change of machine load hits every row):
   - every placement of scenarios/figure-eight.json for --seconds simulated seconds (lock-step,
     so every row computes the same numbers; the final digests are printed to show it), and
-    variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
+    variants of Fast DDS without same-host shared memory and intraprocess delivery
+    (TANDEM_SHARED_MEMORY=off), variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
     recorded (--record: the main job's configuration), and recorded with the recorder's
     writer inline (settings.write_queue_mib 0; a recorded run's digest includes the
     recorder's, so it differs from the unrecorded rows' and equals between the two);
@@ -54,6 +55,9 @@ PLACEMENTS = [
     ("in-process (local)", "run", "single-process.json", "local"),
     ("one process, Cyclone DDS", "run", "single-process.json", "cyclonedds"),
     ("one process, Fast DDS", "run", "single-process.json", "fastdds"),
+    # Same-host paths off (shared memory and intraprocess delivery): everything through UDP on lo.
+    ("one process, Fast DDS, no shared memory", "run", "single-process.json", "fastdds",
+     {"env": {"TANDEM_SHARED_MEMORY": "off"}}),
     ("per component, Cyclone DDS", "launch", "per-component.json", "cyclonedds"),
     ("per component, Cyclone, no write batching", "launch", "per-component.json", "cyclonedds",
      {"env": {"TANDEM_WRITE_BATCH": "off"}}),
@@ -62,6 +66,8 @@ PLACEMENTS = [
     ("per component, Cyclone, recorded, writer inline", "launch", "per-component.json", "cyclonedds",
      {"recorder": {"write_queue_mib": 0}}),
     ("per component, Fast DDS", "launch", "per-component.json", "fastdds"),
+    ("per component, Fast DDS, no shared memory", "launch", "per-component.json", "fastdds",
+     {"env": {"TANDEM_SHARED_MEMORY": "off"}}),
     ("helis+cable in one process, Cyclone", "launch", "physics-process.json", "cyclonedds"),
     ("mixed vendors (helicopters Fast)", "launch", "mixed-vendor.json", "cyclonedds"),
 ]

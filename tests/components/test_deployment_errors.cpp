@@ -120,6 +120,8 @@ TEST(DeploymentHosts, ThreeHostsPlacesProcessesAndBuildsEachHostsNetwork) {
     const auto& h = d.host(p.host);
     EXPECT_EQ(p.network->interface_address, h.interface_address) << p.name;
     EXPECT_FALSE(p.network->multicast_on_interface) << p.name;
+    // Named hosts talk through their interfaces, never through same-host shared memory.
+    EXPECT_FALSE(p.network->same_host_shared_memory) << p.name;
     ASSERT_FALSE(p.network->peers.empty());
     EXPECT_EQ(p.network->peers.front(), h.interface_address) << p.name;
   }
@@ -139,6 +141,8 @@ TEST(DeploymentHosts, ThreeHostsPlacesProcessesAndBuildsEachHostsNetwork) {
   const auto single = tandem::app::load_deployment(kSrc + "/deploy/per-component.json");
   EXPECT_TRUE(single.hosts.empty());
   EXPECT_FALSE(single.processes.front().network);
+  // ... with the default network, where same-host shared memory is allowed.
+  EXPECT_TRUE(tandem::transport::NetworkConfig{}.same_host_shared_memory);
 }
 
 TEST(DeploymentHosts, PeersMayBeAddressesAndMulticastMayBeAllowed) {

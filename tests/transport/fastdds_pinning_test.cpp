@@ -5,11 +5,19 @@
 // - in a network namespace with a multicast-capable veth, a pinned participant pair talks over lo
 //   and sends not one packet on the veth (kernel packet counters), with a positive control pinned
 //   to the veth address that does show packets there;
+// - same-host shared memory: in a network namespace of its own (so that only these processes
+//   move its lo counters), a writer process and a reader process exchange N samples with
+//   shared memory allowed and, as the control, with it off; the packets on lo with it allowed
+//   stay below a third of those with it off (at least N: the control), so the samples went
+//   through /dev/shm;
+// - the shared-memory segment of a dead participant (its lock file not held) is removed when a
+//   Fast DDS process starts; a live one's (lock held) stays;
 // - 12 participants in 12 processes on one domain all discover each other, with SPDP multicast on
 //   lo and, separately, with unicast peers only.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -167,6 +175,26 @@ TEST(FastddsPinning, StrayXmlIsIgnored) {
   EXPECT_EQ(run({kProbe, "xml-check"}, out, 30s, env, {"SKIP_DEFAULT_XML_FILE"}, dir.path.string()), 0) << out;
 }
 
+TEST(FastddsPinning, DeadSharedMemorySegmentsAreRemovedLiveOnesKept) {
+  const fs::path shm = "/dev/shm";
+  const std::string tag = "fastrtps_tandemtest" + std::to_string(getpid());
+  const fs::path dead = shm / (tag + "dead"), dead_lock = shm / (tag + "dead_el");
+  const fs::path live = shm / (tag + "live"), live_lock = shm / (tag + "live_el");
+  for (const auto& f : {dead, dead_lock, live, live_lock}) std::ofstream(f) << "x";
+  const int held = open(live_lock.c_str(), O_RDONLY);  // "alive": this process holds the lock
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(flock(held, LOCK_EX | LOCK_NB), 0);
+  std::string out;
+  EXPECT_EQ(run({kProbe, "xml-check"}, out, 30s, domain_env()), 0) << out;
+  EXPECT_FALSE(fs::exists(dead)) << "a dead participant's segment was left";
+  EXPECT_FALSE(fs::exists(dead_lock));
+  EXPECT_TRUE(fs::exists(live)) << "a live participant's segment was removed";
+  EXPECT_TRUE(fs::exists(live_lock));
+  close(held);
+  std::error_code ec;
+  for (const auto& f : {dead, dead_lock, live, live_lock}) fs::remove(f, ec);
+}
+
 // ---------------------------------------------------------------------------------------------
 
 std::string sh(const std::string& cmd, int* rc = nullptr) {
@@ -291,6 +319,41 @@ TEST(FastddsPinning, NoPacketLeavesLoopbackInANetworkNamespace) {
               static_cast<unsigned long long>(veth1.first - veth0.first),
               static_cast<unsigned long long>(peer1.second - peer0.second),
               static_cast<unsigned long long>(veth3.first - veth2.first));
+}
+
+// One writer process and one reader process in namespace ns over `path` (shm or net); returns
+// the packets lo sent meanwhile.
+uint64_t exchange(const NetnsPair& pair, const std::string& path, int n, std::string& report) {
+  const std::string domain = domain_str();
+  const auto lo0 = pair.counters(pair.a(), "lo");
+  Child reader = spawn({"ip", "netns", "exec", pair.a(), kProbe, "receive", domain, std::to_string(n), path});
+  Child writer = spawn({"ip", "netns", "exec", pair.a(), kProbe, "send", domain, std::to_string(n), path});
+  const int rr = finish(reader, 60s);
+  const int rw = finish(writer, 60s);
+  const auto lo1 = pair.counters(pair.a(), "lo");
+  report += path + ": reader rc=" + std::to_string(rr) + " " + reader.output + "; writer rc=" + std::to_string(rw) +
+            " " + writer.output + "\n";
+  EXPECT_EQ(rr, 0) << report;
+  EXPECT_EQ(rw, 0) << report;
+  return lo1.first - lo0.first;
+}
+
+TEST(FastddsPinning, SameHostSharedMemoryCarriesTheSamples) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root to create network namespaces (ip netns add); not run";
+  NetnsPair ns;
+  constexpr int kSamples = 4000;
+  std::string report;
+  const uint64_t net = exchange(ns, "net", kSamples, report);
+  const uint64_t shm = exchange(ns, "shm", kSamples, report);
+  std::printf("[ counters ] %d samples between two processes: lo tx +%llu packets over UDP, +%llu with shared memory\n",
+              kSamples, static_cast<unsigned long long>(net), static_cast<unsigned long long>(shm));
+  // Control: over UDP every sample is at least one datagram on lo (the counters see them).
+  EXPECT_GE(net, static_cast<uint64_t>(kSamples)) << report;
+  EXPECT_NE(report.find("TRANSPORTS udp+shm"), std::string::npos) << report;
+  // With shared memory the samples do not use UDP: what stays there is mostly discovery (SPDP,
+  // SEDP, liveliness: about 400 packets for this pair with 10 samples, 980 with 8000 against
+  // 9100 over UDP, on the development VM).
+  EXPECT_LT(shm * 3, net) << report;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -6,8 +6,14 @@
 //   xml-control          the positive control: load profiles the way plain Fast DDS does,
 //                        without the backend's set-up; exit 0 iff the stray XML WAS loaded.
 //   talk DOMAIN N [IFACE] a writer and a reader participant in this process exchange N samples
-//                        (reliable, transient-local); IFACE pins both to that address instead of
-//                        the loopback default. Exit 0 iff all N arrived.
+//                        (reliable, transient-local) through UDP (same-host paths off: the test
+//                        counts the packets); IFACE pins both to that address instead of the
+//                        loopback default. Exit 0 iff all N arrived.
+//   send DOMAIN N shm|net  one writer participant: waits for its reader, writes N samples, then
+//                        stays until the reader has left (or 30 s). shm = the default network
+//                        (same-host shared memory allowed), net = same_host_shared_memory off.
+//                        Prints "TRANSPORTS udp[+shm]" (what the participant was given).
+//   receive DOMAIN N shm|net  one reader participant: exit 0 iff N samples arrived in 30 s.
 //   roster DOMAIN ID COUNT [nomcast]
 //                        one participant publishing Progress{component_id = ID} and reading all;
 //                        prints "SEEN COUNT" once it has heard COUNT distinct ids, then keeps
@@ -27,10 +33,12 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "backends.hpp"
 #include "fastdds_internal.hpp"
 #include "fastdds_test_util.hpp"
+#include "tandem_fastdds_knobs.hpp"
 #include "tandem/msg/messages.hpp"
 #include "tandem/transport/transport.hpp"
 #include "tandem/transport/vendor.hpp"
@@ -47,6 +55,8 @@ constexpr const char* kEnvProfile = "tandem_stray_env_participant";
 constexpr const char* kCwdProfile = "tandem_stray_cwd_participant";
 
 std::atomic<bool> g_stop{false};
+
+constexpr bool kFastKnobsShm = fastdds_gen::kFastKnobs.shared_memory;
 
 bool profile_loaded(const char* name) {
   dds::DomainParticipantQos q;
@@ -72,9 +82,16 @@ int xml_check() {
   if (skip == nullptr || std::string(skip) != "1") fail("SKIP_DEFAULT_XML_FILE is not 1");
   const dds::DomainParticipantQos q = fastdds_detail::participant_qos(*p);
   if (q.transport().use_builtin_transports) fail("builtin transports are on");
-  if (q.transport().user_transports.size() != 1) {
-    fail("expected exactly one user transport, found " + std::to_string(q.transport().user_transports.size()));
+  // The pinned UDPv4 transport first, and beside it only Fast DDS's same-host shared memory
+  // (the default network allows it), which never leaves the machine.
+  const std::size_t expected = kFastKnobsShm ? 2 : 1;
+  if (q.transport().user_transports.size() != expected) {
+    fail("expected " + std::to_string(expected) + " user transport(s), found " +
+         std::to_string(q.transport().user_transports.size()));
   } else {
+    if (expected == 2 && !std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(
+                             q.transport().user_transports[1]))
+      fail("the second transport is not Fast DDS's shared memory");
     auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(q.transport().user_transports[0]);
     if (!udp) {
       fail("the transport is not UDPv4");
@@ -100,6 +117,7 @@ int talk(uint32_t domain, int n, const std::string& iface) {
   ParticipantOptions o;
   o.vendor = Vendor::FastDds;
   o.domain_id = domain;
+  o.network.same_host_shared_memory = false;  // the packets are what the test counts
   if (!iface.empty()) {
     o.network.interface_address = iface;
     o.network.peers = {iface};
@@ -128,6 +146,52 @@ int talk(uint32_t domain, int n, const std::string& iface) {
         return got >= n;
       },
       15s);
+  std::printf("received %d/%d\n", got, n);
+  return got == n ? 0 : 1;
+}
+
+ParticipantOptions one_side(uint32_t domain, const std::string& path, const char* name) {
+  if (path != "shm" && path != "net") throw std::runtime_error("path must be shm or net, not '" + path + "'");
+  ParticipantOptions o;
+  o.vendor = Vendor::FastDds;
+  o.domain_id = domain;
+  o.name = name;
+  o.network.same_host_shared_memory = path == "shm";
+  return o;
+}
+
+int send(uint32_t domain, int n, const std::string& path) {
+  auto p = make_fastdds_participant(one_side(domain, path, "probe_sender"));
+  const auto q = fastdds_detail::participant_qos(*p);
+  bool shm = false;
+  for (const auto& t : q.transport().user_transports)
+    shm |= std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(t) != nullptr;
+  std::printf("TRANSPORTS udp%s\n", shm ? "+shm" : "");
+  auto w = p->create_writer<msg::VehicleState>("probe/send", test::reliable_tl(n, "probe::send"));
+  if (!test::wait_until([&] { return w.status().matched_readers == 1; }, 30s)) {
+    std::printf("no reader\n");
+    return 1;
+  }
+  for (int i = 0; i < n; ++i) {
+    msg::VehicleState s{};
+    s.vehicle_id = 1;
+    s.header.step = static_cast<uint64_t>(i);
+    w.write(s);
+  }
+  test::wait_until([&] { return w.status().matched_readers == 0; }, 30s);
+  return 0;
+}
+
+int receive(uint32_t domain, int n, const std::string& path) {
+  auto p = make_fastdds_participant(one_side(domain, path, "probe_receiver"));
+  auto r = p->create_reader<msg::VehicleState>("probe/send", test::reliable_tl(n, "probe::send"));
+  int got = 0;
+  test::wait_until(
+      [&] {
+        got += static_cast<int>(r.take().size());
+        return got >= n;
+      },
+      30s);
   std::printf("received %d/%d\n", got, n);
   return got == n ? 0 : 1;
 }
@@ -177,6 +241,8 @@ int main(int argc, char** argv) {
     if (mode == "xml-control" && argc == 2) return xml_control();
     if (mode == "talk" && (argc == 4 || argc == 5))
       return talk(static_cast<uint32_t>(std::stoul(argv[2])), std::stoi(argv[3]), argc == 5 ? argv[4] : "");
+    if ((mode == "send" || mode == "receive") && argc == 5)
+      return (mode == "send" ? send : receive)(static_cast<uint32_t>(std::stoul(argv[2])), std::stoi(argv[3]), argv[4]);
     if (mode == "roster" && (argc == 5 || argc == 6))
       return roster(static_cast<uint32_t>(std::stoul(argv[2])), static_cast<uint32_t>(std::stoul(argv[3])),
                     static_cast<uint32_t>(std::stoul(argv[4])), !(argc == 6 && std::string(argv[5]) == "nomcast"));

@@ -1,6 +1,6 @@
 // Real publish/subscribe over the Fast DDS backend, for every topic of idl/topics.json: a writer
-// participant and a reader participant (pinned to loopback, intraprocess delivery off, so the
-// samples are serialised and go through UDP on lo), random samples plus one maximum-size sample,
+// participant and a reader participant (pinned to loopback, same-host paths off: no
+// intraprocess delivery, no shared memory, so the samples are serialised and go through UDP on lo), random samples plus one maximum-size sample,
 // all delivered bit-exact and in order. One ctest entry per topic.
 #include <gtest/gtest.h>
 
@@ -48,6 +48,7 @@ void pubsub(const TopicRow& row) {
   transport::ParticipantOptions opt;
   opt.vendor = transport::Vendor::FastDds;
   opt.domain_id = test::test_domain();
+  opt.network.same_host_shared_memory = false;  // the network path, serialised
   opt.name = "fastdds_pubsub_writer";
   auto pw = transport::make_fastdds_participant(opt);
   opt.name = "fastdds_pubsub_reader";

@@ -163,6 +163,9 @@ std::vector<HostSpec> parse_hosts(JsonReader net) {
     auto h = list.element(i);
     s.network.interface_address = s.interface_address;
     s.network.multicast_on_interface = multicast;
+    // Named hosts talk through their interfaces: no same-host shared memory, even between two
+    // of them on one machine (a test's namespace hosts share /dev/shm).
+    s.network.same_host_shared_memory = false;
     s.network.peers = {s.interface_address};
     for (std::size_t k = 0; k < s.peers.size(); ++k) {
       const std::string& p = s.peers[k];

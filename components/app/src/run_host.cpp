@@ -227,6 +227,15 @@ bool write_batching() {
   throw config::ConfigError(std::string("TANDEM_WRITE_BATCH='") + env + "' is not on or off");
 }
 
+/// Same-host shared memory (NetworkConfig::same_host_shared_memory) stays as the deployment
+/// says; TANDEM_SHARED_MEMORY=off turns it off (to measure it: tests/bench/bench_speed.py).
+bool shared_memory_allowed() {
+  const char* env = std::getenv("TANDEM_SHARED_MEMORY");
+  if (!env || std::string(env) == "on") return true;
+  if (std::string(env) == "off") return false;
+  throw config::ConfigError(std::string("TANDEM_SHARED_MEMORY='") + env + "' is not on or off");
+}
+
 /// Runs the plan: the participant, the handshake, the components, the reports. Returns the
 /// exit code of a run that was done; an aborted run leaves the process from here.
 int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& deploy, const RunArgs& a) {
@@ -247,6 +256,7 @@ int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& dep
   popts.domain_id = plan.domain_id;
   popts.name = "tandem-" + plan.process.name;
   if (plan.process.network) popts.network = *plan.process.network;
+  if (!shared_memory_allowed()) popts.network.same_host_shared_memory = false;
   if (a.secure_dir) popts.security = process_security(*a.secure_dir, deploy, deploy.process(plan.process.name), plan.vendor);
   popts.batch_writes = plan.mode == transport::RunMode::Lockstep && write_batching();
   auto participant = transport::make_participant(popts);

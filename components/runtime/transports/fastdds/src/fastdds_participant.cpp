@@ -7,8 +7,15 @@
 // used, stray configuration is removed from the environment; every participant has the builtin
 // transports off and one UDPv4 transport whitelisted to NetworkConfig::interface_address, with
 // unicast initial peers from NetworkConfig::peers and SPDP multicast on that interface only.
-// No shared-memory transport: see the design notes in transports/fastdds/README.md.
+// With NetworkConfig::same_host_shared_memory (and knob shared_memory), Fast DDS's SHM transport
+// sits beside it for user data between participants of this machine, and the process's own
+// endpoints are delivered in-process (knob intraprocess_delivery); SHM never leaves the machine.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -25,6 +32,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
@@ -73,6 +81,38 @@ void set_intraprocess_delivery(fastdds_gen::Intraprocess mode) {
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
 }
 
+// Fast DDS's shared memory in /dev/shm: per participant a segment "fastrtps_<uuid>" with a lock
+// file "fastrtps_<uuid>_el" that its owner holds flock()ed while it lives, and per listening port
+// "fastrtps_port<N>" with its own lock and mutex. A process that ends normally removes its files;
+// one that is killed leaves them. Fast DDS 2.9.1 reclaims a dead port itself when a participant
+// opens that port again (SharedMemGlobal::Port::is_zombie), but never a dead segment (each is up
+// to knob shm_segment_bytes of memory). So every process removes, once, the segments whose lock
+// no process holds (the test of Fast DDS's own `fastdds shm clean`, not packaged in Debian): a
+// live participant holds its lock, so its segment stays. Names hold a fresh UUID, so no other
+// process can be creating a removed name meanwhile.
+void remove_dead_shared_memory() {
+  namespace fs = std::filesystem;
+  const fs::path dir = "/dev/shm";
+  std::error_code ec;
+  std::vector<std::string> locks;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (n.rfind("fastrtps_", 0) == 0 && n.rfind("fastrtps_port", 0) != 0 && n.size() > 12 &&
+        n.compare(n.size() - 3, 3, "_el") == 0)
+      locks.push_back(n);
+  }
+  for (const std::string& lock : locks) {
+    const fs::path lock_path = dir / lock;
+    const int fd = ::open(lock_path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {  // no owner alive
+      fs::remove(dir / lock.substr(0, lock.size() - 3), ec);
+      fs::remove(lock_path, ec);
+    }
+    ::close(fd);
+  }
+}
+
 }  // namespace
 
 void init_fastdds_once() {
@@ -91,7 +131,7 @@ void init_fastdds_once() {
     // Fast DDS reads its XML lazily; with the environment cleaned this loads nothing and marks
     // the profiles as loaded, so no later call can pick a file up.
     factory->load_profiles();
-    set_intraprocess_delivery(kFastKnobs.intraprocess_delivery);
+    remove_dead_shared_memory();
     dds::Log::SetVerbosity(dds::Log::Error);
     // Fast DDS's default consumer prints its errors on stdout, where they would interleave with
     // what a tool prints for its caller (a probe's RESULT line split by a security error in
@@ -163,21 +203,35 @@ void pin_discovery(dds::DomainParticipantQos& pq, const ParticipantOptions& o) {
         udp_locator("239.255.0.1", pq.wire_protocol().port.getMulticastPort(o.domain_id)));
 }
 
-// User data and the one transport: UDPv4 whitelisted to the pinned interface.
+// Same-host shared memory for this participant: the participant's network allows it and the knob
+// has it on.
+bool uses_shared_memory(const NetworkConfig& net) { return net.same_host_shared_memory && kFastKnobs.shared_memory; }
+
+// User data: UDPv4 whitelisted to the pinned interface, and beside it, where allowed, SHM.
 void pin_transport(dds::DomainParticipantQos& pq, const NetworkConfig& net) {
-  // User data: unicast on the pinned interface only.
   pq.wire_protocol().default_unicast_locator_list.clear();
-  pq.wire_protocol().default_unicast_locator_list.push_back(udp_locator(net.interface_address, 0));
   pq.wire_protocol().default_multicast_locator_list.clear();
+  const bool shm = uses_shared_memory(net);
+  // User data: unicast on the pinned interface. With SHM the list stays empty, so that Fast DDS
+  // makes the default locator of each transport: the SHM one (its address holds this host's id,
+  // which only Fast DDS computes) and the UDPv4 one, which it expands to the whitelisted
+  // interface (UDPv4Transport::NormalizeLocator). Metatraffic stays on UDP (pin_discovery).
+  if (!shm) pq.wire_protocol().default_unicast_locator_list.push_back(udp_locator(net.interface_address, 0));
 
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {net.interface_address};
   udp->maxInitialPeersRange = kFastKnobs.initial_peer_participant_ids;
   udp->sendBufferSize = kFastKnobs.udp_send_buffer_bytes;
   udp->receiveBufferSize = kFastKnobs.udp_receive_buffer_bytes;
-  pq.transport().use_builtin_transports = false;  // no SHM, no unpinned default UDPv4
+  pq.transport().use_builtin_transports = false;  // no unpinned default UDPv4, no default SHM
   pq.transport().user_transports.clear();
   pq.transport().user_transports.push_back(udp);
+  if (shm) {
+    auto mem = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    mem->segment_size(kFastKnobs.shm_segment_bytes);
+    mem->port_queue_capacity(kFastKnobs.shm_port_queue_messages);
+    pq.transport().user_transports.push_back(mem);
+  }
 }
 
 // Compiled-in defaults, then everything that matters explicitly.
@@ -202,6 +256,12 @@ class FastParticipant final : public Participant {
       // run's own traffic). Library-wide, and read when endpoints match, so it is set before
       // the first secured participant exists; tandem's processes are all secured or not at all.
       set_intraprocess_delivery(kFastKnobs.secured_intraprocess_delivery);
+    } else {
+      // Same-host paths on: the process's own endpoints in-process too (knob
+      // intraprocess_delivery); off: everything through the transports. Library-wide like the
+      // above; a tandem process's participants all have the same network.
+      set_intraprocess_delivery(o.network.same_host_shared_memory ? kFastKnobs.intraprocess_delivery
+                                                                  : fastdds_gen::Intraprocess::Off);
     }
     const NetworkConfig& net = o.network;
     participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(o.domain_id, pq, nullptr,
