@@ -50,8 +50,8 @@ struct NetworkConfig {
   /// included); each backend configures its vendor to do so. False: unicast to `peers` alone.
   bool multicast_on_interface = true;
   /// Same-host shared memory: a backend whose vendor has a shared-memory path between the
-  /// processes of one machine (Fast DDS's SHM transport) may use it beside the pinned
-  /// interface; it never leaves the machine, so the pinning holds. A deployment that names
+  /// processes of one machine may use it beside the pinned interface (and deliver a
+  /// process's own samples in-process); it never leaves the machine, so the pinning holds. A deployment that names
   /// hosts turns it off, so that its processes talk through their interfaces (a test's
   /// namespaces share /dev/shm), as does TANDEM_SHARED_MEMORY=off (the benchmark's control).
   bool same_host_shared_memory = true;
