@@ -113,6 +113,10 @@ std::size_t FastReader::take_raw(const std::function<void(const RawSample&)>& si
     if (rc != ReturnCode_t::RETCODE_OK)
       throw TransportError("fastdds: topic '" + topic_ + "': take_next_sample failed: " + rc_name(rc));
     if (!info.valid_data) continue;
+    // On the wire (UDP and SHM) Fast DDS pads a payload with zeros to a multiple of 4 bytes;
+    // intraprocess delivery hands over the writer's payload as serialised, without that
+    // padding. Padded here, every path gives the same bytes (the options byte stays 0).
+    raw_buffer_.resize((raw_buffer_.size() + 3) & ~static_cast<std::size_t>(3), 0);
     RawSample r;
     r.data = raw_buffer_.data();
     r.size = raw_buffer_.size();
