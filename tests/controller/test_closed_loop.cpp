@@ -461,5 +461,40 @@ TEST(ClosedLoop, PendulumPayloadAndTheSwingFeedforward) {
   EXPECT_GT(late[2], 2.0 * early[2]);  // negative net damping below 0.356 1/s: the swing grows
 }
 
+TEST(ClosedLoop, SwingDampingOutweighsTask3sNegativeDamping) {
+  // The same pendulum payload with a swing damping of 0.2 1/s, below the k_x1 k_x2 = 0.356 1/s
+  // that task 3's position feedback takes away: without the swing-damping term the swing
+  // grows (the last case of the test above); with k_swing = 0.3 1/s and the scenarios' 60-sample
+  // mean the suspension points follow the swing, which then stays small while the payload stays
+  // tracked.
+  const FigureEightReference ref({}, RhoSchedule{0.5, 0.5, 190.0});
+  const double k_swing[2] = {0.0, 0.3};
+  double early[2] = {0, 0}, late[2] = {0, 0}, worst_err[2] = {0, 0};
+  for (int c = 0; c < 2; ++c) {
+    LoopConfig cfg = swing_config(PayloadModelKind::kPendulum);
+    cfg.params.swing_feedforward = false;
+    cfg.params.k_swing_1_s = k_swing[c];
+    cfg.params.swing_mean_samples = 60;
+    cfg.kin.pendulum_damping_1_s = 0.2;
+    cfg.duration_s = 90.0;
+    cfg.reference = [&](double t) { return ref.sample(t); };
+    run_closed_loop(cfg, [&](const LoopSample& s) {
+      const double a = std::abs(s.out.telemetry.alpha_rad);
+      if (s.t_s >= 20.0 && s.t_s < 30.0) early[c] = std::max(early[c], a);
+      if (s.t_s >= 80.0) late[c] = std::max(late[c], a);
+      if (s.t_s >= 80.0) worst_err[c] = std::max(worst_err[c], max_abs_xyz_error(s.out.telemetry));
+    });
+  }
+  note("pendulum_damping_0.2_no_swing_damping_alpha_20_30s_rad", early[0]);
+  note("pendulum_damping_0.2_no_swing_damping_alpha_80_90s_rad", late[0]);
+  note("pendulum_damping_0.2_k_swing_0.3_alpha_20_30s_rad", early[1]);
+  note("pendulum_damping_0.2_k_swing_0.3_alpha_80_90s_rad", late[1]);
+  note("pendulum_damping_0.2_k_swing_0.3_max_error_80_90s_m", worst_err[1]);
+  EXPECT_GT(late[0], 2.0 * early[0]);  // the swing grows without the term (to 0.24 rad)
+  EXPECT_LT(late[1], 0.01);            // and stays below 0.6 deg with it
+  EXPECT_LT(late[1], 0.1 * late[0]);
+  EXPECT_LT(worst_err[1], 0.05);
+}
+
 }  // namespace
 }  // namespace tandem::test

@@ -32,6 +32,7 @@ TEST(Params, Section6Defaults) {
   EXPECT_EQ(p.k_x2, 0.475);
   EXPECT_EQ(p.k_y2, 0.475);
   EXPECT_EQ(p.k_z2, 0.475);
+  EXPECT_EQ(p.k_swing_1_s, 0.0);  // the paper's task 3 has no swing-damping term
   EXPECT_EQ(p.k_gamma1_1, 0.01);
   EXPECT_EQ(p.k_gamma1_2, 0.2);
   EXPECT_EQ(p.force_window_samples, 60);
@@ -108,6 +109,8 @@ TEST(Params, BadValuesAreNamed) {
       {"task2_load_share", "force_window_samples", 0, "value 0 is outside [1, 1024]"},
       {"task2_load_share", "force_window_samples", 5000, "value 5000 is outside [1, 1024]"},
       {"numerics", "pinv_damping", -1.0, "value -1.0 is not >= 0.0"},
+      {"task3_xy", "k_swing_1_s", -0.3, "value -0.3 is not >= 0.0"},
+      {"task3_xy", "swing_mean_samples", 0, "value 0 is outside [1, 1048576]"},
       {"combination", "mode", "priority", "'priority' is not one of: nested, strict_augmented"},
       {"combination", "swing_feedforward", 1, "expected true or false"},
       {"task2_distance", "d_max_m", 2.0, "must be greater than task2_distance.d_min_m"},

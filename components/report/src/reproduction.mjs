@@ -114,7 +114,7 @@ export function reproductionRows(m, campaign, kinematic = null) {
     row("time to recover after the wind is removed (this report's own measure)", "an oscillation, then recovery (Fig. 8)",
       we.recovery_s === null ? "not recovered" : `back within ${f(we.recovery_limit_m, 3)} m (1.5 x calm RMS, at least 0.1 m) for 5 s after ${f(we.recovery_s, 1)} s; peak ${f(we.peak_after_removal_m, 3)} m`,
       "<= 15 s", we.recovery_s !== null && we.recovery_s <= 15,
-      we.recovery_s === null ? "the error stays above 1.5 x the calm RMS" : we.recovery_s > 15 ? `recovered, but only after ${f(we.recovery_s, 1)} s: the payload's pendulum swing left by the gust is barely damped (the scenario runs without the A_l swing feed-forward of eq. (5), which makes the figure-eight diverge, and task 3 acts on the position only); neither task 3's gain, nor the velocity integral, nor the disturbance observer's memory sets the time (docs/strong-wind.md)` : "");
+      we.recovery_s === null ? "the error stays above 1.5 x the calm RMS" : we.recovery_s > 15 ? `recovered, but only after ${f(we.recovery_s, 1)} s: the payload's pendulum swing left by the gust decays slowly; task 3's position feedback takes about k_x1 k_x2 of its damping away, which task 3's swing damping (controller.task3_xy.k_swing_1_s) gives back; neither the velocity integral nor the disturbance observer's memory sets the time (docs/strong-wind.md)` : "");
   }
 
   // Velocities (Fig. 10): summary.json fidelity.velocity_tracking_rms.

@@ -65,6 +65,7 @@ const DoubleField kDoubleFields[] = {
     TANDEM_DF("task3_xy", "k_x2", k_x2, kPositive),
     TANDEM_DF("task3_xy", "k_y1", k_y1, kPositive),
     TANDEM_DF("task3_xy", "k_y2", k_y2, kPositive),
+    TANDEM_DF("task3_xy", "k_swing_1_s", k_swing_1_s, kNonNegative),
     TANDEM_DF("task4_orientation", "k_gamma2_1", k_gamma2_1, kPositive),
     TANDEM_DF("task4_orientation", "k_gamma2_2", k_gamma2_2, kPositive),
     TANDEM_DF("task4_orientation", "k_psi1_1", k_psi1_1, kPositive),
@@ -86,6 +87,7 @@ const IntField kIntFields[] = {
     TANDEM_IF("task1_obstacles", "n", potential_n, 2, 16, true),
     TANDEM_IF("task1_obstacles", "max_obstacles", max_obstacles, 0, 1 << 20, false),
     TANDEM_IF("task2_load_share", "force_window_samples", force_window_samples, 1, kMaxForceWindowSamples, false),
+    TANDEM_IF("task3_xy", "swing_mean_samples", swing_mean_samples, 1, 1 << 20, false),
 };
 
 constexpr const char* kCombinationGroup = "combination";

@@ -74,6 +74,8 @@ void FormationController::reset() {
   gamma2_ref_held_ = 0.0;
   psi_ref_valid_ = {false, false};
   psi_ref_held_ = {0.0, 0.0};
+  swing_mean_valid_ = false;
+  swing_mean_m_.setZero();
   std::fill(active_flags_.begin(), active_flags_.end(), 0);
   last_obstacle_count_ = 0;
 }
@@ -199,19 +201,41 @@ void distance_task(const ControllerParams& P, const ControllerInput& in, const F
   tm.altitude_error_m = e_z;
 }
 
-/// Task 3: payload x-y (eq. 15-16).
+/// Task 3: payload x-y (eq. 15-16), plus the swing damping (zero with k_swing = 0).
 void xy_task(const ControllerParams& P, const ControllerInput& in, const PayloadModel& pm, const Vector3& A_l,
-             TaskSet& ts, ControllerTelemetry& tm) {
+             const Vector2& swing_damping, TaskSet& ts, ControllerTelemetry& tm) {
   const Vector3& xi_l = in.payload_p_world_m;
   const ReferenceSample& ref = in.reference;
   const double e_x = xi_l.x() - ref.p_m.x(), e_y = xi_l.y() - ref.p_m.y();
   ts.J3 = pm.J_l.topRows<2>();
   ts.u3 = Vector2(ref.v_m_s.x() - P.k_x1 * std::tanh(P.k_x2 * e_x) - A_l.x(),
-                  ref.v_m_s.y() - P.k_y1 * std::tanh(P.k_y2 * e_y) - A_l.y());
+                  ref.v_m_s.y() - P.k_y1 * std::tanh(P.k_y2 * e_y) - A_l.y()) +
+          swing_damping;
   tm.xy_error_m = {e_x, e_y};
 }
 
 }  // namespace
+
+Vector2 FormationController::swing_damping(const ControllerInput& in) {
+  // The payload hangs as a pendulum below the vehicles' midpoint m; its x-y offset r = xi_l - m
+  // swings about a mean set by the wind and the formation's accelerations. Task 3 feeds back
+  // the payload's position only: through the suspension points that adds about -k_x1 k_x2 of
+  // damping to the swing, which then decays at a few percent per period. Moving the
+  // suspension points with the swing's deviation from its mean, v += k_swing (r - r_mean),
+  // is the classic crane anti-sway law: with r - r_mean = y, the pendulum y'' + w^2 y = -a_m
+  // gets a_m = k_swing y' (plus the filter's lag), a damping term. The mean (a first-order
+  // filter of swing_mean_samples samples, about the swing's period / 4 at 60 Hz) keeps the
+  // steady deflection out of it, so a constant wind leaves no tracking bias.
+  const Vector3 m = 0.5 * (vehicle_position(in.q, 1) + vehicle_position(in.q, 2));
+  const Vector2 r = (in.payload_p_world_m - m).head<2>();
+  if (!swing_mean_valid_) {
+    swing_mean_m_ = r;
+    swing_mean_valid_ = true;
+  } else {
+    swing_mean_m_ += (r - swing_mean_m_) / static_cast<double>(params_.swing_mean_samples);
+  }
+  return params_.k_swing_1_s * (r - swing_mean_m_);
+}
 
 void FormationController::heading_task(const ControllerInput& in, const FormationVariables& fv, TaskSet& ts,
                                        ControllerTelemetry& tm, uint32_t& flags) {
@@ -341,7 +365,7 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
   obstacle_task(in, pm, A_l, ts, tm);
   if (tm.active_obstacles > 0) flags |= kFlagObstacleActive;
   distance_task(params_, in, fv, pm, A_l, f1c, f2c, ts, tm);
-  xy_task(params_, in, pm, A_l, ts, tm);
+  xy_task(params_, in, pm, A_l, swing_damping(in), ts, tm);
   heading_task(in, fv, ts, tm, flags);
   out.v_c = combine_tasks(ts, tm, flags);
 
@@ -383,6 +407,9 @@ void FormationController::serialize_state(std::span<double> out) const {
     out[k++] = psi_ref_valid_[static_cast<std::size_t>(i)] ? 1.0 : 0.0;
     out[k++] = psi_ref_held_[static_cast<std::size_t>(i)];
   }
+  out[k++] = swing_mean_valid_ ? 1.0 : 0.0;
+  out[k++] = swing_mean_m_.x();
+  out[k++] = swing_mean_m_.y();
 }
 
 std::vector<double> FormationController::state_vector() const {

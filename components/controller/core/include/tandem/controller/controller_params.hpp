@@ -61,6 +61,14 @@ struct ControllerParams {
   // task 3: payload x-y
   double k_x1 = 0.75, k_x2 = 0.475;
   double k_y1 = 0.75, k_y2 = 0.475;
+  // task 3: swing damping (the project's, not in eq. 16; 0 = the paper's task 3). The payload
+  // velocity task 3 commands gets k_swing (r - r_mean), r = the payload's x-y offset from the
+  // vehicles' midpoint and r_mean its running mean over about swing_mean_samples samples, so
+  // the suspension points follow the pendulum's swing about its (wind-deflected) mean. Why:
+  // task 3's position feedback alone takes about k_x1 k_x2 = 0.36 1/s of damping away from the
+  // swing (tests/controller/test_closed_loop.cpp, docs/strong-wind.md "Gust recovery").
+  double k_swing_1_s = 0.0;      // [1/s]
+  int swing_mean_samples = 60;   // [samples] the mean's time constant (1 s at 60 Hz)
 
   // task 4: formation orientation and headings, eq. (17) with erratum 3
   double k_gamma2_1 = 0.5;  // [rad/s]

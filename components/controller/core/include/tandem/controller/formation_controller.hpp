@@ -12,13 +12,13 @@
 //   1. obstacle avoidance, V (eq. 6-9):       v1 = J1^+ (-k_V V - A_V)
 //   2. [d; gamma1; z_l] at one level (eq. 13): dead band eq. (11), gamma1 rate from the force
 //      imbalance (erratum 5), payload altitude
-//   3. payload x-y (eq. 16)
+//   3. payload x-y (eq. 16), plus the project's swing damping (ControllerParams::k_swing_1_s)
 //   4. gamma2 and the headings (eq. 17, errata 3 and 4), every angle error wrapped
 // Combination: eq. (18) by default, or the strict-priority variant with augmented Jacobians.
 //
 // State (all of it serialisable for a digest): the sample counter, the two 60-sample force
-// windows, and the last defined orientation references (held while the reference velocity is
-// zero). tick() allocates nothing; obstacle flags live in a buffer sized at construction.
+// windows, the last defined orientation references (held while the reference velocity is
+// zero), and the running mean of the payload's swing offset (task 3's swing damping). tick() allocates nothing; obstacle flags live in a buffer sized at construction.
 // Same inputs in the same order -> bit-identical outputs.
 #pragma once
 #include <array>
@@ -149,8 +149,8 @@ class FormationController {
   /// Digest of the internal state: its length, and the values in a fixed layout:
   /// [sample, window count, f1 window (oldest..newest, force_window_samples values, unfilled =
   /// 0), f2 window (same), formation ref held?, gamma2* held, vehicle 1 ref held?, psi1* held,
-  /// vehicle 2 ref held?, psi2* held].
-  std::size_t state_size() const { return 2 + 2 * static_cast<std::size_t>(window_) + 6; }
+  /// vehicle 2 ref held?, psi2* held, swing mean held?, swing mean x, y].
+  std::size_t state_size() const { return 2 + 2 * static_cast<std::size_t>(window_) + 9; }
   /// Writes state_size() doubles; throws std::invalid_argument if `out` is shorter.
   void serialize_state(std::span<double> out) const;
   std::vector<double> state_vector() const;
@@ -172,6 +172,8 @@ class FormationController {
   void heading_task(const ControllerInput& in, const FormationVariables& fv, TaskSet& ts, ControllerTelemetry& tm,
                     uint32_t& flags);
   Vector8 combine_tasks(TaskSet& ts, ControllerTelemetry& tm, uint32_t& flags) const;
+  /// Task 3's swing-damping velocity k_swing (r - r_mean); updates the running mean.
+  Vector2 swing_damping(const ControllerInput& in);
 
   ControllerParams params_;
   GeometryLimits limits_;
@@ -189,6 +191,8 @@ class FormationController {
   double gamma2_ref_held_ = 0.0;
   std::array<bool, 2> psi_ref_valid_{false, false};
   std::array<double, 2> psi_ref_held_{0.0, 0.0};
+  bool swing_mean_valid_ = false;
+  Vector2 swing_mean_m_ = Vector2::Zero();  // running mean of the payload's x-y offset from the midpoint
 
   // per-tick buffer, sized once
   std::vector<uint8_t> active_flags_;
