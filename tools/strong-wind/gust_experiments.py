@@ -7,14 +7,19 @@ report's recovery measure (run_figures.py recovery) per run.
                                                 [--runs-dir /tmp/strong-wind] [--only NAME,...]
 
 Variants (scenario files written to RUNS_DIR/scenarios/, the repository's files untouched):
-  shipped        the scenario as shipped
+  shipped        the scenario as shipped (task 3's swing damping k_swing_1_s = 0.3 1/s)
+  no-swing-damping  controller: k_swing_1_s = 0 (the paper's task 3, eq. 16)
   no-authority   adaptation: authority_bound off (Section 8.3's clamps as printed)
   kvi0           adaptation: no horizontal velocity integral (nothing can wind up)
   dob-slow       adaptation: disturbance observer filter 3 s instead of 0.3 s (10x the memory)
   dob-off        adaptation: no disturbance observer
   task3-x2       controller: task 3 gains k_x1 = k_y1 = 1.5 (twice the paper's 0.75)
+  task3-half     controller: k_x1 = k_y1 = 0.375 (half the paper's), no swing damping
   swing-ff       controller: the A_l swing feed-forward of eq. (5) on (the scenario has it off)
   kinematic      ideal vehicles (deploy/kinematic-single-process.json): perfect velocity tracking
+  kinematic-no-swing-damping  the same, k_swing_1_s = 0
+  kinematic-kg1-x5  the same, k_swing_1_s = 0 and k_gamma1_1 = 0.05 (five times the paper's: the
+                 load-share task's height split unwinds five times faster)
 """
 import argparse
 import copy
@@ -65,9 +70,16 @@ def main():
         "kvi0": (with_gains(lambda g: g["velocity"].update(Kvi_1_s2=0.0)), None),
         "dob-slow": (with_gains(lambda g: g["disturbance_observer"].update(filter_time_constant_s=3.0)), None),
         "dob-off": (with_gains(lambda g: g["disturbance_observer"].update(enabled=False)), None),
+        "no-swing-damping": (lambda s: s["controller"]["task3_xy"].update(k_swing_1_s=0.0), None),
         "task3-x2": (lambda s: s["controller"]["task3_xy"].update(k_x1=1.5, k_y1=1.5), None),
+        "task3-half": (lambda s: s["controller"]["task3_xy"].update(k_x1=0.375, k_y1=0.375, k_swing_1_s=0.0), None),
         "swing-ff": (lambda s: s["controller"]["combination"].update(swing_feedforward=True), None),
         "kinematic": (lambda s: None, os.path.join(REPO, "deploy/kinematic-single-process.json")),
+        "kinematic-no-swing-damping": (lambda s: s["controller"]["task3_xy"].update(k_swing_1_s=0.0),
+                                       os.path.join(REPO, "deploy/kinematic-single-process.json")),
+        "kinematic-kg1-x5": (lambda s: (s["controller"]["task3_xy"].update(k_swing_1_s=0.0),
+                                        s["controller"]["task2_load_share"].update(k_gamma1_1=0.05)),
+                             os.path.join(REPO, "deploy/kinematic-single-process.json")),
     }
     only = [x for x in a.only.split(",") if x]
     for name, (edit, deploy) in variants.items():
@@ -85,8 +97,9 @@ def main():
         rows = run_figures.load(os.path.join(a.runs_dir, name))
         calm, limit, rec, peak = run_figures.recovery(rows)
         track = run_figures.rms([run_figures.err_norm(r) for r in rows if r["t_s"] >= 20.0])
+        _, decay, _, _ = run_figures.swing(rows)
         print(f"| {name} | {'not recovered' if rec is None else f'{rec:.1f} s'} | {limit:.3f} | {calm:.3f} | "
-              f"{peak:.2f} | {track:.3f} |", flush=True)
+              f"{peak:.2f} | {decay:.3f} | {track:.3f} |", flush=True)
 
 
 if __name__ == "__main__":

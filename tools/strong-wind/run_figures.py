@@ -8,6 +8,11 @@
   tracking RUN_DIR...   commanded against achieved velocity per vehicle (RMS of the difference and
                         the largest |error| in x, y), the tracking RMS after 20 s, and the share of
                         samples with |err| > 2 m.
+  swing RUN_DIR...      the payload's swing after the gust: the half-peaks of the swing angle alpha
+                        (less its 4 s moving mean) from 123 s to 165 s, the envelope's decay rate
+                        (a least-squares fit of log |alpha| over the half-peaks after the first),
+                        the period, and gamma1 at 120, 130, 140 and 150 s (the load-share task's
+                        height split, which eq. (4) assumes to be 0).
 """
 import csv
 import math
@@ -47,6 +52,31 @@ def recovery(rows, t0=37.5, t1=120.0, settle=20.0):
     return calm, limit, rec, peak
 
 
+def swing(rows, t0=123.0, t1=165.0, mean_s=4.0):
+    sel = [r for r in rows if t0 <= r["t_s"] <= t1]
+    a = [r["alpha_rad"] for r in sel]
+    t = [r["t_s"] for r in sel]
+    half = int(round(mean_s * 60 / 2))
+    hp = []
+    for i in range(len(a)):
+        w = a[max(0, i - half):i + half]
+        hp.append(a[i] - sum(w) / len(w))
+    peaks = [(t[i], abs(hp[i])) for i in range(1, len(a) - 1)
+             if abs(hp[i]) >= abs(hp[i - 1]) and abs(hp[i]) > abs(hp[i + 1]) and abs(hp[i]) > math.radians(0.2)]
+    fit = peaks[1:12]
+    rate = period = float("nan")
+    if len(fit) >= 3:
+        xs, ys = [p[0] for p in fit], [math.log(p[1]) for p in fit]
+        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+        rate = -sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+        period = 2 * (fit[-1][0] - fit[0][0]) / (len(fit) - 1)
+    g1 = {}
+    for tt in (120.0, 130.0, 140.0, 150.0):
+        r = min(rows, key=lambda r: abs(r["t_s"] - tt))
+        g1[tt] = math.degrees(r["gamma1_rad"])
+    return peaks, rate, period, g1
+
+
 def main():
     what, dirs = sys.argv[1], sys.argv[2:]
     for d in dirs:
@@ -65,6 +95,11 @@ def main():
                     out.append(f"  v{v} {ax}: cmd-actual RMS {rms(e):.3f}, max |.| {max(abs(x) for x in e):.2f} m/s, "
                                f"cmd RMS {rms([r[f'v{v}_cmd_{ax}_m_s'] for r in after]):.2f} m/s")
             print("\n".join(out))
+        elif what == "swing":
+            peaks, rate, period, g1 = swing(rows)
+            print(f"{d}: swing envelope decay {rate:.3f} 1/s, period {period:.2f} s; |alpha| half-peaks [deg] " +
+                  " ".join(f"{t:.1f}:{math.degrees(v):.2f}" for t, v in peaks[:14]) +
+                  "; gamma1 [deg] " + " ".join(f"{t:.0f} s {v:.1f}" for t, v in g1.items()))
         else:
             sys.exit(f"unknown figure {what}")
 
