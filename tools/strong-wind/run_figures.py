@@ -13,6 +13,8 @@
                         (a least-squares fit of log |alpha| over the half-peaks after the first),
                         the period, and gamma1 at 120, 130, 140 and 150 s (the load-share task's
                         height split, which eq. (4) assumes to be 0).
+  samples RUN_DIR T0 T1 DT  one row per DT seconds from T0 to T1: the payload error (task 3's x, y),
+                        alpha, and both vehicles' commanded and actual x-y velocities.
 """
 import csv
 import math
@@ -77,8 +79,25 @@ def swing(rows, t0=123.0, t1=165.0, mean_s=4.0):
     return peaks, rate, period, g1
 
 
+def samples(rows, t0, t1, dt):
+    out, nxt = [], t0
+    for r in rows:
+        if r["t_s"] + 1e-9 >= nxt and r["t_s"] <= t1:
+            nxt += dt
+            out.append(f"| {r['t_s']:.1f} | {r['err_x_m']:.2f}, {r['err_y_m']:.2f} | {math.degrees(r['alpha_rad']):.1f} | "
+                       f"{r['v1_cmd_vx_m_s']:.2f}, {r['v1_cmd_vy_m_s']:.2f} | {r['v1_vx_m_s']:.2f}, {r['v1_vy_m_s']:.2f} | "
+                       f"{r['v2_cmd_vx_m_s']:.2f}, {r['v2_cmd_vy_m_s']:.2f} | {r['v2_vx_m_s']:.2f}, {r['v2_vy_m_s']:.2f} |")
+    return out
+
+
 def main():
     what, dirs = sys.argv[1], sys.argv[2:]
+    if what == "samples":
+        rows = load(dirs[0])
+        print("| t [s] | err x, y [m] | alpha [deg] | v1 cmd x, y [m/s] | v1 x, y [m/s] | v2 cmd x, y [m/s] | v2 x, y [m/s] |")
+        print("|---:|---|---:|---|---|---|---|")
+        print("\n".join(samples(rows, float(dirs[1]), float(dirs[2]), float(dirs[3]))))
+        return
     for d in dirs:
         rows = load(d)
         after = [r for r in rows if r["t_s"] >= 20.0]
