@@ -69,8 +69,10 @@ if(TARGET tandem)
   include(cmake/TandemInstall.cmake)
 endif()
 
-if(TANDEM_FUZZ)
-  add_subdirectory(tests/fuzz)
-elseif(TANDEM_BUILD_TESTS)
+# A fuzz build with tests on also builds the test suite with its sanitizers (tests/fuzz is one
+# of the test directories; in a fuzz build it configures the fuzz targets).
+if(TANDEM_BUILD_TESTS)
   add_subdirectory(tests)
+elseif(TANDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

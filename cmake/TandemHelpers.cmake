@@ -18,9 +18,18 @@ function(tandem_add_gtest name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  # Sanitizer builds run the same tests many times slower (tests/stress/sanitize.sh sets it).
+  if(TANDEM_TEST_TIMEOUT_FACTOR)
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${TANDEM_TEST_TIMEOUT_FACTOR}")
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}"
     ENVIRONMENT "TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  # The binaries of the core and component tiers: the target tests_core_components builds them
+  # (tests/CMakeLists.txt), for runs of those tiers alone (tests/stress/sanitize.sh).
+  if("core" IN_LIST T_LABELS OR "components" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY TANDEM_TIER_BINARIES ${name})
+  endif()
 endfunction()
 
 # tandem_add_benchmark(NAME SOURCES... LIBS ...): a Google Benchmark binary (not run by ctest).

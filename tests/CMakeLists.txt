@@ -26,3 +26,10 @@ foreach(dir IN LISTS tandem_test_dirs)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Everything `ctest -L 'core|components'` runs (tandem_add_gtest and tests/recorder list it).
+get_property(tier_binaries GLOBAL PROPERTY TANDEM_TIER_BINARIES)
+add_custom_target(tests_core_components)
+if(tier_binaries)
+  add_dependencies(tests_core_components ${tier_binaries})
+endif()

@@ -29,17 +29,13 @@ done
 targets=(scenario deployment campaign qos_xml topics track_file track_fusion mcap xcdr1 pki)
 [ -n "$only" ] && read -r -a targets <<<"$only"
 
-launcher=()
-if command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-fi
 t0=$(date +%s)
-# -O1 with debug lines and assertions kept (no NDEBUG); no DDS vendor: no target needs one.
+# shellcheck source=build_args.sh
+. "$here/build_args.sh"
 mkdir -p "$build"
-cmake -S "$src" -B "$build" -DTANDEM_FUZZ=ON -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
-    -DTANDEM_WITH_FASTDDS=OFF -DTANDEM_WITH_CYCLONEDDS=OFF -DTANDEM_BUILD_TESTS=OFF -DTANDEM_BUILD_BENCHMARKS=OFF \
-    "${launcher[@]}" >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
+# The tests are configured too (not built here): tests/stress/sanitize.sh address --fuzz-build
+# builds and runs the core and component tiers in this directory.
+cmake -S "$src" -B "$build" "${fuzz_cmake_args[@]}" >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
 build_targets=(fuzz_seeds)
 for t in "${targets[@]}"; do build_targets+=("fuzz_$t"); done
 cmake --build "$build" -j"$jobs" --target "${build_targets[@]}" >"$build/build.log" 2>&1 || { tail -50 "$build/build.log"; exit 1; }

@@ -47,6 +47,7 @@ endif()
 # encoded by the neutral XCDR1 encoder decoded equal by the npm decoder (each compression).
 add_executable(mcap_golden_writer golden_writer.cpp)
 target_link_libraries(mcap_golden_writer PRIVATE tandem_recorder_core tandem_transport_api nlohmann_json::nlohmann_json)
+set_property(GLOBAL APPEND PROPERTY TANDEM_TIER_BINARIES mcap_golden_writer)  # recorder.golden_write: core
 if(TANDEM_NODE)
   add_test(NAME recorder.golden_write COMMAND mcap_golden_writer ${CMAKE_CURRENT_BINARY_DIR}/golden)
   set_tests_properties(recorder.golden_write PROPERTIES FIXTURES_SETUP mcap_golden LABELS "recorder;core")
