@@ -82,7 +82,7 @@ echo "sanitize ($flags): build $((t1 - t0)) s"
 cd "$build"
 if ((${#ctest_args[@]} == 0)); then
   # Every ctest entry of the binaries built: their gtest suites.
-  suites=$(for b in $bins; do f=$(find "$build/tests" -type f -name "$b" -perm -u+x | head -1); "$f" --gtest_list_tests | sed -n 's/^\([A-Za-z0-9_/]*\)\..*/\1/p'; done | sort -u | paste -sd'|')
+  suites=$(for b in $bins; do f=$(find "$build" -type f -name "$b" -perm -u+x | head -1); "$f" --gtest_list_tests | sed -n 's/^\([A-Za-z0-9_/]*\)\..*/\1/p'; done | sort -u | paste -sd'|')
   ctest_args=(-R "^($suites)\\.")
 fi
 # Every report also goes to a file of reports/ (<tool>.<pid>), so that one made in a child

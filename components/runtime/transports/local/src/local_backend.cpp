@@ -443,7 +443,7 @@ class LocalWriter final : public ErasedWriter {
 
  private:
   // A copy of `sample` in a pooled object no one else holds (bus lock held: readers release
-  // their references under it, or in take() after it, which only lowers a count).
+  // their references under it, also in take(), so their reads happen before this reuse).
   std::shared_ptr<const void> copy_of(const void* sample) {
     auto& pool = e_.pool;
     for (std::size_t i = 0; i < pool.size(); ++i) {
@@ -477,10 +477,10 @@ class LocalReader final : public ErasedReader {
     // Move the samples out under the lock, hand them to the sink outside it (the sink may
     // write to another topic of this bus).
     std::vector<std::shared_ptr<const void>>& taken = taken_;  // reused: no allocation per take
-    taken.clear();
     Bus& bus = Bus::instance();
     {
       std::lock_guard<std::mutex> lock(bus.mutex);
+      taken.clear();  // what a sink that threw left here (released under the lock, as below)
       const bool lifespan = finite(e_.qos.lifespan_ns);
       const auto now = lifespan ? Clock::now() : Clock::time_point{};
       while (!e_.order.empty() && taken.size() < max_samples) {
@@ -495,7 +495,13 @@ class LocalReader final : public ErasedReader {
     if (!taken.empty()) bus.room_cv.notify_all();
     for (const auto& p : taken) sink(p.get());
     const std::size_t n = taken.size();
-    taken.clear();  // the references go now, so the writer's pool can reuse the samples
+    if (n > 0) {
+      // The references go under the bus lock, so that the sink's reads of the samples happen
+      // before the writer's pool reuses them: the writer sees a free object through
+      // use_count(), a relaxed load that orders nothing (TSan reported the race).
+      std::lock_guard<std::mutex> lock(bus.mutex);
+      taken.clear();
+    }
     return n;
   }
 
