@@ -41,7 +41,7 @@ add_custom_command(
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 add_executable(ros2_fastdds_peer ros2_fastdds_peer.cpp ${r2_fdds_sources})
-target_include_directories(ros2_fastdds_peer PRIVATE ${r2_gen}/fastddsgen)
+target_include_directories(ros2_fastdds_peer PRIVATE ${r2_gen}/fastddsgen ${PROJECT_SOURCE_DIR}/tests/external)  # fastdds_loopback_qos.hpp
 target_link_libraries(ros2_fastdds_peer PRIVATE fastrtps fastcdr)
 
 find_package(CycloneDDS 0.10 REQUIRED)

@@ -26,8 +26,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 
 #include <chrono>
 #include <cstdio>
@@ -41,10 +39,9 @@
 #include "ObstacleTrackSetPubSubTypes.h"
 #include "PayloadStatePubSubTypes.h"
 #include "VehicleStatePubSubTypes.h"
+#include "fastdds_loopback_qos.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
-using eprosima::fastrtps::rtps::IPLocator;
-using eprosima::fastrtps::rtps::Locator_t;
 
 namespace {
 
@@ -52,14 +49,6 @@ int64_t realtime_ns() {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
-
-Locator_t udp_locator(const char* address, uint32_t port) {
-  Locator_t l;
-  l.kind = LOCATOR_KIND_UDPv4;
-  IPLocator::setIPv4(l, address);
-  l.port = port;
-  return l;
 }
 
 bool parse_double(const char* s, double& out) {
@@ -84,24 +73,7 @@ class DiscoveryLog final : public fdds::DomainParticipantListener {
 };
 
 fdds::DomainParticipant* make_participant(uint32_t domain) {
-  fdds::DomainParticipantQos pq;
-  pq.name("ros2-fastdds-peer");
-  auto& builtin = pq.wire_protocol().builtin;
-  builtin.metatrafficUnicastLocatorList.clear();
-  builtin.metatrafficUnicastLocatorList.push_back(udp_locator("127.0.0.1", 0));
-  builtin.metatrafficMulticastLocatorList.clear();
-  builtin.metatrafficMulticastLocatorList.push_back(udp_locator("239.255.0.1", 0));
-  builtin.initialPeersList.clear();
-  builtin.initialPeersList.push_back(udp_locator("127.0.0.1", 0));
-  builtin.initialPeersList.push_back(udp_locator("239.255.0.1", pq.wire_protocol().port.getMulticastPort(domain)));
-  pq.wire_protocol().default_unicast_locator_list.clear();
-  pq.wire_protocol().default_unicast_locator_list.push_back(udp_locator("127.0.0.1", 0));
-  pq.wire_protocol().default_multicast_locator_list.clear();
-  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  udp->interfaceWhiteList = {"127.0.0.1"};
-  udp->maxInitialPeersRange = 32;
-  pq.transport().use_builtin_transports = false;
-  pq.transport().user_transports.push_back(udp);
+  fdds::DomainParticipantQos pq = tandem_test::loopback_participant_qos("ros2-fastdds-peer", domain);
   static DiscoveryLog log;
   return fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pq, &log, fdds::StatusMask::subscription_matched());
 }
