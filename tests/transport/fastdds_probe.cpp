@@ -113,6 +113,31 @@ int xml_control() {
   return env && cwd ? 0 : 1;
 }
 
+// Writes steps 0..n-1 of vehicle 1.
+template <class Writer>
+void write_steps(Writer& w, int n) {
+  for (int i = 0; i < n; ++i) {
+    msg::VehicleState s{};
+    s.vehicle_id = 1;
+    s.header.step = static_cast<uint64_t>(i);
+    w.write(s);
+  }
+}
+
+// Takes until n samples arrived or `limit` passed; prints the count; 0 when all n arrived.
+template <class Reader>
+int take_steps(Reader& r, int n, std::chrono::seconds limit) {
+  int got = 0;
+  test::wait_until(
+      [&] {
+        got += static_cast<int>(r.take().size());
+        return got >= n;
+      },
+      limit);
+  std::printf("received %d/%d\n", got, n);
+  return got == n ? 0 : 1;
+}
+
 int talk(uint32_t domain, int n, const std::string& iface) {
   ParticipantOptions o;
   o.vendor = Vendor::FastDds;
@@ -133,21 +158,8 @@ int talk(uint32_t domain, int n, const std::string& iface) {
     std::printf("no match\n");
     return 1;
   }
-  for (int i = 0; i < n; ++i) {
-    msg::VehicleState s{};
-    s.vehicle_id = 1;
-    s.header.step = static_cast<uint64_t>(i);
-    w.write(s);
-  }
-  int got = 0;
-  test::wait_until(
-      [&] {
-        got += static_cast<int>(r.take().size());
-        return got >= n;
-      },
-      15s);
-  std::printf("received %d/%d\n", got, n);
-  return got == n ? 0 : 1;
+  write_steps(w, n);
+  return take_steps(r, n, 15s);
 }
 
 ParticipantOptions one_side(uint32_t domain, const std::string& path, const char* name) {
@@ -172,12 +184,7 @@ int send(uint32_t domain, int n, const std::string& path) {
     std::printf("no reader\n");
     return 1;
   }
-  for (int i = 0; i < n; ++i) {
-    msg::VehicleState s{};
-    s.vehicle_id = 1;
-    s.header.step = static_cast<uint64_t>(i);
-    w.write(s);
-  }
+  write_steps(w, n);
   test::wait_until([&] { return w.status().matched_readers == 0; }, 30s);
   return 0;
 }
@@ -185,15 +192,7 @@ int send(uint32_t domain, int n, const std::string& path) {
 int receive(uint32_t domain, int n, const std::string& path) {
   auto p = make_fastdds_participant(one_side(domain, path, "probe_receiver"));
   auto r = p->create_reader<msg::VehicleState>("probe/send", test::reliable_tl(n, "probe::send"));
-  int got = 0;
-  test::wait_until(
-      [&] {
-        got += static_cast<int>(r.take().size());
-        return got >= n;
-      },
-      30s);
-  std::printf("received %d/%d\n", got, n);
-  return got == n ? 0 : 1;
+  return take_steps(r, n, 30s);
 }
 
 int roster(uint32_t domain, uint32_t id, uint32_t count, bool multicast) {
