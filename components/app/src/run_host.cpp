@@ -233,22 +233,16 @@ int finish_done_run(const RunPlan& plan, const Deployment& deploy, const runtime
   return print_end_reports(result, pfx) ? 2 : 0;
 }
 
-/// Lock-step runs batch each round of steps' writes where the vendor can (Cyclone);
-/// TANDEM_WRITE_BATCH=off turns it off (to measure it: tests/bench/bench_speed.py).
-bool write_batching() {
-  const char* env = std::getenv("TANDEM_WRITE_BATCH");
+/// An on/off switch of the environment, on when unset; anything else is an error naming it.
+/// TANDEM_WRITE_BATCH: lock-step runs batch each round of steps' writes where the vendor can
+/// (Cyclone). TANDEM_SHARED_MEMORY: same-host shared memory (NetworkConfig::
+/// same_host_shared_memory) stays as the deployment says. Off, each is measured against on by
+/// tests/bench/bench_speed.py.
+bool env_switch_on(const char* name) {
+  const char* env = std::getenv(name);
   if (!env || std::string(env) == "on") return true;
   if (std::string(env) == "off") return false;
-  throw config::ConfigError(std::string("TANDEM_WRITE_BATCH='") + env + "' is not on or off");
-}
-
-/// Same-host shared memory (NetworkConfig::same_host_shared_memory) stays as the deployment
-/// says; TANDEM_SHARED_MEMORY=off turns it off (to measure it: tests/bench/bench_speed.py).
-bool shared_memory_allowed() {
-  const char* env = std::getenv("TANDEM_SHARED_MEMORY");
-  if (!env || std::string(env) == "on") return true;
-  if (std::string(env) == "off") return false;
-  throw config::ConfigError(std::string("TANDEM_SHARED_MEMORY='") + env + "' is not on or off");
+  throw config::ConfigError(std::string(name) + "='" + env + "' is not on or off");
 }
 
 /// Runs the plan: the participant, the handshake, the components, the reports. Returns the
@@ -271,9 +265,9 @@ int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& dep
   popts.domain_id = plan.domain_id;
   popts.name = "tandem-" + plan.process.name;
   if (plan.process.network) popts.network = *plan.process.network;
-  if (!shared_memory_allowed()) popts.network.same_host_shared_memory = false;
+  if (!env_switch_on("TANDEM_SHARED_MEMORY")) popts.network.same_host_shared_memory = false;
   if (a.secure_dir) popts.security = process_security(*a.secure_dir, deploy, deploy.process(plan.process.name), plan.vendor);
-  popts.batch_writes = plan.mode == transport::RunMode::Lockstep && write_batching();
+  popts.batch_writes = plan.mode == transport::RunMode::Lockstep && env_switch_on("TANDEM_WRITE_BATCH");
   auto participant = transport::make_participant(popts);
 
   runtime::RunOptions ro;

@@ -72,19 +72,18 @@ std::size_t FastReader::take(const std::function<void(const void*)>& sink, std::
   std::lock_guard<std::mutex> lock(mutex_);
   std::size_t taken = 0;
   dds::SampleInfo info;
-  // Payloads that do not decode are dropped inside take_next_sample and counted here
-  // (raw_capture.hpp, RawCapture::deserialize).
-  int32_t undecodable = 0;
-  struct Arm {
-    int32_t* previous;
-    explicit Arm(int32_t* slot) : previous(decode_failure_slot()) { decode_failure_slot() = slot; }
-    ~Arm() { decode_failure_slot() = previous; }
-  } arm(&undecodable);
-  struct Count {
+  // Payloads that do not decode are dropped inside take_next_sample and counted into this
+  // reader's rejections (raw_capture.hpp, RawCapture::deserialize), also when a sink throws.
+  struct CountDecodeFailures {
     std::atomic<int32_t>& total;
-    int32_t& n;
-    ~Count() { total += n; }
-  } count{rejected_by_backend_, undecodable};
+    int32_t n = 0;
+    int32_t* previous = decode_failure_slot();
+    explicit CountDecodeFailures(std::atomic<int32_t>& t) : total(t) { decode_failure_slot() = &n; }
+    ~CountDecodeFailures() {
+      decode_failure_slot() = previous;
+      total += n;
+    }
+  } count_decode_failures(rejected_by_backend_);
   while (taken < max_samples) {
     const ReturnCode_t rc = entity_->take_next_sample(fast_sample_, &info);
     if (rc == ReturnCode_t::RETCODE_NO_DATA) break;
