@@ -29,7 +29,7 @@ run=(--scenario "$SRC/scenarios/figure-eight.json" --deploy "$SRC/deploy/ros2-br
      --no-progress)
 "$TANDEM" run "${run[@]}" --process bridge >"$WORK/bridge.txt" 2>&1 &
 PIDS+=($!); bridge=$!
-wait_for_line "$WORK/fastdds.err" "discovered participant tandem-bridge" 30 || { cat "$WORK/bridge.txt"; fail "the Fast DDS peer never discovered the bridge"; }
+wait_for_line "$WORK/fastdds.err" "discovered participant tandem-bridge" 30  # fails the test naming the line
 sleep 3  # three of Fast DDS's 1 s SEDP heartbeats: endpoint discovery repaired where its first exchange raced
 echo "simulation starts $(date +%s.%N)" >&2
 "$TANDEM" run "${run[@]}" --process sim >"$WORK/run.txt" 2>&1 || { cat "$WORK/run.txt"; fail "the run failed"; }

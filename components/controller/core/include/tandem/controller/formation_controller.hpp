@@ -18,7 +18,8 @@
 //
 // State (all of it serialisable for a digest): the sample counter, the two 60-sample force
 // windows, the last defined orientation references (held while the reference velocity is
-// zero), and the running mean of the payload's swing offset (task 3's swing damping). tick() allocates nothing; obstacle flags live in a buffer sized at construction.
+// zero), and the running mean of the payload's swing offset (task 3's swing damping). tick()
+// allocates nothing; obstacle flags live in a buffer sized at construction.
 // Same inputs in the same order -> bit-identical outputs.
 #pragma once
 #include <array>
