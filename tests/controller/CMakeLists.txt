@@ -19,7 +19,7 @@ tandem_add_gtest(test_controller_core
 target_compile_definitions(test_controller_core PRIVATE TANDEM_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 
 tandem_add_gtest(test_controller_closed_loop
-  SOURCES test_closed_loop.cpp
+  SOURCES test_closed_loop.cpp test_strong_wind.cpp
   LIBS tandem_controller_core tandem_kinematic_core
   LABELS core
   TIMEOUT 120)

@@ -4,7 +4,12 @@
 // notes, "Rates"); time is t = k_j * 1 ms, from integers. Between samples the vehicles hold
 // the command exactly (KinematicFormation::step over k_{j+1} - k_j ms).
 #pragma once
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <functional>
 #include <numbers>
 #include <vector>
@@ -59,6 +64,17 @@ inline ControllerInput measured_input(const KinematicFormation& plant, const Pay
   in.obstacles = obstacles;
   in.reference = reference;
   return in;
+}
+
+/// Prints a measured figure and records it as a test property (for the report).
+inline void note(const std::string& key, double value) {
+  ::testing::Test::RecordProperty(key, std::to_string(value));
+  std::printf("  [measured] %s = %.6g\n", key.c_str(), value);
+}
+
+/// The largest of the payload's x, y and z tracking errors in one tick's telemetry.
+inline double max_abs_xyz_error(const ControllerTelemetry& tm) {
+  return std::max({std::abs(tm.xy_error_m[0]), std::abs(tm.xy_error_m[1]), std::abs(tm.altitude_error_m)});
 }
 
 struct LoopSample {

@@ -14,11 +14,6 @@ using controller::FigureEightReference;
 using controller::RhoSchedule;
 using controller::TaskSet;
 
-void note(const std::string& key, double value) {
-  ::testing::Test::RecordProperty(key, std::to_string(value));
-  std::printf("  [measured] %s = %.6g\n", key.c_str(), value);
-}
-
 ReferenceSample straight(double t, const Vector3& p0, const Vector3& v) {
   ReferenceSample r;
   r.p_m = p0 + t * v;
@@ -28,10 +23,6 @@ ReferenceSample straight(double t, const Vector3& p0, const Vector3& v) {
 }
 
 Vector3 centre_of(const LoopSample& s) { return (s.q.segment<3>(0) + s.q.segment<3>(4) + s.payload.p_world_m) / 3.0; }
-
-double max_abs_xyz_error(const ControllerTelemetry& tm) {
-  return std::max({std::abs(tm.xy_error_m[0]), std::abs(tm.xy_error_m[1]), std::abs(tm.altitude_error_m)});
-}
 
 TEST(ClosedLoop, FigureEightTrackedWithinOneCentimetre) {
   // Section 6 start (payload on the ground under slack cables), no obstacles, rho = 1/2.

@@ -112,7 +112,7 @@ TEST(Determinism, ForceWindowIsTheMeanOfTheLastSixtySamples) {
     EXPECT_EQ(bool(out.telemetry.flags & kFlagForceWindowFilling), k < 59) << k;
     // The digest carries the window, oldest first.
     const auto st = ctrl.state_vector();
-    ASSERT_EQ(st.size(), 2u + 2u * 60u + 9u);
+    ASSERT_EQ(st.size(), 2u + 2u * 60u + 14u);
     EXPECT_EQ(st[0], static_cast<double>(k + 1));
     EXPECT_EQ(st[1], static_cast<double>(n));
     EXPECT_EQ(st[2 + n - 1], f1s.back());

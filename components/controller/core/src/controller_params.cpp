@@ -72,6 +72,8 @@ const DoubleField kDoubleFields[] = {
     TANDEM_DF("task4_orientation", "k_psi1_2", k_psi1_2, kPositive),
     TANDEM_DF("task4_orientation", "k_psi2_1", k_psi2_1, kPositive),
     TANDEM_DF("task4_orientation", "k_psi2_2", k_psi2_2, kPositive),
+    TANDEM_DF("task4_wind", "deflection_on_rad", wind_deflection_on_rad, kNonNegative),
+    TANDEM_DF("task4_wind", "deflection_off_rad", wind_deflection_off_rad, kNonNegative),
     TANDEM_DF("numerics", "pinv_abs_tolerance", pinv.abs_tolerance, kNonNegative),
     TANDEM_DF("numerics", "pinv_rel_tolerance", pinv.rel_tolerance, kNonNegative),
     TANDEM_DF("numerics", "pinv_damping", pinv.damping, kNonNegative),
@@ -88,6 +90,7 @@ const IntField kIntFields[] = {
     TANDEM_IF("task1_obstacles", "max_obstacles", max_obstacles, 0, 1 << 20, false),
     TANDEM_IF("task2_load_share", "force_window_samples", force_window_samples, 1, kMaxForceWindowSamples, false),
     TANDEM_IF("task3_xy", "swing_mean_samples", swing_mean_samples, 1, 1 << 20, false),
+    TANDEM_IF("task4_wind", "mean_samples", wind_mean_samples, 1, 1 << 20, false),
 };
 
 constexpr const char* kCombinationGroup = "combination";
@@ -145,6 +148,13 @@ ControllerParams read_params(JsonReader& root) {
     p.swing_feedforward = g.boolean(kFeedforwardKey);
   }
   // Consistency of the values read.
+  if (p.wind_deflection_on_rad > 0.0) {
+    JsonReader& wind = r.group("task4_wind");
+    if (!(p.wind_deflection_on_rad < 1.5))
+      wind.fail_key("deflection_on_rad", "must be below 1.5 rad (a cable angle; 0 = off)");
+    if (!(p.wind_deflection_off_rad < p.wind_deflection_on_rad))
+      wind.fail_key("deflection_off_rad", "must be below task4_wind.deflection_on_rad");
+  }
   JsonReader& distance = r.group("task2_distance");
   if (!(p.d_min_m < p.d_max_m)) distance.fail_key("d_max_m", "must be greater than task2_distance.d_min_m");
   if (!(p.h_min_m < p.cable_length_m)) r.group("numerics").fail_key("h_min_m", "must be below geometry.cable_length_m");

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "tandem/controller/pseudo_inverse.hpp"
@@ -15,7 +16,7 @@ constexpr const char* kFlagNames[kControllerFlagCount] = {
     "vehicles_coincident", "distance_small",      "stretch_limit",         "vertical_stack",
     "reference_heading_held", "vehicle_heading_held", "swing_undefined", "obstacle_gradient_zero",
     "task2_rank_deficient", "task3_rank_deficient", "task4_rank_deficient", "force_window_filling",
-    "obstacle_active",
+    "obstacle_active",     "wind_across",
 };
 
 void require_finite(double v, const char* field) {
@@ -76,6 +77,9 @@ void FormationController::reset() {
   psi_ref_held_ = {0.0, 0.0};
   swing_mean_valid_ = false;
   swing_mean_m_.setZero();
+  wind_mean_valid_ = false;
+  wind_mean_n_.setZero();
+  wind_side_ = 0.0;
   std::fill(active_flags_.begin(), active_flags_.end(), 0);
   last_obstacle_count_ = 0;
 }
@@ -237,14 +241,73 @@ Vector2 FormationController::swing_damping(const ControllerInput& in) {
   return params_.k_swing_1_s * (r - swing_mean_m_);
 }
 
-void FormationController::heading_task(const ControllerInput& in, const FormationVariables& fv, TaskSet& ts,
-                                       ControllerTelemetry& tm, uint32_t& flags) {
+bool FormationController::wind_across(const ControllerInput& in, const FormationVariables& fv,
+                                      ControllerTelemetry& tm) {
+  // The vehicles hold the cables and the payload against their weight and the wind's drag. The
+  // measured hook forces along the cables, R = f1 c1 + f2 c2 (c_i the unit vector from the
+  // payload to vehicle i, the cable taken as straight), are that load's reaction: its
+  // horizontal part is the drag (the weight has none), pointing upwind, and its angle from the
+  // vertical, atan2(|R_xy|, R_z), is the cable angle drag / weight sets, whatever the
+  // formation's orientation (both cables loaded or the downwind one slack). The running mean
+  // over wind_mean_samples (5 s) averages the swing and the force noise out. The latch engages
+  // above deflection_on_rad while the payload hangs (more than l/4 below the vehicles'
+  // midpoint: not resting on the ground) and releases below deflection_off_rad; at engagement
+  // it picks the across direction nearest the measured gamma2 and keeps that side, so the
+  // formation turns by at most 90 deg and never flips while the latch holds.
+  const Vector3& xi_l = in.payload_p_world_m;
+  Vector3 R = Vector3::Zero();
+  for (int i = 1; i <= 2; ++i) {
+    const Vector3 c = vehicle_position(in.q, i) - xi_l;
+    const double n = c.norm();
+    if (n > params_.coincident_m) R += (i == 1 ? in.f1_n : in.f2_n) * (c / n);
+  }
+  if (!wind_mean_valid_) {
+    wind_mean_n_ = R;
+    wind_mean_valid_ = true;
+  } else {
+    wind_mean_n_ += (R - wind_mean_n_) / static_cast<double>(params_.wind_mean_samples);
+  }
+  const double deflection = std::atan2(wind_mean_n_.head<2>().norm(), wind_mean_n_.z());
+  const double direction = std::atan2(-wind_mean_n_.y(), -wind_mean_n_.x());  // downwind
+  tm.wind_deflection_rad = deflection;
+  tm.wind_direction_rad = direction;
+  if (params_.wind_deflection_on_rad > 0.0) {
+    const Vector3 m = 0.5 * (vehicle_position(in.q, 1) + vehicle_position(in.q, 2));
+    const bool hanging = m.z() - xi_l.z() > 0.25 * params_.cable_length_m;
+    if (wind_side_ == 0.0 && hanging && deflection > params_.wind_deflection_on_rad) {
+      const double plus = wrap_angle(direction + 0.5 * std::numbers::pi);
+      const double minus = wrap_angle(direction - 0.5 * std::numbers::pi);
+      wind_side_ = std::abs(wrap_angle(fv.gamma2_rad - plus)) <= std::abs(wrap_angle(fv.gamma2_rad - minus)) ? 1.0
+                                                                                                             : -1.0;
+    } else if (wind_side_ != 0.0 && deflection < params_.wind_deflection_off_rad) {
+      wind_side_ = 0.0;
+    }
+  }
+  return wind_side_ != 0.0;
+}
+
+void FormationController::heading_task(const ControllerInput& in, const FormationVariables& fv, bool across_wind,
+                                       TaskSet& ts, ControllerTelemetry& tm, uint32_t& flags) {
   // Task 4: gamma2 and headings (eq. 17, errata 3, 4, 9).
   const ControllerParams& P = params_;
   const Vector8& q = in.q;
   const ReferenceSample& ref = in.reference;
-  const HeadingReference hr =
+  HeadingReference hr =
       heading_reference(ref.v_m_s, ref.a_m_s2, ref.j_m_s3, 0.25 * (P.d_min_m + P.d_max_m), P.v_ref_min_m_s);
+  if (across_wind) {
+    // Strong wind: the formation's axis across the wind (the side latched by wind_across) and
+    // both noses into it, held steady (rates 0) while the payload follows the path below.
+    flags |= kFlagWindAcross;
+    const double into_wind = wrap_angle(tm.wind_direction_rad + std::numbers::pi);
+    hr.formation_defined = true;
+    hr.gamma2_rad = wrap_angle(tm.wind_direction_rad + wind_side_ * 0.5 * std::numbers::pi);
+    hr.gamma2_rate_rad_s = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      hr.vehicle_defined[i] = true;
+      hr.psi_rad[i] = into_wind;
+      hr.psi_rate_rad_s[i] = 0.0;
+    }
+  }
   double gamma2_ref = 0.0, gamma2_ref_rate = 0.0;
   if (hr.formation_defined) {
     gamma2_ref = hr.gamma2_rad;
@@ -366,7 +429,7 @@ ControllerOutput FormationController::tick(const ControllerInput& in, TaskSet* t
   if (tm.active_obstacles > 0) flags |= kFlagObstacleActive;
   distance_task(params_, in, fv, pm, A_l, f1c, f2c, ts, tm);
   xy_task(params_, in, pm, A_l, swing_damping(in), ts, tm);
-  heading_task(in, fv, ts, tm, flags);
+  heading_task(in, fv, wind_across(in, fv, tm), ts, tm, flags);
   out.v_c = combine_tasks(ts, tm, flags);
 
   tm.f_filtered_n = {f1c, f2c};
@@ -410,6 +473,11 @@ void FormationController::serialize_state(std::span<double> out) const {
   out[k++] = swing_mean_valid_ ? 1.0 : 0.0;
   out[k++] = swing_mean_m_.x();
   out[k++] = swing_mean_m_.y();
+  out[k++] = wind_mean_valid_ ? 1.0 : 0.0;
+  out[k++] = wind_mean_n_.x();
+  out[k++] = wind_mean_n_.y();
+  out[k++] = wind_mean_n_.z();
+  out[k++] = wind_side_;
 }
 
 std::vector<double> FormationController::state_vector() const {

@@ -75,6 +75,19 @@ struct ControllerParams {
   double k_gamma2_2 = 0.75;  // [1/rad]
   double k_psi1_1 = 0.5, k_psi1_2 = 0.75;
   double k_psi2_1 = 0.5, k_psi2_2 = 0.75;
+  // task 4 in strong wind (the project's, not in eq. 17; wind_deflection_on_rad = 0 = the
+  // paper's task 4). The controller estimates the wind from what it already measures: the
+  // hook forces f1, f2 along the cables (payload to vehicle), R = f1 c1 + f2 c2, averaged over
+  // wind_mean_samples. R's angle from the vertical, atan2(|R_xy|, R_z), is the cable angle the
+  // drag makes against the weight; -R_xy points downwind. Above wind_deflection_on_rad (until
+  // it falls below wind_deflection_off_rad) gamma2* is set across the wind, on the side nearest
+  // the measured gamma2, and psi1*, psi2* into it. Why: with the formation's axis along the
+  // wind the upwind vehicle carries almost all of the drag and eq. (4) has no degree of
+  // freedom along the axis; across it the vehicles share the drag and the payload's
+  // deflection is eq. (4)'s alpha (docs/strong-wind.md).
+  double wind_deflection_on_rad = 0.0;   // [rad] 0 = off
+  double wind_deflection_off_rad = 0.0;  // [rad] release threshold, below deflection_on_rad
+  int wind_mean_samples = 300;           // [samples] the mean's time constant (5 s at 60 Hz)
 
   // combination
   Combination combination = Combination::kNested;

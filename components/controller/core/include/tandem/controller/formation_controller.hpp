@@ -13,12 +13,15 @@
 //   2. [d; gamma1; z_l] at one level (eq. 13): dead band eq. (11), gamma1 rate from the force
 //      imbalance (erratum 5), payload altitude
 //   3. payload x-y (eq. 16), plus the project's swing damping (ControllerParams::k_swing_1_s)
-//   4. gamma2 and the headings (eq. 17, errata 3 and 4), every angle error wrapped
+//   4. gamma2 and the headings (eq. 17, errata 3 and 4), every angle error wrapped; in strong
+//      wind (ControllerParams::wind_deflection_on_rad > 0) gamma2* across the estimated wind
+//      and psi_i* into it
 // Combination: eq. (18) by default, or the strict-priority variant with augmented Jacobians.
 //
 // State (all of it serialisable for a digest): the sample counter, the two 60-sample force
 // windows, the last defined orientation references (held while the reference velocity is
-// zero), and the running mean of the payload's swing offset (task 3's swing damping). tick()
+// zero), the running mean of the payload's swing offset (task 3's swing damping), and the
+// running mean of the hook forces' resultant with the strong-wind latch (task 4). tick()
 // allocates nothing; obstacle flags live in a buffer sized at construction.
 // Same inputs in the same order -> bit-identical outputs.
 #pragma once
@@ -70,8 +73,9 @@ enum ControllerFlag : uint32_t {
   kFlagTask4RankDeficient = 1u << 10,   // rank J4 < 3
   kFlagForceWindowFilling = 1u << 11,   // fewer than force_window_samples forces seen yet
   kFlagObstacleActive = 1u << 12,       // at least one obstacle has V_i >= varsigma
+  kFlagWindAcross = 1u << 13,           // strong wind: gamma2* across the wind, psi_i* into it
 };
-inline constexpr int kControllerFlagCount = 13;
+inline constexpr int kControllerFlagCount = 14;
 /// Name of one flag bit ("vehicles_coincident", ...), or "" for an unknown bit.
 const char* controller_flag_name(uint32_t bit);
 /// "a|b|c" for a flag mask, "" for 0.
@@ -96,6 +100,8 @@ struct ControllerTelemetry {
   std::array<double, 2> psi_error_rad{};    // wrap(psi_i - psi_i*)
   double gamma2_ref_rad = 0.0;              // gamma2* used (held when undefined)
   std::array<double, 2> psi_ref_rad{};      // psi_i* used
+  double wind_deflection_rad = 0.0;         // atan2(|R_xy|, R_z), R the hook forces' mean resultant
+  double wind_direction_rad = 0.0;          // atan2 of -R_xy: where the wind blows to
   // measured and derived quantities
   std::array<double, 2> f_filtered_n{};  // [N] sliding-window means of f1, f2
   double d_m = 0.0, gamma1_rad = 0.0, gamma2_rad = 0.0, alpha_rad = 0.0, alpha_rate_rad_s = 0.0, h_m = 0.0;
@@ -150,8 +156,9 @@ class FormationController {
   /// Digest of the internal state: its length, and the values in a fixed layout:
   /// [sample, window count, f1 window (oldest..newest, force_window_samples values, unfilled =
   /// 0), f2 window (same), formation ref held?, gamma2* held, vehicle 1 ref held?, psi1* held,
-  /// vehicle 2 ref held?, psi2* held, swing mean held?, swing mean x, y].
-  std::size_t state_size() const { return 2 + 2 * static_cast<std::size_t>(window_) + 9; }
+  /// vehicle 2 ref held?, psi2* held, swing mean held?, swing mean x, y, wind mean held?, wind
+  /// mean x, y, z (the hook forces' resultant), across-wind side (0 = off, +1 or -1)].
+  std::size_t state_size() const { return 2 + 2 * static_cast<std::size_t>(window_) + 14; }
   /// Writes state_size() doubles; throws std::invalid_argument if `out` is shorter.
   void serialize_state(std::span<double> out) const;
   std::vector<double> state_vector() const;
@@ -170,11 +177,14 @@ class FormationController {
   std::array<double, 2> filter_forces(const ControllerInput& in, uint32_t& flags);
   void obstacle_task(const ControllerInput& in, const PayloadModel& pm, const Vector3& A_l, TaskSet& ts,
                      ControllerTelemetry& tm);
-  void heading_task(const ControllerInput& in, const FormationVariables& fv, TaskSet& ts, ControllerTelemetry& tm,
-                    uint32_t& flags);
+  void heading_task(const ControllerInput& in, const FormationVariables& fv, bool across_wind, TaskSet& ts,
+                    ControllerTelemetry& tm, uint32_t& flags);
   Vector8 combine_tasks(TaskSet& ts, ControllerTelemetry& tm, uint32_t& flags) const;
   /// Task 3's swing-damping velocity k_swing (r - r_mean); updates the running mean.
   Vector2 swing_damping(const ControllerInput& in);
+  /// Task 4's wind estimate: updates the payload offset's running mean and the across-wind
+  /// latch, fills the telemetry's wind fields; true while the formation is held across.
+  bool wind_across(const ControllerInput& in, const FormationVariables& fv, ControllerTelemetry& tm);
 
   ControllerParams params_;
   GeometryLimits limits_;
@@ -194,6 +204,9 @@ class FormationController {
   std::array<double, 2> psi_ref_held_{0.0, 0.0};
   bool swing_mean_valid_ = false;
   Vector2 swing_mean_m_ = Vector2::Zero();  // running mean of the payload's x-y offset from the midpoint
+  bool wind_mean_valid_ = false;
+  Vector3 wind_mean_n_ = Vector3::Zero();   // running mean of the hook forces' resultant f1 c1 + f2 c2
+  double wind_side_ = 0.0;  // strong-wind latch: 0 = off, +1 / -1 = gamma2* at wind direction +- pi/2
 
   // per-tick buffer, sized once
   std::vector<uint8_t> active_flags_;
