@@ -142,7 +142,7 @@ export function reproductionRows(m, campaign, kinematic = null) {
         mass > 1.5 ? s.at === null || s.at >= 50 : s.at !== null && Math.abs(s.at - 40) <= 10,
         `${s.note}; above it: ${above.slice(0, 2).map((p) => `${f(p.measures.rms_m, 1)} m at ${f(p.parameters.wind_km_h, 0)} km/h`).join(", ") || "no run"} (campaign ${campaign.campaign}, docs/wind-sweep.md)` +
           (mass > 1.5 && s.at !== null && s.at < 50
-            ? "; the weight does not lessen the cable's drag on the upwind vehicle, and near 50 km/h with the formation along the wind that vehicle needs nearly all of the X-Cell's engine power and collective to hold station, beyond about 52 km/h more than it has (trim table, docs/strong-wind.md)"
+            ? "; the weight does not lessen the cable's drag on the upwind vehicle: near 50 km/h with the formation along the wind that vehicle needs 1967 of the X-Cell's 2000 W to hold station, and flying upwind at 1 m/s (54 km/h of airspeed) 2155 W. The controller turns the formation across a strong wind (task4_wind; 1570 W at 50 km/h), but at 50 km/h the take-off with the payload dragged and flung downwind, or a wind that arrives along the axis, leaves the upwind vehicle sinking against its climb commands before the formation is across (trim table and signals, docs/strong-wind.md)"
             : ""));
     }
   }
