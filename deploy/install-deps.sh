@@ -27,6 +27,9 @@ packages=(
 # tandem campaign --executor slurm and its test (tests/campaign/slurm_cluster.sh starts a
 # single-node cluster of its own: munged, slurmctld, slurmd; the clients sbatch, squeue, scancel).
 packages+=(slurmctld slurmd slurm-client munge)
+# Cyclone DDS's iceoryx shared memory: iox-roudi, the daemon tandem launch runs for it
+# (qos/vendor/cyclonedds.json; libddsc0debian already pulls the iceoryx libraries).
+packages+=(iceoryx)
 
 missing=()
 for p in "${packages[@]}"; do

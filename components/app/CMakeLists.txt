@@ -3,7 +3,7 @@
 find_package(CLI11 REQUIRED)
 
 add_library(tandem_app STATIC src/async_counts.cpp src/bounded_close.cpp src/builtin_components.cpp src/child_process.cpp src/data_dir.cpp
-  src/deployment.cpp src/launch_host.cpp src/run_host.cpp src/run_options.cpp src/run_plan.cpp src/security_plan.cpp
+  src/deployment.cpp src/launch_host.cpp src/roudi.cpp src/run_host.cpp src/run_options.cpp src/run_plan.cpp src/security_plan.cpp
   src/campaign_dir.cpp src/campaign_slurm.cpp)
 target_include_directories(tandem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(tandem_app PUBLIC tandem_components tandem_recorder_component tandem_transport tandem_security

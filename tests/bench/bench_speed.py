@@ -11,7 +11,8 @@ build/), then, --repeats times and interleaved (so a change of machine load hits
   - every placement of scenarios/figure-eight.json for --seconds simulated seconds (lock-step,
     so every row computes the same numbers; the final digests are printed to show it), and
     variants of Fast DDS without same-host shared memory and intraprocess delivery
-    (TANDEM_SHARED_MEMORY=off), variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
+    (TANDEM_SHARED_MEMORY=off), per component on Cyclone with iceoryx (TANDEM_ICEORYX=on) and
+    without shared memory, variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
     recorded (--record: the main job's configuration), and recorded with the recorder's
     writer inline (settings.write_queue_mib 0; a recorded run's digest includes the
     recorder's, so it differs from the unrecorded rows' and equals between the two);
@@ -59,6 +60,12 @@ PLACEMENTS = [
     ("one process, Fast DDS, no shared memory", "run", "single-process.json", "fastdds",
      {"env": {"TANDEM_SHARED_MEMORY": "off"}}),
     ("per component, Cyclone DDS", "launch", "per-component.json", "cyclonedds"),
+    # Cyclone's iceoryx shared memory, which qos/vendor/cyclonedds.json keeps off by default
+    # (TANDEM_ICEORYX=on: tandem launch runs iox-roudi), and everything on UDP for comparison.
+    ("per component, Cyclone DDS, iceoryx", "launch", "per-component.json", "cyclonedds",
+     {"env": {"TANDEM_ICEORYX": "on"}}),
+    ("per component, Cyclone DDS, no shared memory", "launch", "per-component.json", "cyclonedds",
+     {"env": {"TANDEM_SHARED_MEMORY": "off"}}),
     ("per component, Cyclone, no write batching", "launch", "per-component.json", "cyclonedds",
      {"env": {"TANDEM_WRITE_BATCH": "off"}}),
     # The main job's configuration (deploy/run-main.sh): per component, recorded.

@@ -69,6 +69,17 @@ endif()
 if(TANDEM_WITH_CYCLONEDDS)
   tandem_add_it(abort.kill_member_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/kill_member.sh cyclonedds)
   tandem_add_it(abort.launcher_cyclonedds TIMEOUT 120 COMMAND ${it_dir}/launch_abort.sh cyclonedds)
+  # Cyclone's iceoryx shared memory: its start-up losses in Debian's 0.10.2 against the vendor
+  # file's default, and the RouDi that tandem launch runs for it (started, supervised, cleaned up).
+  tandem_add_it(iceoryx.roudi_lifecycle TIMEOUT 180 LABELS transport COMMAND ${it_dir}/cyclone_iceoryx.sh roudi)
+  if(TARGET cyclonedds_probe)
+    tandem_add_it(iceoryx.startup_loss TIMEOUT 120 LABELS transport ENV PROBE=$<TARGET_FILE:cyclonedds_probe>
+                  COMMAND ${it_dir}/cyclone_iceoryx.sh startup)
+  endif()
+  set_tests_properties(iceoryx.roudi_lifecycle PROPERTIES SKIP_RETURN_CODE 77)
+  if(TEST iceoryx.startup_loss)
+    set_tests_properties(iceoryx.startup_loss PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
 endif()
 if(TANDEM_WITH_FASTDDS)
   tandem_add_it(abort.kill_member_fastdds TIMEOUT 120 COMMAND ${it_dir}/kill_member.sh fastdds)

@@ -12,7 +12,8 @@
 //       Publishes Progress{component_id = I} (transient-local) and prints "SEEN-ALL" once it has
 //       taken a Progress from each of the K ids 0..K-1; then stays until its stdin closes.
 //
-// net options: --interface ADDR (default 127.0.0.1), --no-peers, --unicast (no multicast).
+// net options: --interface ADDR (default 127.0.0.1), --no-peers, --unicast (no multicast),
+// --iceoryx (NetworkConfig::shared_memory_daemon: the caller runs iox-roudi).
 // The domain is tandem::test::test_domain() (TANDEM_TEST_DOMAIN from the parent).
 // Every wait is bounded (--timeout-ms, default 20000); a timeout prints FAIL and exits 2.
 #include <poll.h>
@@ -83,6 +84,8 @@ Args parse(int argc, char** argv) {
       a.net.peers.clear();
     else if (k == "--unicast")
       a.net.multicast_on_interface = false;
+    else if (k == "--iceoryx")
+      a.net.shared_memory_daemon = true;  // a RouDi runs: Cyclone's iceoryx path where Cyclone allows it
     else
       usage("unknown option " + k);
   }

@@ -1,10 +1,14 @@
 // `tandem launch`: executes the LaunchPlan: checks every process's configuration, starts one
 // `tandem run` per process of this host (their command lines from run_argv), supervises them,
-// and once all have ended merges their async counts and checks the recording.
+// and once all have ended merges their async counts and checks the recording. Where the run's
+// Cyclone processes share memory (shared_memory_daemon_wanted), it first starts iceoryx's RouDi
+// (or uses one that runs), supervises it beside them and stops it at the end.
 #include <signal.h>
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <optional>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -13,6 +17,7 @@
 #include "async_counts.hpp"
 #include "child_process.hpp"
 #include "deployment.hpp"
+#include "roudi.hpp"
 #include "run_host.hpp"
 #include "run_plan.hpp"
 #include "security_plan.hpp"
@@ -20,6 +25,7 @@
 #include "tandem/recorder/raw_recorder.hpp"
 #include "tandem/recorder/recorder_component.hpp"
 #include "tandem/transport/qos_loader.hpp"
+#include "tandem/transport/vendor.hpp"
 #include "tandem/transport/wall_clock.hpp"
 
 namespace tandem::app {
@@ -44,14 +50,23 @@ bool failed(int status) { return !(WIFEXITED(status) && WEXITSTATUS(status) == 0
 /// Waits until every child has ended. When one fails, the others detect the loss themselves
 /// (naming it) within `lease`; 1.5 s after that the rest are killed. SIGINT or SIGTERM to the
 /// launcher passes SIGTERM on, and kills what still runs 3 s later. Returns the first failure
-/// in words, empty when every child exited 0.
-std::string supervise(std::vector<Child>& children, std::chrono::nanoseconds lease) {
+/// in words, empty when every child exited 0. A RouDi of the run (`roudi`) that ends while
+/// children run fails the run at once: its processes cannot exchange samples without it.
+std::string supervise(std::vector<Child>& children, std::chrono::nanoseconds lease, RouDi* roudi) {
   std::string first_failure;
   std::optional<Clock::time_point> kill_at;
   for (;;) {
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
+    if (pid > 0 && roudi && pid == roudi->pid()) {
+      roudi->reaped(status);
+      if (first_failure.empty()) {
+        first_failure = "iox-roudi (the shared-memory daemon of the run) " + describe_exit(status);
+        for (auto& c : children)
+          if (c.running) kill(c.pid, SIGTERM);
+        kill_at = Clock::now() + std::chrono::seconds(3);
+      }
+    } else if (pid > 0) {
       for (auto& c : children) {
         if (c.pid != pid) continue;
         c.running = false;
@@ -119,6 +134,34 @@ bool check_recording(const LaunchPlan& plan, transport::RunMode mode) {
   return true;
 }
 
+/// Whether this launch runs its Cyclone processes with iceoryx: TANDEM_ICEORYX (on/off; unset:
+/// the vendor file's default), never with TANDEM_SHARED_MEMORY=off or DDS Security, and only
+/// when at least two processes of this host are of a vendor whose shared memory needs RouDi and
+/// may use same-host shared memory (a deployment that names no hosts).
+std::size_t shared_memory_daemon_processes(const RunArgs& a, const LaunchPlan& plan, const Deployment& deploy) {
+  if (!env_switch_on("TANDEM_SHARED_MEMORY") || a.secure_dir) return 0;
+  const char* env = std::getenv("TANDEM_ICEORYX");
+  std::size_t n = 0;
+  for (const auto& c : plan.children) {
+    const ProcessSpec& p = deploy.process(c.process);
+    const transport::Vendor v = resolve_vendor(p.vendor, a.dds, deploy.file + ": process " + p.name);
+    const transport::VendorCapabilities caps = transport::vendor_capabilities(v);
+    if (!caps.shared_memory_needs_roudi || (p.network && !p.network->same_host_shared_memory)) continue;
+    if (env ? !env_switch_on("TANDEM_ICEORYX") : !caps.shared_memory_daemon_default_on) continue;
+    ++n;
+  }
+  return n >= 2 ? n : 0;
+}
+
+std::string roudi_config(const RunArgs& a, const LaunchPlan& plan, const Deployment& deploy) {
+  for (const auto& c : plan.children) {
+    const ProcessSpec& p = deploy.process(c.process);
+    const auto caps = transport::vendor_capabilities(resolve_vendor(p.vendor, a.dds, deploy.file));
+    if (caps.roudi_config) return caps.roudi_config(plan.children.size());
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string describe_exit(int status) {
@@ -129,6 +172,13 @@ std::string describe_exit(int status) {
 
 int launch(const RunArgs& a, const std::string& self_exe) {
   std::vector<Child> children;
+  std::optional<RouDi> roudi;  // outlives the children: stopped after them, also on failure
+  const auto end_shared_memory = [&] {
+    if (!roudi) return;
+    std::vector<pid_t> pids;
+    for (const auto& c : children) pids.push_back(c.pid);
+    roudi->stop(pids);
+  };
   try {
     // Check everything before starting anything: a bad file must not leave half a run behind.
     const scenario::Scenario scenario = scenario::load_scenario(a.scenario_path, a.overrides, a.duration_s);
@@ -147,6 +197,16 @@ int launch(const RunArgs& a, const std::string& self_exe) {
     sa.sa_handler = on_stop_signal;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
+    // Shared memory between the Cyclone processes: RouDi first (found or started), and the
+    // children told so through the environment they inherit.
+    if (shared_memory_daemon_processes(a, plan, deploy) > 0) {
+      roudi.emplace(plan.run_dir, roudi_config(a, plan, deploy));
+      setenv("TANDEM_SHARED_MEMORY_DAEMON", "iceoryx", 1);
+      std::cerr << "launch: shared memory through iceoryx (" << (roudi->pid() > 0 ? "iox-roudi started, " : "")
+                << "RouDi at /tmp/roudi)\n";
+    } else {
+      unsetenv("TANDEM_SHARED_MEMORY_DAEMON");
+    }
     for (const auto& c : plan.children) {
       std::vector<std::string> argv = {self_exe, "run"};
       for (auto& arg : run_argv(c.args)) argv.push_back(std::move(arg));
@@ -157,7 +217,8 @@ int launch(const RunArgs& a, const std::string& self_exe) {
 
     const auto lease = std::chrono::nanoseconds(
         transport::default_topic_table().qos("tandem/progress", a.mode, qos_profiles).liveliness_lease_ns);
-    const std::string first_failure = supervise(children, lease);
+    const std::string first_failure = supervise(children, lease, roudi ? &*roudi : nullptr);
+    end_shared_memory();
     if (a.mode == transport::RunMode::Async) merge_async_counts(plan, deploy);
     if (!first_failure.empty()) {
       std::cerr << "launch: " << first_failure << "\n";
@@ -171,6 +232,7 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       if (c.running) kill(c.pid, SIGKILL);
     for (auto& c : children)
       if (c.running) waitpid(c.pid, nullptr, 0);
+    end_shared_memory();
     std::cerr << "launch: error: " << e.what() << "\n";
     return 1;
   }

@@ -233,17 +233,6 @@ int finish_done_run(const RunPlan& plan, const Deployment& deploy, const runtime
   return print_end_reports(result, pfx) ? 2 : 0;
 }
 
-/// An on/off switch of the environment, on when unset; anything else is an error naming it.
-/// TANDEM_WRITE_BATCH: lock-step runs batch each round of steps' writes where the vendor can
-/// (Cyclone). TANDEM_SHARED_MEMORY: same-host shared memory (NetworkConfig::
-/// same_host_shared_memory) stays as the deployment says. Off, each is measured against on by
-/// tests/bench/bench_speed.py.
-bool env_switch_on(const char* name) {
-  const char* env = std::getenv(name);
-  if (!env || std::string(env) == "on") return true;
-  if (std::string(env) == "off") return false;
-  throw config::ConfigError(std::string(name) + "='" + env + "' is not on or off");
-}
 
 /// Runs the plan: the participant, the handshake, the components, the reports. Returns the
 /// exit code of a run that was done; an aborted run leaves the process from here.
@@ -266,6 +255,10 @@ int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& dep
   popts.name = "tandem-" + plan.process.name;
   if (plan.process.network) popts.network = *plan.process.network;
   if (!env_switch_on("TANDEM_SHARED_MEMORY")) popts.network.same_host_shared_memory = false;
+  // tandem launch runs a RouDi for its children (launch_host.cpp); a process may share memory
+  // through it where its vendor and the deployment allow (NetworkConfig::shared_memory_daemon).
+  if (const char* d = std::getenv("TANDEM_SHARED_MEMORY_DAEMON"); d && std::string(d) == "iceoryx")
+    popts.network.shared_memory_daemon = true;
   if (a.secure_dir) popts.security = process_security(*a.secure_dir, deploy, deploy.process(plan.process.name), plan.vendor);
   popts.batch_writes = plan.mode == transport::RunMode::Lockstep && env_switch_on("TANDEM_WRITE_BATCH");
   auto participant = transport::make_participant(popts);
@@ -322,6 +315,18 @@ int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& dep
 }
 
 }  // namespace
+
+// An on/off switch of the environment, on when unset; anything else is an error naming it.
+// TANDEM_WRITE_BATCH: lock-step runs batch each round of steps' writes where the vendor can
+// (Cyclone). TANDEM_SHARED_MEMORY: same-host shared memory (NetworkConfig::
+// same_host_shared_memory) stays as the deployment says. Off, each is measured against on by
+// tests/bench/bench_speed.py.
+bool env_switch_on(const char* name) {
+  const char* env = std::getenv(name);
+  if (!env || std::string(env) == "on") return true;
+  if (std::string(env) == "off") return false;
+  throw config::ConfigError(std::string(name) + "='" + env + "' is not on or off");
+}
 
 void check_host_is_here(const Deployment& d, const std::string& host) {
   const HostSpec& h = d.host(host);

@@ -22,6 +22,10 @@ int run_here(const RunArgs& args);
 /// agree without talking to each other; without `host`, fresh from the wall clock.
 int launch(const RunArgs& args, const std::string& self_exe);
 
+/// An on/off switch of the environment, on when unset; anything else is an error naming it
+/// (TANDEM_WRITE_BATCH, TANDEM_SHARED_MEMORY, TANDEM_ICEORYX).
+bool env_switch_on(const char* name);
+
 /// "exited with code 3", "was killed by signal Killed": a child's waitpid status in words.
 std::string describe_exit(int status);
 

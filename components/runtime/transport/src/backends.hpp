@@ -19,6 +19,7 @@ VendorCapabilities fastdds_capabilities();
 std::unique_ptr<Participant> make_cyclonedds_participant(const ParticipantOptions& options);
 const char* cyclonedds_library_version();
 VendorCapabilities cyclonedds_capabilities();
+std::string cyclonedds_roudi_config(std::size_t processes);
 #endif
 
 }  // namespace tandem::transport

@@ -44,6 +44,42 @@ if(TANDEM_CYCLONE_VENDOR_XML MATCHES "\\)TCYC_XML")
   message(FATAL_ERROR "${cyc_vendor_xml} contains the raw-string delimiter )TCYC_XML")
 endif()
 set(TANDEM_CYCLONE_VENDOR_XML_REL "qos/vendor/cyclonedds.xml")
+# tandem's own Cyclone knobs (qos/vendor/cyclonedds.json), strict: every key present, no other.
+set(cyc_knobs_json ${PROJECT_SOURCE_DIR}/qos/vendor/cyclonedds.json)
+file(READ ${cyc_knobs_json} cyc_knobs)
+string(JSON cyc_knob_count ERROR_VARIABLE cyc_json_error LENGTH "${cyc_knobs}")
+if(cyc_json_error)
+  message(FATAL_ERROR "qos/vendor/cyclonedds.json: ${cyc_json_error}")
+endif()
+set(cyc_knob_keys _comment shared_memory shm_log_level)
+math(EXPR cyc_last "${cyc_knob_count} - 1")
+foreach(i RANGE ${cyc_last})
+  string(JSON key MEMBER "${cyc_knobs}" ${i})
+  if(NOT key IN_LIST cyc_knob_keys)
+    message(FATAL_ERROR "qos/vendor/cyclonedds.json: unknown key '${key}' (known: ${cyc_knob_keys})")
+  endif()
+endforeach()
+foreach(key shared_memory shm_log_level)
+  string(JSON value ERROR_VARIABLE cyc_json_error GET "${cyc_knobs}" ${key})
+  if(cyc_json_error)
+    message(FATAL_ERROR "qos/vendor/cyclonedds.json: missing key '${key}'")
+  endif()
+  set(cyc_knob_${key} "${value}")
+endforeach()
+if(NOT cyc_knob_shared_memory MATCHES "^(off|same_host)$")
+  message(FATAL_ERROR "qos/vendor/cyclonedds.json: shared_memory '${cyc_knob_shared_memory}' is not off or same_host")
+endif()
+if(NOT cyc_knob_shm_log_level MATCHES "^(off|fatal|error|warn|info|debug|verbose)$")
+  message(FATAL_ERROR "qos/vendor/cyclonedds.json: shm_log_level '${cyc_knob_shm_log_level}' is not one of off, fatal, "
+                      "error, warn, info, debug, verbose")
+endif()
+if(cyc_knob_shared_memory STREQUAL "same_host")
+  set(TANDEM_CYCLONE_SHM_DEFAULT_ON true)
+else()
+  set(TANDEM_CYCLONE_SHM_DEFAULT_ON false)
+endif()
+set(TANDEM_CYCLONE_SHM_LOG_LEVEL "${cyc_knob_shm_log_level}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${cyc_knobs_json})
 configure_file(src/cyclonedds_vendor_xml.hpp.in ${cyc_gen_dir}/cyclonedds_vendor_xml.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${cyc_vendor_xml})
 
@@ -52,6 +88,7 @@ add_library(tandem_transport_cyclonedds STATIC
   src/cyclonedds_domain.cpp
   src/cyclonedds_qos.cpp
   src/cyclonedds_security.cpp
+  src/cyclonedds_shm.cpp
   ${cyc_types_cpp}
   ${cyc_ros2_cpp})
 target_include_directories(tandem_transport_cyclonedds

@@ -3,6 +3,7 @@
 #include <map>
 #include <mutex>
 
+#include "cyclonedds_shm.hpp"
 #include "cyclonedds_vendor_xml.hpp"  // generated: kVendorXml, kVendorXmlPath
 
 namespace tandem::transport::cyclonedds {
@@ -44,6 +45,9 @@ const std::string& vendor_config_xml() {
         throw TransportError(std::string("cyclonedds: ") + kVendorXmlPath + " must not configure the network (found " +
                              forbidden + "); interfaces and peers come from NetworkConfig");
     }
+    if (s.find("<SharedMemory") != std::string::npos)
+      throw TransportError(std::string("cyclonedds: ") + kVendorXmlPath +
+                           " must not configure SharedMemory; qos/vendor/cyclonedds.json and the run decide it");
     return s;
   }();
   return xml;
@@ -75,23 +79,24 @@ std::string network_config_xml(const NetworkConfig& net) {
   return x;
 }
 
-std::string domain_config(const NetworkConfig& net, bool batch_writes) {
+std::string domain_config(const NetworkConfig& net, bool batch_writes, bool shared_memory, uint32_t domain_id) {
   std::string c = network_config_xml(net) + "," + vendor_config_xml();
+  if (shared_memory) c += "," + shared_memory_config_xml(domain_id);
   if (batch_writes)
     c += ",<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><Internal><WriteBatch>true</WriteBatch>"
          "</Internal></Domain></CycloneDDS>";
   return c;
 }
 
-DomainLease::DomainLease(uint32_t id, const NetworkConfig& net, bool batch_writes)
-    : id_(id), config_(domain_config(net, batch_writes)) {
+DomainLease::DomainLease(uint32_t id, const NetworkConfig& net, bool batch_writes, bool secured)
+    : id_(id), config_(domain_config(net, batch_writes, uses_shared_memory(net, secured), id)) {
   std::lock_guard<std::mutex> lock(table_mutex());
   auto it = table().find(id);
   if (it != table().end()) {
     if (it->second.config != config_)
       throw TransportError("cyclonedds: domain " + std::to_string(id) +
-                           " already exists in this process with a different network configuration or write "
-                           "batching; one process can hold only one configuration per Cyclone domain");
+                           " already exists in this process with a different network configuration, write "
+                           "batching or shared memory (iceoryx is off for secured participants); one process can hold only one configuration per Cyclone domain");
     ++it->second.refs;
     return;
   }

@@ -38,15 +38,18 @@ const std::string& vendor_config_xml();
 std::string network_config_xml(const NetworkConfig& net);
 
 /// network_config_xml(net) + "," + vendor_config_xml(): what dds_create_domain gets; with
-/// `batch_writes` also Internal/WriteBatch (a writer's samples wait for dds_write_flush).
-std::string domain_config(const NetworkConfig& net, bool batch_writes = false);
+/// `batch_writes` also Internal/WriteBatch (a writer's samples wait for dds_write_flush); with
+/// `shared_memory` also SharedMemory for domain `domain_id` (cyclonedds_shm.hpp).
+std::string domain_config(const NetworkConfig& net, bool batch_writes = false, bool shared_memory = false,
+                          uint32_t domain_id = 0);
 
 /// A reference to the process's Cyclone domain `id`, created on first use. WriteBatch is a
 /// domain setting in Cyclone 0.10 (no per-writer QoS), so every participant of a process on
-/// one domain batches, or none does: a second lease that differs is refused.
+/// one domain batches, or none does: a second lease that differs is refused. The same holds for
+/// iceoryx (uses_shared_memory(net, secured)).
 class DomainLease {
  public:
-  DomainLease(uint32_t id, const NetworkConfig& net, bool batch_writes = false);
+  DomainLease(uint32_t id, const NetworkConfig& net, bool batch_writes = false, bool secured = false);
   ~DomainLease();
   DomainLease(const DomainLease&) = delete;
   DomainLease& operator=(const DomainLease&) = delete;

@@ -18,6 +18,11 @@
 //   pending, and flush_writes() (the executor, once per round of steps; and the Notifier before
 //   every wait) calls dds_write_flush on the pending writers. Local readers get each sample at
 //   dds_write either way; only the packets to other processes are batched.
+// - iceoryx (cyclonedds_shm.hpp): with NetworkConfig::same_host_shared_memory and
+//   shared_memory_daemon, unsecured, the domain has SharedMemory on; Cyclone then sends the
+//   samples of the endpoints whose type and QoS allow it to same-host readers through iceoryx
+//   (woken by the iceoryx listener thread of the domain, which stores them in the reader's
+//   history and so runs the same data-available listener), all others over UDP.
 #include <atomic>
 #include <cstring>
 #include <vector>
@@ -362,7 +367,8 @@ class CycloneReader final : public ErasedReader {
 class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(const ParticipantOptions& options)
-      : options_(options), domain_(options.domain_id, options.network, options.batch_writes) {
+      : options_(options),
+        domain_(options.domain_id, options.network, options.batch_writes, options.security.has_value()) {
     if (options.batch_writes) notifier_.set_before_wait([this] { flushes_.flush_all(); });
     cyclonedds::QosPtr qos(dds_create_qos());
     dds_qset_entity_name(qos.get(), options.name.c_str());

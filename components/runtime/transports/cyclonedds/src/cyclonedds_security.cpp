@@ -3,6 +3,7 @@
 #include <string>
 
 #include "backends.hpp"
+#include "cyclonedds_vendor_xml.hpp"  // generated: kShmDefaultOn
 
 namespace tandem::transport {
 
@@ -13,6 +14,10 @@ namespace tandem::transport {
 VendorCapabilities cyclonedds_capabilities() {
   VendorCapabilities c;
   c.must_initiate_mixed_secure_handshakes = true;
+  // iceoryx (cyclonedds_shm.hpp): qos/vendor/cyclonedds.json says whether by default.
+  c.shared_memory_needs_roudi = true;
+  c.shared_memory_daemon_default_on = cyclonedds::kShmDefaultOn;
+  c.roudi_config = cyclonedds_roudi_config;
   return c;
 }
 

@@ -55,6 +55,11 @@ struct NetworkConfig {
   /// hosts turns it off, so that its processes talk through their interfaces (a test's
   /// namespaces share /dev/shm), as does TANDEM_SHARED_MEMORY=off (the benchmark's control).
   bool same_host_shared_memory = true;
+  /// A shared-memory daemon runs on this machine for the run (iceoryx's RouDi, which tandem
+  /// launch starts or finds): a backend whose shared memory needs one
+  /// (VendorCapabilities::shared_memory_needs_roudi) may use it, together with
+  /// same_host_shared_memory. A lone `tandem run` has none.
+  bool shared_memory_daemon = false;
 };
 
 struct ParticipantOptions {

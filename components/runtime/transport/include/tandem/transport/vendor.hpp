@@ -3,6 +3,7 @@
 // Implemented by the factory (transport.cpp); each backend defines its own capabilities
 // (components/runtime/transports/<vendor>/).
 #pragma once
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,6 +34,13 @@ struct VendorCapabilities {
   /// with the lower adjusted GUID initiate, so such a vendor's identities must sort into the
   /// lower half of that order (dds-runtime.md B.4.3). False: it works in either role.
   bool must_initiate_mixed_secure_handshakes = false;
+  /// Its shared memory between the processes of one machine needs iceoryx's RouDi daemon
+  /// (NetworkConfig::shared_memory_daemon); `shared_memory_daemon_default_on`: its vendor file
+  /// turns that shared memory on by default. `roudi_config`: RouDi's configuration (TOML) with
+  /// mempools for every topic type, sized for `processes` processes of one run.
+  bool shared_memory_needs_roudi = false;
+  bool shared_memory_daemon_default_on = false;
+  std::string (*roudi_config)(std::size_t processes) = nullptr;
 };
 
 /// The capabilities of `v`. Throws TransportError for a vendor not compiled into this binary.
