@@ -28,6 +28,9 @@ stop_my_roudi() {
   my_roudi=""
 }
 add_cleanup stop_my_roudi
+# iceoryx leaves a killed process's runtime socket in /tmp: the probes' go with the test.
+remove_probe_sockets() { for c in $(cat "$WORK/probe-pids" 2>/dev/null); do rm -f /tmp/iceoryx_rt_"$c"_*; done; }
+add_cleanup remove_probe_sockets
 start_my_roudi() {
   "$ROUDI" -m off -l warning >"$WORK/roudi.log" 2>&1 &
   my_roudi=$!
@@ -50,7 +53,11 @@ mesh_round() {  # mesh_round TAG [--iceoryx]: prints how many of the 3 processes
     [ $((ok + fails)) -ge 3 ] && break
     sleep 0.1
   done
-  for p in "${pids[@]}"; do pkill -P "$p" 2>/dev/null || true; kill "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do
+    for c in $(pgrep -P "$p" || true); do echo "$c" >>"$WORK/probe-pids"; done
+    pkill -P "$p" 2>/dev/null || true
+    kill "$p" 2>/dev/null || true
+  done
   wait "${pids[@]}" 2>/dev/null || true
   echo "$ok"
 }
@@ -94,6 +101,7 @@ launch_bg "$WORK/a"
 grep -q "iox-roudi started" "$WORK/a.log" || { cat "$WORK/a.log"; fail "the launcher did not start iox-roudi"; }
 grep -q "^\[\[segment.mempool\]\]" "$WORK/a/run/roudi.toml" || fail "no mempools in the run's RouDi config"
 r=$(roudi_of "$WORK/a"); [ -n "$r" ] || fail "no iox-roudi runs with the run's config"
+kids_a=$(pgrep -P "$launcher" -f -- " run " || true)
 kill -9 "$launcher"
 for _ in $(seq 1 100); do [ -z "$(roudi_of "$WORK/a")" ] && ! roudi_answers && [ -z "$(roudi_leftovers)" ] && break; sleep 0.1; done
 [ -z "$(roudi_of "$WORK/a")" ] || fail "iox-roudi outlived the killed launcher"
@@ -114,7 +122,8 @@ wait "$launcher" || rc=$?
 grep -q "iox-roudi (the shared-memory daemon of the run) was killed by signal" "$WORK/b.log" ||
   { cat "$WORK/b.log"; fail "the launcher does not name the killed RouDi"; }
 [ -z "$(roudi_leftovers)" ] || fail "left behind after RouDi was killed: $(roudi_leftovers)"
-for k in $kids; do
+# The runtime sockets of this run's processes, and of the first run's (its launcher was killed).
+for k in $kids $kids_a; do
   ! ls /tmp/iceoryx_rt_"$k"_* >/dev/null 2>&1 || fail "the runtime socket of process $k is left in /tmp"
 done
 echo "RouDi killed: the run failed naming it, nothing left"

@@ -3,15 +3,19 @@
 // and how participants of one process share a domain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "backends.hpp"
 #include "cyclonedds_domain.hpp"
+#include "cyclonedds_shm.hpp"
+#include "cyclonedds_types.hpp"
 #include "cyclonedds_test_util.hpp"
 #include "dds/dds.h"
 #include "tandem/msg/messages.hpp"
@@ -156,6 +160,37 @@ TEST(CycloneDomain, WriteBatchingIsADomainSettingAllParticipantsShare) {
   } catch (const TransportError& e) {
     EXPECT_NE(std::string(e.what()).find("write batching"), std::string::npos) << e.what();
   }
+}
+
+// iceoryx only with a RouDi for the run and same-host shared memory, never secured (checked on
+// the configuration text: a domain with SharedMemory on and no RouDi waits for one).
+TEST(CycloneDomain, SharedMemoryNeedsADaemonSameHostAndNoSecurity) {
+  NetworkConfig net;
+  EXPECT_FALSE(cyclonedds::uses_shared_memory(net, false));  // no RouDi: a lone tandem run
+  EXPECT_EQ(cyclonedds::domain_config(net).find("<SharedMemory"), std::string::npos);
+  net.shared_memory_daemon = true;
+  EXPECT_TRUE(cyclonedds::uses_shared_memory(net, false));
+  EXPECT_FALSE(cyclonedds::uses_shared_memory(net, true));  // secured: iceoryx has no protection
+  const std::string on = cyclonedds::domain_config(net, false, true, 42);
+  EXPECT_NE(on.find("<SharedMemory><Enable>true</Enable><Prefix>tandem_d42</Prefix>"), std::string::npos) << on;
+  net.same_host_shared_memory = false;  // a deployment that names hosts, TANDEM_SHARED_MEMORY=off
+  EXPECT_FALSE(cyclonedds::uses_shared_memory(net, false));
+  EXPECT_TRUE(has_line(traced_config(NetworkConfig{}, test::test_domain()), "Domain/SharedMemory/Enable/#text: false"));
+}
+
+// RouDi's mempools: ascending, within iceoryx's 32, every fixed-size type fits one with its headers.
+TEST(CycloneDomain, RouDiConfigHasAMempoolForEveryFixedSizeType) {
+  const std::string toml = cyclonedds::roudi_config_toml(8);
+  std::vector<std::size_t> sizes;
+  for (std::size_t at = toml.find("size = "); at != std::string::npos; at = toml.find("size = ", at + 1))
+    sizes.push_back(std::stoul(toml.substr(at + 7)));
+  ASSERT_FALSE(sizes.empty()) << toml;
+  EXPECT_LE(sizes.size(), 32u);
+  EXPECT_TRUE(std::is_sorted(sizes.begin(), sizes.end())) << toml;
+  for (const auto& t : cyclonedds::cyclone_types())
+    if (t.descriptor->m_flagset & DDS_TOPIC_FIXED_SIZE)
+      EXPECT_GE(sizes.back(), t.c_size + 96) << t.type_name;
+  EXPECT_EQ(sizes.back(), 4u * 1024 * 1024);
 }
 
 TEST(CycloneDomain, ADomainCreatedOutsideTheBackendIsRefused) {

@@ -7,7 +7,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -104,13 +107,15 @@ void RouDi::stop(const std::vector<pid_t>& run_processes) {
                                  std::string("/tmp/roudi.lock"), std::string("/tmp/iox-unique-roudi.lock")})
       if (f != "/dev/shm/") fs::remove(f, ec);
   }
-  // Each process's runtime socket: /tmp/iceoryx_rt_<pid>_<start time>[.lock] (Cyclone's name).
-  if (!run_processes.empty() && fs::exists("/tmp", ec)) {
-    for (const auto& e : fs::directory_iterator("/tmp", ec)) {
-      const std::string n = e.path().filename().string();
-      for (pid_t p : run_processes)
-        if (n.rfind("iceoryx_rt_" + std::to_string(p) + "_", 0) == 0) fs::remove(e.path(), ec);
-    }
+  // Each process's runtime socket: /tmp/iceoryx_rt_<pid>_<start time>[.lock] (Cyclone's name):
+  // this run's, and those of processes that no longer exist (a launcher killed with SIGKILL
+  // could not remove its processes' sockets; nobody else will).
+  for (const auto& e : fs::directory_iterator("/tmp", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("iceoryx_rt_", 0) != 0) continue;
+    const pid_t p = static_cast<pid_t>(std::atol(n.c_str() + std::strlen("iceoryx_rt_")));
+    const bool of_run = std::find(run_processes.begin(), run_processes.end(), p) != run_processes.end();
+    if (of_run || (p > 0 && kill(p, 0) != 0 && errno == ESRCH)) fs::remove(e.path(), ec);
   }
   pid_ = -1;
 }

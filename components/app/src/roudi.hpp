@@ -40,8 +40,9 @@ class RouDi {
   /// Ends the run's use of shared memory: stops the RouDi this object started (SIGTERM, SIGKILL
   /// after 5 s) and removes what it leaves when killed (/dev/shm/iceoryx_mgmt, the payload
   /// segment /dev/shm/<user>, /tmp/roudi, /tmp/roudi.lock, /tmp/iox-unique-roudi.lock), and the
-  /// runtime sockets of the run's processes (/tmp/iceoryx_rt_<pid>_*), which iceoryx leaves
-  /// behind when a process is killed. A RouDi found running is left running. Idempotent.
+  /// runtime sockets of the run's processes and of processes that have ended
+  /// (/tmp/iceoryx_rt_<pid>_*), which iceoryx leaves behind when a process is killed. A RouDi
+  /// found running is left running. Idempotent.
   void stop(const std::vector<pid_t>& run_processes);
 
  private:
