@@ -10,7 +10,8 @@
 #   roudi    tandem launch with TANDEM_ICEORYX=on starts iox-roudi with the run's config;
 #            the launcher killed with SIGKILL takes RouDi down and leaves no RouDi socket or
 #            segment; a RouDi killed during a run fails the run, naming it, and is cleaned up;
-#            a RouDi that already runs is used and left running.
+#            a RouDi that already runs is used and left running; TANDEM_SHARED_MEMORY=off
+#            starts none.
 # Needs iox-roudi (Debian package iceoryx) and no RouDi of someone else running (else: skipped, 77).
 source "$(dirname "$0")/lib.sh"
 case_name="$1"
@@ -139,3 +140,11 @@ kill -0 "$my_roudi" 2>/dev/null || fail "the launcher stopped a RouDi it did not
 roudi_answers || fail "the running RouDi no longer answers after the launch"
 stop_my_roudi
 echo "a running RouDi: used, left running"
+
+# 4. TANDEM_SHARED_MEMORY=off wins over TANDEM_ICEORYX=on: no RouDi, and the run completes on UDP.
+TANDEM_ICEORYX=on TANDEM_SHARED_MEMORY=off "$TANDEM" launch "$SRC/deploy/per-component.json" \
+  --scenario "$SRC/scenarios/figure-eight.json" --dds cyclonedds --domain "$DOMAIN" --duration-s 1 \
+  --runs-dir "$WORK/d" --name run --no-progress >"$WORK/d.log" 2>&1 || { cat "$WORK/d.log"; fail "the UDP run failed"; }
+! grep -q "shared memory through iceoryx" "$WORK/d.log" || fail "iceoryx in spite of TANDEM_SHARED_MEMORY=off"
+[ ! -e "$WORK/d/run/roudi.toml" ] && ! roudi_answers || fail "a RouDi was started in spite of TANDEM_SHARED_MEMORY=off"
+echo "TANDEM_SHARED_MEMORY=off: no RouDi, the run completed"
