@@ -75,6 +75,9 @@ if(TANDEM_WITH_CYCLONEDDS)
   if(TARGET cyclonedds_probe)
     tandem_add_it(iceoryx.startup_loss TIMEOUT 120 LABELS transport ENV PROBE=$<TARGET_FILE:cyclonedds_probe>
                   COMMAND ${it_dir}/cyclone_iceoryx.sh startup)
+    tandem_add_it(iceoryx.carries_samples TIMEOUT 120 LABELS transport ENV PROBE=$<TARGET_FILE:cyclonedds_probe>
+                  COMMAND ${it_dir}/cyclone_iceoryx.sh carries)
+    set_tests_properties(iceoryx.carries_samples PROPERTIES SKIP_RETURN_CODE 77)
   endif()
   set_tests_properties(iceoryx.roudi_lifecycle PROPERTIES SKIP_RETURN_CODE 77)
   if(TEST iceoryx.startup_loss)

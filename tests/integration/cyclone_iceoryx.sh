@@ -7,6 +7,8 @@
 #            0.10.2 loses start-up samples (a reader's iceoryx subscriber gets the writer's
 #            history before discovery knows the writer, and drops it; the writer counts the
 #            reader as served): then the vendor file must keep shared memory off by default.
+#   carries  once connected, samples between two processes go through iceoryx: lo of a network
+#            namespace of their own carries 8000 samples' packets over UDP, mostly discovery with it.
 #   roudi    tandem launch with TANDEM_ICEORYX=on starts iox-roudi with the run's config;
 #            the launcher killed with SIGKILL takes RouDi down and leaves no RouDi socket or
 #            segment; a RouDi killed during a run fails the run, naming it, and is cleaned up;
@@ -79,6 +81,49 @@ if [ "$case_name" = startup ]; then
   else
     echo "iceoryx lost no start-up sample in these rounds (shared_memory default: $default)"
   fi
+  exit 0
+fi
+
+if [ "$case_name" = carries ]; then
+  # A writer and a reader process in a network namespace of their own: 8000 volatile samples
+  # 0.25 ms apart, once over UDP and once with iceoryx; lo's transmitted packets meanwhile.
+  [ "$(id -u)" = 0 ] || { echo "needs root for a network namespace: skipped"; exit 77; }
+  ns="tandem-iox-$$"
+  ip netns add "$ns" || fail "ip netns add"
+  del_ns() { ip netns del "$ns" 2>/dev/null || true; }
+  add_cleanup del_ns
+  ip netns exec "$ns" ip link set lo up
+  lo_tx() { ip netns exec "$ns" cat /sys/class/net/lo/statistics/tx_packets; }
+  start_my_roudi
+  exchange() {  # exchange TAG [--iceoryx]: prints lo's packets during the exchange
+    local tag="$1" before after
+    shift
+    before=$(lo_tx)
+    (sleep 60 | ip netns exec "$ns" "$PROBE" stream-read --count 8000 --timeout-ms 20000 "$@" >"$WORK/$tag-r.txt" 2>&1) &
+    local rp=$!
+    (sleep 60 | ip netns exec "$ns" "$PROBE" stream-write --count 8000 --timeout-ms 20000 "$@" >"$WORK/$tag-w.txt" 2>&1) &
+    local wp=$!
+    PIDS+=($rp $wp)
+    for _ in $(seq 1 300); do
+      grep -q "^WROTE" "$WORK/$tag-w.txt" 2>/dev/null && grep -q "^GOT" "$WORK/$tag-r.txt" 2>/dev/null && break
+      grep -q "^FAIL" "$WORK/$tag-r.txt" "$WORK/$tag-w.txt" 2>/dev/null && break
+      sleep 0.1
+    done
+    after=$(lo_tx)
+    for p in $rp $wp; do
+      for c in $(pgrep -P "$p" || true); do echo "$c" >>"$WORK/probe-pids"; done
+      pkill -P "$p" 2>/dev/null || true
+    done
+    wait $rp $wp 2>/dev/null || true
+    grep "^GOT" "$WORK/$tag-r.txt" >&2 || { cat "$WORK/$tag-r.txt" "$WORK/$tag-w.txt" >&2; fail "$tag: the reader did not get its samples"; }
+    echo $((after - before))
+  }
+  udp=$(exchange udp)
+  shm=$(exchange shm --iceoryx)
+  stop_my_roudi
+  echo "8000 samples between two processes: lo tx +$udp packets over UDP, +$shm with iceoryx"
+  [ "$udp" -ge 8000 ] || fail "control: over UDP every sample is a datagram on lo, but lo sent only $udp"
+  [ $((shm * 3)) -lt "$udp" ] || fail "with iceoryx lo sent $shm packets against $udp over UDP: the samples did not go through iceoryx"
   exit 0
 fi
 

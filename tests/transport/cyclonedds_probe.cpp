@@ -11,6 +11,12 @@
 //   cyclonedds_probe mesh --id I --expect K [net options]
 //       Publishes Progress{component_id = I} (transient-local) and prints "SEEN-ALL" once it has
 //       taken a Progress from each of the K ids 0..K-1; then stays until its stdin closes.
+//   cyclonedds_probe stream-write --count N [net options]
+//       Writes N Progress samples (volatile, KEEP_LAST 1: a path iceoryx takes) 0.25 ms apart,
+//       from when a reader matches; prints "WROTE N"; then stays until its stdin closes.
+//   cyclonedds_probe stream-read --count N [net options]
+//       Takes until it holds all N, or at least N/2 (start-up losses allowed) and none came for
+//       500 ms; prints "GOT k".
 //
 // net options: --interface ADDR (default 127.0.0.1), --no-peers, --unicast (no multicast),
 // --iceoryx (NetworkConfig::shared_memory_daemon: the caller runs iox-roudi).
@@ -29,6 +35,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "backends.hpp"
@@ -248,6 +255,54 @@ int run_mesh(const Args& a) {
   return 0;
 }
 
+QosProfile stream_qos() {
+  QosProfile qos = cyctest::reliable_keep_all("probe::Stream");
+  qos.history = HistoryKind::KeepLast;
+  qos.history_depth = 1;
+  qos.durability = Durability::Volatile;
+  qos.durability_service_depth = 1;
+  return qos;
+}
+
+int run_stream_write(const Args& a) {
+  auto pp = make(a, "probe-stream-w");
+  auto w = pp->create_writer<msg::Progress>("probe/stream", stream_qos());
+  const auto deadline = Clock::now() + std::chrono::milliseconds(a.timeout_ms);
+  while (w.status().matched_readers < 1) {
+    if (Clock::now() > deadline) fail(2, "no reader matched");
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  msg::Progress p{};
+  for (int i = 0; i < a.count; ++i) {
+    p.last_completed_step = i;
+    w.write(p);
+    std::this_thread::sleep_for(std::chrono::microseconds(250));
+  }
+  say("WROTE " + std::to_string(a.count));
+  linger(60000);
+  return 0;
+}
+
+int run_stream_read(const Args& a) {
+  auto pp = make(a, "probe-stream-r");
+  auto r = pp->create_reader<msg::Progress>("probe/stream", stream_qos());
+  std::set<uint64_t> steps;
+  const auto deadline = Clock::now() + std::chrono::milliseconds(a.timeout_ms);
+  uint64_t seen = pp->notifier().generation();
+  auto last_new = Clock::now();
+  while (steps.size() < static_cast<std::size_t>(a.count)) {
+    const std::size_t before = steps.size();
+    for (const auto& s : r.take()) steps.insert(static_cast<uint64_t>(s.last_completed_step));
+    if (steps.size() > before) last_new = Clock::now();
+    if (steps.size() >= static_cast<std::size_t>(a.count / 2) && Clock::now() - last_new > std::chrono::milliseconds(500))
+      break;
+    if (Clock::now() > deadline) fail(2, "got " + std::to_string(steps.size()) + " of " + std::to_string(a.count));
+    seen = pp->notifier().wait_for(seen, std::chrono::milliseconds(50));
+  }
+  say("GOT " + std::to_string(steps.size()));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -256,6 +311,8 @@ int main(int argc, char** argv) {
     if (a.mode == "pub") return run_pub(a);
     if (a.mode == "sub") return run_sub(a);
     if (a.mode == "mesh") return run_mesh(a);
+    if (a.mode == "stream-write") return run_stream_write(a);
+    if (a.mode == "stream-read") return run_stream_read(a);
   } catch (const std::exception& e) {
     fail(3, std::string("exception: ") + e.what());
   }
