@@ -26,8 +26,15 @@ if roudi_answers; then echo "a RouDi already runs on this machine: skipped"; exi
 acquire_domain
 export TANDEM_TEST_DOMAIN=$DOMAIN
 my_roudi=""
+# Debian's RouDi, stopped, sends SIGTERM to the processes still registered and aborts on an
+# assertion when one is gone already, leaving its segments and sockets: removed here, as the
+# launcher does (components/app/src/roudi.cpp).
 stop_my_roudi() {
-  if [ -n "$my_roudi" ]; then kill "$my_roudi" 2>/dev/null || true; wait "$my_roudi" 2>/dev/null || true; fi
+  if [ -n "$my_roudi" ]; then
+    kill "$my_roudi" 2>/dev/null || true
+    wait "$my_roudi" 2>/dev/null || true
+    rm -f /dev/shm/iceoryx_mgmt "/dev/shm/$(id -un)" /tmp/roudi /tmp/roudi.lock /tmp/iox-unique-roudi.lock
+  fi
   my_roudi=""
 }
 add_cleanup stop_my_roudi
