@@ -89,10 +89,12 @@
     </qos_profile>
 
     <!-- The lock-step heartbeat, one instance per roster member (RunConfig's roster holds up
-         to 64). Depth 1: a member only needs each peer's latest completed step. The 2 s
-         AUTOMATIC lease is the crash detector: a killed process loses liveliness within 2 s,
-         while a hung one keeps it (the DDS thread renews it) and is caught by the stall
-         watchdog instead (B.1.4 "Death, hang, late join"). -->
+         to 64). Depth 1: a member only needs each peer's latest completed step. No DDS lease:
+         the crash detector is the membership's own 2 s lease on Progress arrivals (every member
+         re-publishes every 0.5 s; runtime/membership.hpp), which sees a killed and a hung
+         process alike (B.1.4 "Death, hang, late join"). A finite liveliness lease here would
+         add nothing to it and costs every Fast DDS 2.9 reader a restart of its liveliness timer
+         per sample, two wake-ups of its event thread (docs/performance.md). -->
     <qos_profile name="Progress" base_name="Base">
       <topic_qos>
         <history><kind>KEEP_LAST_HISTORY_QOS</kind><depth>1</depth></history>
@@ -102,7 +104,7 @@
         </durability_service>
         <liveliness>
           <kind>AUTOMATIC_LIVELINESS_QOS</kind>
-          <lease_duration><sec>2</sec><nanosec>0</nanosec></lease_duration>
+          <lease_duration><sec>DURATION_INFINITE_SEC</sec><nanosec>DURATION_INFINITE_NSEC</nanosec></lease_duration>
         </liveliness>
         <resource_limits>
           <max_samples>64</max_samples>

@@ -11,7 +11,8 @@ build/), then, --repeats times and interleaved (so a change of machine load hits
   - every placement of scenarios/figure-eight.json for --seconds simulated seconds (lock-step,
     so every row computes the same numbers; the final digests are printed to show it), and
     variants of Fast DDS without same-host shared memory and intraprocess delivery
-    (TANDEM_SHARED_MEMORY=off), variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
+    (TANDEM_SHARED_MEMORY=off) and with Fast DDS's gettid system calls (TANDEM_GETTID_CACHE=off),
+    variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
     recorded (--record: the main job's configuration), and recorded with the recorder's
     writer inline (settings.write_queue_mib 0; a recorded run's digest includes the
     recorder's, so it differs from the unrecorded rows' and equals between the two);
@@ -58,6 +59,9 @@ PLACEMENTS = [
     # Same-host paths off (shared memory and intraprocess delivery): everything through UDP on lo.
     ("one process, Fast DDS, no shared memory", "run", "single-process.json", "fastdds",
      {"env": {"TANDEM_SHARED_MEMORY": "off"}}),
+    # Fast DDS's own gettid system calls (Debian's build keeps its asserts) left in place.
+    ("one process, Fast DDS, no gettid cache", "run", "single-process.json", "fastdds",
+     {"env": {"TANDEM_GETTID_CACHE": "off"}}),
     ("per component, Cyclone DDS", "launch", "per-component.json", "cyclonedds"),
     ("per component, Cyclone, no write batching", "launch", "per-component.json", "cyclonedds",
      {"env": {"TANDEM_WRITE_BATCH": "off"}}),
@@ -68,6 +72,8 @@ PLACEMENTS = [
     ("per component, Fast DDS", "launch", "per-component.json", "fastdds"),
     ("per component, Fast DDS, no shared memory", "launch", "per-component.json", "fastdds",
      {"env": {"TANDEM_SHARED_MEMORY": "off"}}),
+    ("per component, Fast DDS, no gettid cache", "launch", "per-component.json", "fastdds",
+     {"env": {"TANDEM_GETTID_CACHE": "off"}}),
     ("helis+cable in one process, Cyclone", "launch", "physics-process.json", "cyclonedds"),
     ("mixed vendors (helicopters Fast)", "launch", "mixed-vendor.json", "cyclonedds"),
 ]

@@ -523,6 +523,19 @@ bool has_event(const rt::RunResult& r, const std::string& what) {
 
 }  // namespace
 
+TEST(Membership, LeaseIsTheProgressProfilesOrTwoSecondsWithoutOne) {
+  // Lock-step's Progress has no DDS lease (qos/profiles.xml); the run's own is 2 s. The async
+  // profile's 1 s MANUAL_BY_TOPIC lease is the run's there. The launcher times its supervision
+  // with the same function.
+  const auto& table = tandem::transport::default_topic_table();
+  const auto& profiles = tandem::transport::default_qos_profiles();
+  const auto lockstep = table.qos("tandem/progress", tandem::transport::RunMode::Lockstep, profiles);
+  EXPECT_EQ(lockstep.liveliness_lease_ns, tandem::transport::kInfiniteNs);
+  EXPECT_EQ(rt::Membership::lease_of(lockstep), std::chrono::seconds(2));
+  const auto async = table.qos("tandem/progress", tandem::transport::RunMode::Async, profiles);
+  EXPECT_EQ(rt::Membership::lease_of(async), std::chrono::seconds(1));
+}
+
 TEST(LockstepExecutor, MemberSilentLongerThanTheLeaseWhoseProcessRunsOnlySlowsTheRun) {
   // A starved member's Progress can come seconds late. Its process exists, so the run waits
   // for it (bounded by the stall timeout) instead of declaring it lost after the 2 s lease.

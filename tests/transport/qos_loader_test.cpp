@@ -317,7 +317,8 @@ TEST(ShippedProfiles, EveryTopicProfileExistsAndIsComplete) {
 }
 
 // dds-runtime.md B.1.4: lock-step frames are reliable, transient-local, with explicit limits and
-// AUTOMATIC liveliness; Progress has a 2 s lease.
+// AUTOMATIC liveliness without a DDS lease (Progress too: the membership's own lease is the
+// crash detector, qos/profiles.xml).
 TEST(ShippedProfiles, LockstepProfilesFollowTheLockstepProtocol) {
   int count = 0;
   for (const QosProfile& q : default_qos_profiles().all()) {
@@ -329,6 +330,7 @@ TEST(ShippedProfiles, LockstepProfilesFollowTheLockstepProtocol) {
     EXPECT_EQ(q.durability, Durability::TransientLocal);
     EXPECT_EQ(q.durability_service_depth, q.history_depth);
     EXPECT_EQ(q.liveliness, LivelinessKind::Automatic);
+    EXPECT_EQ(q.liveliness_lease_ns, kInfiniteNs);
     EXPECT_EQ(q.deadline_ns, kInfiniteNs);
     EXPECT_EQ(q.lifespan_ns, kInfiniteNs);
     EXPECT_NE(q.max_samples, kUnlimited);
@@ -336,7 +338,6 @@ TEST(ShippedProfiles, LockstepProfilesFollowTheLockstepProtocol) {
     EXPECT_EQ(q.max_samples_per_instance, q.history_depth);
   }
   EXPECT_EQ(count, 5);
-  EXPECT_EQ(default_qos_profiles().at("lockstep::Progress").liveliness_lease_ns, 2'000'000'000);
   EXPECT_GE(default_qos_profiles().at("lockstep::Frame").history_depth, 2);
 }
 

@@ -19,6 +19,7 @@
 #include "tandem/common/json_reader.hpp"
 #include "tandem/recorder/raw_recorder.hpp"
 #include "tandem/recorder/recorder_component.hpp"
+#include "tandem/runtime/membership.hpp"
 #include "tandem/transport/qos_loader.hpp"
 #include "tandem/transport/wall_clock.hpp"
 
@@ -155,8 +156,8 @@ int launch(const RunArgs& a, const std::string& self_exe) {
       children.push_back({c.process, pid});
     }
 
-    const auto lease = std::chrono::nanoseconds(
-        transport::default_topic_table().qos("tandem/progress", a.mode, qos_profiles).liveliness_lease_ns);
+    const auto lease =
+        runtime::Membership::lease_of(transport::default_topic_table().qos("tandem/progress", a.mode, qos_profiles));
     const std::string first_failure = supervise(children, lease);
     if (a.mode == transport::RunMode::Async) merge_async_counts(plan, deploy);
     if (!first_failure.empty()) {

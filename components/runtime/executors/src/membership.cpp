@@ -29,8 +29,13 @@ Membership::Membership(transport::Participant& participant, const QosResolver& q
       here_{this_host_tag(), static_cast<int32_t>(getpid())} {
   for (const auto& m : roster_) members_[m.component_id].status.member = m;
   const auto prof = qos_(kProgressTopic);
-  if (prof.liveliness_lease_ns != transport::kInfiniteNs) lease_ = std::chrono::nanoseconds(prof.liveliness_lease_ns);
+  lease_ = lease_of(prof);
   reader_ = participant_.create_reader<msg::Progress>(kProgressTopic, prof);
+}
+
+std::chrono::nanoseconds Membership::lease_of(const transport::QosProfile& progress_profile) {
+  if (progress_profile.liveliness_lease_ns == transport::kInfiniteNs) return kDefaultLease;
+  return std::chrono::nanoseconds(progress_profile.liveliness_lease_ns);
 }
 
 LocalProgress& Membership::add_local(const RosterMember& member) {

@@ -46,6 +46,7 @@ add_library(tandem_transport_fastdds STATIC
   src/fastdds_endpoints.cpp
   src/fastdds_qos.cpp
   src/fastdds_security.cpp
+  src/thread_id_cache.cpp
   ${fdds_glue_dir}/tandem_fastdds_registry.cpp
   ${fdds_fastddsgen_dir}/tandem_msgs_fastdds.cxx
   ${fdds_fastddsgen_dir}/tandem_msgs_fastddsPubSubTypes.cxx)

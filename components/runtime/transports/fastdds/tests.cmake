@@ -39,6 +39,11 @@ tandem_add_gtest(fastdds_qos_test
   LIBS tandem_transport_fastdds_internal
   LABELS transport TIMEOUT 120)
 
+tandem_add_gtest(fastdds_gettid_cache_test
+  SOURCES ${fdds_test_src}/fastdds_gettid_cache_test.cpp
+  LIBS tandem_transport_fastdds_internal
+  LABELS transport TIMEOUT 60)
+
 tandem_add_gtest(fastdds_pinning_test
   SOURCES ${fdds_test_src}/fastdds_pinning_test.cpp
   LIBS tandem_transport_fastdds_internal

@@ -41,6 +41,7 @@
 #include "fastdds_internal.hpp"
 #include "fastdds_qos.hpp"
 #include "fastdds_security.hpp"
+#include "thread_id_cache.hpp"
 #include "tandem_fastdds_knobs.hpp"
 #include "tandem_fastdds_registry.hpp"
 #include "tandem/ros2/ros2_types.hpp"
@@ -132,6 +133,8 @@ void init_fastdds_once() {
     // the profiles as loaded, so no later call can pick a file up.
     factory->load_profiles();
     remove_dead_shared_memory();
+    // Reads TANDEM_GETTID_CACHE before Fast DDS starts any thread (thread_id_cache.hpp).
+    (void)gettid_cache_active();
     dds::Log::SetVerbosity(dds::Log::Error);
     // Fast DDS's default consumer prints its errors on stdout, where they would interleave with
     // what a tool prints for its caller (a probe's RESULT line split by a security error in

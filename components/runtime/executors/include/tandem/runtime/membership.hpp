@@ -11,8 +11,11 @@
 //  - Progress of another run (run id) or of a non-member is ignored; a process's own members
 //    are known first-hand and their samples coming back over DDS are ignored.
 //  - An ABORT from anyone aborts this process too, with the sender's reason.
-//  - A member silent for longer than the lease (the Progress profile's liveliness lease) is
-//    reported to the executor, which decides what silence means in its mode.
+//  - A member silent for longer than the lease is reported to the executor, which decides
+//    what silence means in its mode. The lease is the Progress profile's liveliness lease where
+//    it has one (async: 1 s, MANUAL_BY_TOPIC, which DDS enforces as well), else kDefaultLease:
+//    lock-step's profile has none, so that no reader pays DDS's per-sample lease bookkeeping
+//    (qos/profiles.xml), and this protocol's arrival times are the crash detector.
 //  - Every local member re-publishes its Progress every lease / 4 (heartbeat).
 // What differs per mode is decided by the executor through MembershipEvents.
 #pragma once
@@ -127,6 +130,9 @@ class Membership {
   std::string names_where(const std::function<bool(const MemberRecord&)>& pred) const;
   bool all(const std::function<bool(const MemberRecord&)>& pred) const;
   std::chrono::nanoseconds lease() const { return lease_; }
+  /// The lease of a run whose Progress topic has this profile (see the header comment); the
+  /// launcher times its supervision with it.
+  static std::chrono::nanoseconds lease_of(const transport::QosProfile& progress_profile);
   const Whereabouts& here() const { return here_; }
   transport::Notifier& notifier() { return participant_.notifier(); }
 
@@ -147,7 +153,8 @@ class Membership {
   std::map<uint32_t, MemberRecord> members_;
   std::deque<LocalProgress> locals_;  // stable references
   const Whereabouts here_;
-  std::chrono::nanoseconds lease_{std::chrono::seconds(2)};
+  static constexpr std::chrono::seconds kDefaultLease{2};
+  std::chrono::nanoseconds lease_;
   Clock::time_point last_heartbeat_{};
   std::string abort_reason_;
 };
