@@ -9,9 +9,12 @@ tandem_add_gtest(test_cable_core
     test_cable_drag.cpp
     test_cable_coupling.cpp
     test_cable_determinism.cpp
+    test_cable_kernels.cpp
   LIBS tandem_cable_core
   LABELS core
   TIMEOUT 120)
+# test_cable_kernels.cpp checks the core's private per-element loops (src/cable_kernels.hpp).
+target_include_directories(test_cable_core PRIVATE ${PROJECT_SOURCE_DIR}/components/cable/core/src)
 
 tandem_add_benchmark(bench_cable_step
   SOURCES bench_cable_step.cpp

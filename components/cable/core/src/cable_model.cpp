@@ -1,5 +1,7 @@
 #include "tandem/cable/cable_model.hpp"
 
+#include "cable_kernels.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -11,12 +13,27 @@ using tandem::physics::spring_damper_force_on_a;
 
 CableModel::CableModel(const CableParams& prm, const std::string& source)
     : prm_(prm), derived_(derive(prm, source)), spring_(spring_params(prm)) {
-  const Eigen::Index n = 6 * derived_.mass_count;
-  y_stage_.resize(n);
-  k1_.resize(n);
-  k2_.resize(n);
-  k3_.resize(n);
-  k4_.resize(n);
+  const int n = derived_.mass_count;
+  const int payload = 2 * prm_.masses_per_cable;
+  for (int i = 0; i < n; ++i) {
+    const bool is_payload = (i == payload);
+    const double m = is_payload ? prm_.payload_mass_kg : prm_.link_mass_kg;
+    mass_kg_.push_back(m);
+    weight_n_.push_back(m * prm_.gravity_m_s2);
+    air_friction_.push_back(is_payload ? derived_.payload_air_friction_n_s_m : prm_.air_friction_n_s_m);
+    drag_factor_.push_back(is_payload ? derived_.payload_drag_factor_kg_m : derived_.link_drag_factor_kg_m);
+    ground_repulsion_.push_back(is_payload ? derived_.payload_ground_repulsion_n_m : prm_.ground_repulsion_n_m);
+    ground_friction_.push_back(is_payload ? derived_.payload_ground_friction_n_s_m : prm_.ground_friction_n_s_m);
+    ground_absorption_.push_back(is_payload ? derived_.payload_ground_absorption_n_s_m : prm_.ground_absorption_n_s_m);
+  }
+  for (auto* v : {&y0_, &s1_, &s2_, &s3_, &y1_}) v->assign(6 * n, 0.0);
+  for (auto* v : {&a1_, &a2_, &a3_, &a4_}) v->assign(3 * n, 0.0);
+  scratch_.size_for(prm_.masses_per_cable, n);
+}
+
+void CableModel::Scratch::size_for(int masses_per_cable, int mass_count) {
+  f.assign(static_cast<std::size_t>(kCableCount) * 3 * (masses_per_cable + 1), 0.0);
+  shelter.assign(mass_count, 1.0);
 }
 
 void CableModel::check_state(const CableState& state, const char* who) const {
@@ -28,74 +45,112 @@ void CableModel::check_state(const CableState& state, const char* who) const {
   }
 }
 
+namespace {
+
+/// [x(n), y(n), z(n)] from n points [x, y, z] (and back): the layout the per-element loops
+/// below vectorise over.
+void to_soa(const double* aos, int n, double* soa) {
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) soa[d * n + i] = aos[3 * i + d];
+}
+void to_aos(const double* soa, int n, double* aos) {
+  for (int i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) aos[3 * i + d] = soa[d * n + i];
+}
+
+}  // namespace
+
 void CableModel::accelerations(const double* p_world_m, const double* v_world_m_s, const JointStates& joints,
                                const WindField& wind, int64_t t_ns, double* a_world_m_s2,
                                std::array<Eigen::Vector3d, kCableCount>* force_on_joints) const {
-  const int n_per = prm_.masses_per_cable;
-  const int n_mass = derived_.mass_count;
-  const int payload = 2 * n_per;
-  using CMap = Eigen::Map<const Eigen::Vector3d>;
-  using Map = Eigen::Map<Eigen::Vector3d>;
+  const int n = derived_.mass_count;
+  std::vector<double> p(3 * n), v(3 * n), a(3 * n);
+  Scratch scratch;
+  scratch.size_for(prm_.masses_per_cable, n);
+  to_soa(p_world_m, n, p.data());
+  to_soa(v_world_m_s, n, v.data());
+  accelerations_soa(p.data(), v.data(), joints, wind, t_ns, a.data(), scratch, force_on_joints);
+  to_aos(a.data(), n, a_world_m_s2);
+}
 
-  // Accumulate forces in a (divided by the mass at the end). Fixed order: cable 0's springs
-  // from the joint down, then cable 1's, then per mass gravity, air, ground.
-  for (int i = 0; i < 3 * n_mass; ++i) a_world_m_s2[i] = 0.0;
+// The force laws, element by element, in this fixed order (each step one rounded operation
+// per element, as the Eigen expressions of the laws evaluate them):
+//   springs (tandem::physics::spring_damper_force_on_a), cable 0 from the joint down, then
+//   cable 1: F_j on the "a" end of spring j (j = 0: joint -> node 1, the hook spring; j = N:
+//   node N -> payload);
+//   per mass, from a = 0: node m of a cable gets (0 - F_{m-1}) + F_m, the payload
+//   (0 - F_N of cable 0) - F_N of cable 1; then a_z - m g; v_rel = v - w (w = s(p) w_uniform
+//   in a shelter); a - c_air v_rel; a - (drag |v_rel|) v_rel with |v_rel| =
+//   sqrt((x^2 + y^2) + z^2); below the ground a_z + k_g depth, a_x - c_gf v_x, a_y - c_gf v_y,
+//   and moving down a_z - c_ga v_z; finally a / m.
+// The loops carry no dependence from one element to the next, so the compiler may run them
+// several elements at a time without changing any element's result.
+void CableModel::accelerations_soa(const double* p, const double* v, const JointStates& joints, const WindField& wind,
+                                   int64_t t_ns, double* a, Scratch& scratch,
+                                   std::array<Eigen::Vector3d, kCableCount>* force_on_joints) const {
+  const int n_per = prm_.masses_per_cable;
+  const int n = derived_.mass_count;
+  const int payload = 2 * n_per;
+  const double *px = p, *py = p + n, *pz = p + 2 * n;
+  const double *vx = v, *vy = v + n, *vz = v + 2 * n;
+  double *ax = a, *ay = a + n, *az = a + 2 * n;
+  const auto point = [&](int i) {
+    return PointState{Eigen::Vector3d(px[i], py[i], pz[i]), Eigen::Vector3d(vx[i], vy[i], vz[i])};
+  };
+  const int n_springs = n_per + 1;
+  const kernels::Kernels& k = kernels::best();
+  const kernels::SpringLaw law{-spring_.c_n_s_m, spring_.k_n_m, spring_.rest_length_m, spring_.tension_only};
 
   for (int c = 0; c < kCableCount; ++c) {
     const int first = c * n_per;
-    // Hook spring: a = joint, b = node 1.
-    {
-      const PointState node1{CMap(p_world_m + 3 * first), CMap(v_world_m_s + 3 * first)};
-      const Eigen::Vector3d f = hook_force_on_joint(spring_, joints[c], node1);
-      Map(a_world_m_s2 + 3 * first) -= f;
-      if (force_on_joints) (*force_on_joints)[c] = f;
-    }
-    // Springs node j -> node j+1, and node N -> payload.
-    for (int j = 0; j < n_per; ++j) {
-      const int ia = first + j;
-      const int ib = (j + 1 < n_per) ? ia + 1 : payload;
-      const Eigen::Vector3d f = spring_damper_force_on_a(spring_, CMap(p_world_m + 3 * ia), CMap(v_world_m_s + 3 * ia),
-                                                         CMap(p_world_m + 3 * ib), CMap(v_world_m_s + 3 * ib));
-      Map(a_world_m_s2 + 3 * ia) += f;
-      Map(a_world_m_s2 + 3 * ib) -= f;
+    double* fx = scratch.f.data() + static_cast<std::size_t>(3 * n_springs * c);
+    double* fy = fx + n_springs;
+    double* fz = fy + n_springs;
+    const auto store = [&](int j, const Eigen::Vector3d& f) {
+      fx[j] = f.x();
+      fy[j] = f.y();
+      fz[j] = f.z();
+    };
+    // Spring 0, the hook spring: a = joint, b = node 1.
+    const Eigen::Vector3d f_hook = hook_force_on_joint(spring_, joints[c], point(first));
+    store(0, f_hook);
+    if (force_on_joints) (*force_on_joints)[c] = f_hook;
+    // Springs 1 .. N-1: a = node j, b = node j + 1.
+    k.chain_springs(law, n_per - 1, px + first, py + first, pz + first, vx + first, vy + first, vz + first, fx + 1,
+                    fy + 1, fz + 1);
+    // Spring N: a = node N, b = the payload.
+    const PointState last = point(first + n_per - 1), load = point(payload);
+    store(n_per, spring_damper_force_on_a(spring_, last.p_world_m, last.v_world_m_s, load.p_world_m, load.v_world_m_s));
+    // Node m (1..N) between springs m - 1 and m.
+    for (int d = 0; d < 3; ++d) {
+      const double* __restrict f = fx + d * n_springs;
+      double* __restrict acc = a + d * n + first;
+      for (int m = 1; m <= n_per; ++m) acc[m - 1] = (0.0 - f[m - 1]) + f[m];
     }
   }
+  {
+    const double* f0 = scratch.f.data();
+    const double* f1 = f0 + 3 * n_springs;
+    for (int d = 0; d < 3; ++d) a[d * n + payload] = (0.0 - f0[d * n_springs + n_per]) - f1[d * n_springs + n_per];
+  }
 
-  const DerivedConstants& d = derived_;
   // The wind's time dependence once per evaluation; only a shelter makes it depend on the mass.
-  const Eigen::Vector3d wind_now_m_s = wind.uniform_at(t_ns);
-  const bool sheltered = !wind.shelters.empty();
-  for (int i = 0; i < n_mass; ++i) {
-    const bool is_payload = (i == payload);
-    const double m = is_payload ? prm_.payload_mass_kg : prm_.link_mass_kg;
-    const CMap p(p_world_m + 3 * i);
-    const CMap v(v_world_m_s + 3 * i);
-    Map f(a_world_m_s2 + 3 * i);
-
-    f.z() -= m * prm_.gravity_m_s2;
-
-    // Air friction and drag on the air-relative velocity (eq. 21, wind at this mass).
-    const Eigen::Vector3d v_rel = sheltered ? Eigen::Vector3d(v - wind.shelter_factor(p) * wind_now_m_s)
-                                            : Eigen::Vector3d(v - wind_now_m_s);
-    const double c_air = is_payload ? d.payload_air_friction_n_s_m : prm_.air_friction_n_s_m;
-    const double drag = is_payload ? d.payload_drag_factor_kg_m : d.link_drag_factor_kg_m;
-    f -= c_air * v_rel;
-    f -= (drag * v_rel.norm()) * v_rel;
-
-    // Ground: repulsion up, friction on the horizontal velocity, absorption while moving down.
-    const double depth_m = prm_.ground_height_m - p.z();
-    if (depth_m > 0.0) {
-      const double k_g = is_payload ? d.payload_ground_repulsion_n_m : prm_.ground_repulsion_n_m;
-      const double c_gf = is_payload ? d.payload_ground_friction_n_s_m : prm_.ground_friction_n_s_m;
-      const double c_ga = is_payload ? d.payload_ground_absorption_n_s_m : prm_.ground_absorption_n_s_m;
-      f.z() += k_g * depth_m;
-      f.x() -= c_gf * v.x();
-      f.y() -= c_gf * v.y();
-      if (v.z() < 0.0) f.z() -= c_ga * v.z();
-    }
-
-    f /= m;
+  const Eigen::Vector3d wind_m_s = wind.uniform_at(t_ns);
+  const kernels::MassTerms terms{mass_kg_.data(),
+                                 weight_n_.data(),
+                                 air_friction_.data(),
+                                 drag_factor_.data(),
+                                 ground_repulsion_.data(),
+                                 ground_friction_.data(),
+                                 ground_absorption_.data(),
+                                 prm_.ground_height_m,
+                                 {wind_m_s.x(), wind_m_s.y(), wind_m_s.z()}};
+  double* shelter = nullptr;
+  if (!wind.shelters.empty()) {
+    shelter = scratch.shelter.data();
+    for (int i = 0; i < n; ++i) shelter[i] = wind.shelter_factor(Eigen::Vector3d(px[i], py[i], pz[i]));
   }
+  k.mass_terms(terms, n, shelter, pz, vx, vy, vz, ax, ay, az);
 }
 
 namespace {
@@ -148,32 +203,43 @@ void CableModel::check_step(const CableState& state, int64_t dt_ns) const {
 
 StepOutputs CableModel::rk4(CableState& state, const JointStates& joints_at_t, const JointStates& joints_half,
                             const JointStates& joints_end, const WindField& wind, int64_t t_ns, int64_t dt_ns) {
-  const Eigen::Index n3 = 3 * derived_.mass_count;
+  const int n = derived_.mass_count;
+  const int n3 = 3 * n;
   const int64_t half_ns = dt_ns / 2;
   const double h_s = static_cast<double>(dt_ns) / 1e9;
   const double half_s = static_cast<double>(half_ns) / 1e9;
-
-  // Derivative of y = [p; v]: [v; a].
-  auto deriv = [&](const Eigen::VectorXd& y, const JointStates& joints, int64_t t_stage_ns, Eigen::VectorXd& dy,
-                   std::array<Eigen::Vector3d, kCableCount>* f_joint) {
-    dy.head(n3) = y.tail(n3);
-    accelerations(y.data(), y.data() + n3, joints, wind, t_stage_ns, dy.data() + n3, f_joint);
-  };
 
   StepOutputs out;
   std::array<Eigen::Vector3d, kCableCount> f_start;
   Eigen::VectorXd& y = state.flat;
 
-  // Classic RK4. Stage 1 uses the exchanged joint states as given (tau = 0, no
-  // extrapolation arithmetic), so its joint force is bit-identical to hook_force_on_joint().
-  deriv(y, joints_at_t, t_ns, k1_, &f_start);
-  y_stage_ = y + half_s * k1_;
-  deriv(y_stage_, joints_half, t_ns + half_ns, k2_, nullptr);
-  y_stage_ = y + half_s * k2_;
-  deriv(y_stage_, joints_half, t_ns + half_ns, k3_, nullptr);
-  y_stage_ = y + h_s * k3_;
-  deriv(y_stage_, joints_end, t_ns + dt_ns, k4_, nullptr);
-  y += (h_s / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+  // Classic RK4 on y = [p; v] with derivative [v; a], in structure-of-arrays layout: the
+  // position derivative of a stage is that stage state's velocity. Per element the operations
+  // are y + h k for the stages and y + (h/6) (((k1 + 2 k2) + 2 k3) + k4) for the step. Stage 1
+  // uses the exchanged joint states as given (tau = 0, no extrapolation arithmetic), so its
+  // joint force is bit-identical to hook_force_on_joint().
+  double* y0 = y0_.data();
+  double* s1 = s1_.data();
+  double* s2 = s2_.data();
+  double* s3 = s3_.data();
+  double* a1 = a1_.data();
+  double* a2 = a2_.data();
+  double* a3 = a3_.data();
+  double* a4 = a4_.data();
+  to_soa(y.data(), n, y0);
+  to_soa(y.data() + n3, n, y0 + n3);
+  const kernels::Kernels& k = kernels::best();
+  accelerations_soa(y0, y0 + n3, joints_at_t, wind, t_ns, a1, scratch_, &f_start);
+  k.stage(n3, half_s, y0, y0 + n3, a1, s1);
+  accelerations_soa(s1, s1 + n3, joints_half, wind, t_ns + half_ns, a2, scratch_, nullptr);
+  k.stage(n3, half_s, y0, s1 + n3, a2, s2);
+  accelerations_soa(s2, s2 + n3, joints_half, wind, t_ns + half_ns, a3, scratch_, nullptr);
+  k.stage(n3, h_s, y0, s2 + n3, a3, s3);
+  accelerations_soa(s3, s3 + n3, joints_end, wind, t_ns + dt_ns, a4, scratch_, nullptr);
+  double* y1 = y1_.data();
+  k.combine(n3, h_s / 6.0, y0, s1 + n3, s2 + n3, s3 + n3, a1, a2, a3, a4, y1);
+  to_aos(y1, n, y.data());
+  to_aos(y1 + n3, n, y.data() + n3);
 
   if (!y.allFinite()) {
     throw std::runtime_error("CableModel::step from t_ns=" + std::to_string(t_ns) +

@@ -128,11 +128,32 @@ class CableModel {
   StepOutputs rk4(CableState& state, const JointStates& joints_at_t, const JointStates& joints_half,
                   const JointStates& joints_end, const WindField& wind, int64_t t_ns, int64_t dt_ns);
 
+  /// Work arrays of one derivative evaluation in structure-of-arrays layout.
+  struct Scratch {
+    std::vector<double> f;        // the springs' forces on their "a" ends, per cable [x(N+1), y, z]
+    std::vector<double> shelter;  // the wind multiplier at each mass (sheltered fields only)
+    void size_for(int masses_per_cable, int mass_count);
+  };
+  /// The derivative on structure-of-arrays state: p and v are [x(n), y(n), z(n)] (n masses,
+  /// CableState order), a receives the accelerations in the same layout. Every element goes
+  /// through the operations of the force laws in the order stated in accelerations(), so the
+  /// result is the same, bit for bit, as evaluating them mass by mass.
+  void accelerations_soa(const double* p, const double* v, const JointStates& joints, const WindField& wind,
+                         int64_t t_ns, double* a, Scratch& scratch,
+                         std::array<Eigen::Vector3d, kCableCount>* force_on_joints) const;
+
   CableParams prm_;
   DerivedConstants derived_;
   tandem::physics::SpringDamperParams spring_;
-  // RK4 scratch (sized once; step() therefore is not const and not re-entrant).
-  Eigen::VectorXd y_stage_, k1_, k2_, k3_, k4_;
+  // Per-mass constants (CableState order): the link's or the payload's.
+  std::vector<double> mass_kg_, weight_n_, air_friction_, drag_factor_, ground_repulsion_, ground_friction_,
+      ground_absorption_;
+  // RK4 scratch, structure of arrays [p x, y, z, v x, y, z] of n masses each (sized once;
+  // step() therefore is not const and not re-entrant): the state at t_k, the three stage
+  // states (whose velocities are the position derivatives k2..k4), the accelerations k1..k4
+  // (the velocity derivatives) and the state at t_{k+1}.
+  std::vector<double> y0_, s1_, s2_, s3_, a1_, a2_, a3_, a4_, y1_;
+  Scratch scratch_;
 };
 
 /// Node positions for viewing, one polyline per cable: joint, node 1 .. node N, payload (W).
