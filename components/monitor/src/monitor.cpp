@@ -1,5 +1,6 @@
 #include "monitor.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -11,6 +12,22 @@
 namespace tandem::shells {
 
 namespace {
+
+// One CSV field: doubles as "%.10g" (what the stream's setprecision(10) in the general format
+// writes: std::to_chars with a precision is specified as that printf conversion, and skips the
+// stream's locale machinery), integers in decimal.
+void append_field(std::string& row, double v) {
+  char buf[32];
+  row.append(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 10).ptr);
+}
+void append_field(std::string& row, uint32_t v) {
+  char buf[16];
+  row.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+template <class... Fields>
+void append_fields(std::string& row, const Fields&... fields) {
+  ((row += ',', append_field(row, fields)), ...);
+}
 using runtime::to_eigen;
 /// Figures "after settling" leave out the take-off and the initial spreading of the formation.
 constexpr double kSettleS = 20.0;
@@ -165,20 +182,21 @@ void Monitor::step(runtime::StepIO& io) {
   }
   detections_.observe(t, tm && tm->active_obstacles > 0, nearest, nearest_track.first, nearest_track.second);
   observe_fidelity(io, t, d, share, err, ref->rho, tm && tm->active_obstacles > 0, *v1, *v2, pp, *ref);
-  csv_ << t << ',' << ref->p_m[0] << ',' << ref->p_m[1] << ',' << ref->p_m[2] << ',' << pp.x() << ',' << pp.y() << ','
-       << pp.z() << ',' << err.x() << ',' << err.y() << ',' << err.z() << ',' << p1.x() << ',' << p1.y() << ',' << p1.z()
-       << ',' << v1->psi_rad << ',' << v1->v_world_m_s[0] << ',' << v1->v_world_m_s[1] << ',' << v1->v_world_m_s[2] << ','
-       << p2.x() << ',' << p2.y() << ',' << p2.z() << ',' << v2->psi_rad << ',' << v2->v_world_m_s[0] << ',' << v2->v_world_m_s[1] << ',' << v2->v_world_m_s[2]
-       << ',' << d << ','
-       << f1->norm_n << ',' << f2->norm_n << ',' << share << ',' << ref->rho << ',' << (tm ? tm->potential_V : 0.0) << ','
-       << (tm ? tm->active_obstacles : 0u) << ',' << (tm ? tm->gamma1_rad : 0.0) << ',' << (tm ? tm->gamma2_rad : 0.0)
-       << ',' << (tm ? tm->alpha_rad : 0.0) << ',' << (tm ? tm->e_gamma2_rad : 0.0) << ',' << (tm ? tm->flags : 0u)
-       << ',' << (pl->on_ground ? 1 : 0);
+  std::string& row = csv_row_;  // reused: no allocation per row
+  row.clear();
+  append_field(row, t);
+  append_fields(row, ref->p_m[0], ref->p_m[1], ref->p_m[2], pp.x(), pp.y(), pp.z(), err.x(), err.y(), err.z(), p1.x(),
+                p1.y(), p1.z(), v1->psi_rad, v1->v_world_m_s[0], v1->v_world_m_s[1], v1->v_world_m_s[2], p2.x(), p2.y(),
+                p2.z(), v2->psi_rad, v2->v_world_m_s[0], v2->v_world_m_s[1], v2->v_world_m_s[2], d, f1->norm_n,
+                f2->norm_n, share, ref->rho, tm ? tm->potential_V : 0.0, tm ? tm->active_obstacles : 0u,
+                tm ? tm->gamma1_rad : 0.0, tm ? tm->gamma2_rad : 0.0, tm ? tm->alpha_rad : 0.0,
+                tm ? tm->e_gamma2_rad : 0.0, tm ? tm->flags : 0u, pl->on_ground ? 1u : 0u);
   // Commanded (held over the last step, see observe_fidelity) and actual heading rate (Fig. 10).
   for (int i = 0; i < 2; ++i)
-    csv_ << ',' << last_fidelity_.v_cmd[i][0] << ',' << last_fidelity_.v_cmd[i][1] << ',' << last_fidelity_.v_cmd[i][2]
-         << ',' << last_fidelity_.v_cmd[i][3] << ',' << last_fidelity_.v_actual[i][3];
-  csv_ << '\n';
+    append_fields(row, last_fidelity_.v_cmd[i][0], last_fidelity_.v_cmd[i][1], last_fidelity_.v_cmd[i][2],
+                  last_fidelity_.v_cmd[i][3], last_fidelity_.v_actual[i][3]);
+  row += '\n';
+  csv_.write(row.data(), static_cast<std::streamsize>(row.size()));
   digest_ = common::Digest().u64(digest_).f64(err.x()).f64(err.y()).f64(err.z()).f64(d).f64(share).value();
 }
 

@@ -117,6 +117,7 @@ class Monitor final : public runtime::Component {
   runtime::HostInfo host_;  // where the run is hosted, for summary.json
   runtime::Schedule samples_;
   std::ofstream csv_;
+  std::string csv_row_;  // the row being written (timeseries.csv)
   runtime::InputHandle<msg::VehicleState> vehicle_[2];
   runtime::InputHandle<msg::LoadForce> force_[2];
   runtime::InputHandle<msg::PayloadState> payload_;

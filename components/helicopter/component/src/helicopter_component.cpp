@@ -94,8 +94,13 @@ class HelicopterComponent final : public runtime::Component {
     publish(io);
   }
 
+  /// The bytes of State::to_vector() and then AdaptationStage::to_vector(), packed on the stack.
   uint64_t digest() const override {
-    return common::Digest().doubles(state_.to_vector()).doubles(adaptation_.to_vector()).value();
+    std::array<double, helicopter::State::kPackedSize> state;
+    std::array<double, helicopter::AdaptationStage::kPackedSize> adaptation;
+    state_.pack(state.data());
+    adaptation_.pack(adaptation.data());
+    return common::Digest().bytes(state.data(), sizeof state).bytes(adaptation.data(), sizeof adaptation).value();
   }
 
  private:

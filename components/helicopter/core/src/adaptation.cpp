@@ -144,11 +144,19 @@ void AdaptationStage::reset() {
   last_ = saturate(plant_, ServoInputs{ff_.d_col0_rad, ff_.d_lat0_rad, ff_.d_lon0_rad, ff_.d_r0_rad, ff_.d_t0});
 }
 
+void AdaptationStage::pack(double* out) const {
+  const double v[kPackedSize] = {I_x_,           I_y_,           I_up_,          I_p_,          I_q_,
+                                 I_r_,           I_Omega_,       I_Omega_landed_, F_lp_.x(),     F_lp_.y(),
+                                 F_lp_.z(),      v_cmd_lp_.x(),  v_cmd_lp_.y(),  v_cmd_lp_.z(), dob_v_f_.x(),
+                                 dob_v_f_.y(),   dob_u_m_.x(),   dob_u_m_.y(),   dob_w_f_.x(),  dob_w_f_.y(),
+                                 dob_d_.x(),     dob_d_.y()};
+  for (int i = 0; i < kPackedSize; ++i) out[i] = v[i];
+}
+
 std::vector<double> AdaptationStage::to_vector() const {
-  return {I_x_,      I_y_,      I_up_,     I_p_,           I_q_,           I_r_,          I_Omega_,
-          I_Omega_landed_, F_lp_.x(), F_lp_.y(), F_lp_.z(), v_cmd_lp_.x(), v_cmd_lp_.y(), v_cmd_lp_.z(),
-          dob_v_f_.x(), dob_v_f_.y(),     dob_u_m_.x(), dob_u_m_.y(), dob_w_f_.x(), dob_w_f_.y(),   dob_d_.x(),
-          dob_d_.y()};
+  std::vector<double> v(kPackedSize);
+  pack(v.data());
+  return v;
 }
 
 // Conditional integration of the world-frame horizontal integral. The clamps act per heading-frame

@@ -74,9 +74,14 @@ InflowConstants inflow_constants(const Params& p) {
 }
 
 // --------------------------------------------------------------------------------------------
+void State::pack(double* out) const {
+  for (int i = 0; i < kStateSize; ++i) out[i] = x[i];
+  out[kStateSize] = lambda0_warm;
+}
+
 std::vector<double> State::to_vector() const {
-  std::vector<double> v(x.data(), x.data() + kStateSize);
-  v.push_back(lambda0_warm);
+  std::vector<double> v(kPackedSize);
+  pack(v.data());
   return v;
 }
 

@@ -74,15 +74,23 @@ void Executor::step(Hosted& h, int64_t wall_stamp_ns, const std::function<bool(H
 }
 
 void Executor::poll_inputs(std::size_t hosted) {
-  const PortSet& ports = *hosted_[hosted].ports;
-  for (const auto& [topic, input] : ports.topic_inputs()) {
+  Hosted& h = hosted_[hosted];
+  const auto& topics = h.ports->topic_inputs();
+  if (h.inputs_of_topic.size() != topics.size() || h.inputs_indexed != h.ports->inputs().size()) {
+    // First poll, or a topic or input added since (a tap).
+    h.inputs_of_topic.assign(topics.size(), {});
+    h.inputs_indexed = h.ports->inputs().size();
+    for (std::size_t t = 0; t < topics.size(); ++t)
+      for (std::size_t i = 0; i < h.ports->inputs().size(); ++i)
+        if (h.ports->inputs()[i].topic == topics[t].first) h.inputs_of_topic[t].push_back(i);
+  }
+  for (std::size_t t = 0; t < topics.size(); ++t) {
     // Two words: the sink fits std::function's small buffer (no allocation per poll).
-    const std::pair<std::size_t, const std::string*> at{hosted, &topic};
-    input->poll([this, &at](ReceivedFrame&& f) {
+    const std::pair<std::size_t, const std::vector<std::size_t>*> at{hosted, &h.inputs_of_topic[t]};
+    topics[t].second->poll([this, &at](ReceivedFrame&& f) {
       const auto& decls = hosted_[at.first].ports->inputs();
-      for (std::size_t i = 0; i < decls.size(); ++i) {
+      for (const std::size_t i : *at.second) {
         const InputDecl& d = decls[i];
-        if (d.topic != *at.second) continue;
         if (d.options.key && *d.options.key != f.key) continue;
         // Only tandem's own streams carry the run id; an external source cannot know it.
         if (f.run_id != opt_.run_id && !takes_foreign_samples(d)) continue;

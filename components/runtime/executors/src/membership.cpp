@@ -181,10 +181,6 @@ std::string Membership::names_where(const std::function<bool(const MemberRecord&
   return s;
 }
 
-bool Membership::all(const std::function<bool(const MemberRecord&)>& pred) const {
-  return std::all_of(members_.begin(), members_.end(), [&](const auto& kv) { return pred(kv.second); });
-}
-
 std::vector<MemberStatus> Membership::statuses() const {
   std::vector<MemberStatus> v;
   for (const auto& m : roster_) v.push_back(members_.at(m.component_id).status);

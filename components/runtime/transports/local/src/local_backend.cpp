@@ -152,8 +152,8 @@ class Bus {
 
 // --- matching -----------------------------------------------------------------------------
 
-bool has_room(const ReaderEnt& r, uint64_t key) {
-  const auto it = r.instances.find(key);
+// `it`: r.instances.find(key), looked up once by the caller.
+bool has_room(const ReaderEnt& r, std::unordered_map<uint64_t, ReaderEnt::Instance>::const_iterator it) {
   const std::size_t in_instance = it == r.instances.end() ? 0 : it->second.samples.size();
   if (it == r.instances.end() && r.qos.max_instances != kUnlimited &&
       r.instances.size() >= static_cast<std::size_t>(r.qos.max_instances))
@@ -166,14 +166,17 @@ bool has_room(const ReaderEnt& r, uint64_t key) {
   if (r.qos.max_samples != kUnlimited && r.order.size() >= static_cast<std::size_t>(r.qos.max_samples)) return false;
   return true;
 }
+bool has_room(const ReaderEnt& r, uint64_t key) { return has_room(r, r.instances.find(key)); }
 
 // Inserts one sample into a reader's cache (the caller checked has_room or accepts rejection).
 void insert(ReaderEnt& r, const Sample& s, Clock::time_point now) {
-  if (!has_room(r, s.key)) {
+  auto it = r.instances.find(s.key);
+  if (!has_room(r, it)) {
     ++r.status.samples_rejected_total;
     return;
   }
-  auto& inst = r.instances[s.key];
+  if (it == r.instances.end()) it = r.instances.try_emplace(s.key).first;
+  auto& inst = it->second;
   if (r.qos.history == HistoryKind::KeepLast && inst.samples.size() >= static_cast<std::size_t>(r.qos.history_depth)) {
     recycle(r, inst.samples.front());
     inst.samples.pop_front();

@@ -149,6 +149,9 @@ class AdaptationStage {
   /// command feed-forward (W, m/s; zero while it is disabled), then the disturbance observer's
   /// v_f (2), u_m (2), w_f (2), d (2) (W; zero while it is disabled).
   std::vector<double> to_vector() const;
+  /// The same numbers into out[0 .. kPackedSize) (a digest per step without allocating).
+  static constexpr int kPackedSize = 22;
+  void pack(double* out) const;
   /// The filtered load force the feed-forward uses (W, N), as of the last update.
   const Eigen::Vector3d& filtered_load_force_world_n() const { return F_lp_; }
   /// The disturbance observer's estimate (W, x and y, m/s^2), as of the last update.

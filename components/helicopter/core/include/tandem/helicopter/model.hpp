@@ -56,6 +56,9 @@ struct State {
 
   /// 36 numbers: x[0..34] in StateIndex order, then lambda0_warm. For digests and logs.
   std::vector<double> to_vector() const;
+  /// The same numbers into out[0 .. kPackedSize) (a digest per step without allocating).
+  static constexpr int kPackedSize = kStateSize + 1;
+  void pack(double* out) const;
   static State from_vector(const std::vector<double>& v);
 };
 

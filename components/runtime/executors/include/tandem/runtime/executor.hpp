@@ -76,6 +76,10 @@ class Executor : protected MembershipEvents {
     LocalProgress* progress = nullptr;  // owned by the membership
     Step next_k = 0;                    // the iteration it computes next
     bool done = false;
+    /// Per entry of ports->topic_inputs(), the inputs (indices into ports->inputs()) on that
+    /// topic: poll_inputs() files a frame without comparing topic names.
+    std::vector<std::vector<std::size_t>> inputs_of_topic;
+    std::size_t inputs_indexed = 0;  // ports->inputs().size() when inputs_of_topic was built
     const RosterMember& member() const { return progress->member; }
   };
 

@@ -125,7 +125,13 @@ class Membership {
   std::string name(uint32_t id) const;
   /// The names of the members for which `pred` holds, comma-separated, in id order.
   std::string names_where(const std::function<bool(const MemberRecord&)>& pred) const;
-  bool all(const std::function<bool(const MemberRecord&)>& pred) const;
+  /// Whether every member satisfies pred (a template: the window check calls it every step).
+  template <class Pred>
+  bool all(const Pred& pred) const {
+    for (const auto& [id, m] : members_)
+      if (!pred(m)) return false;
+    return true;
+  }
   std::chrono::nanoseconds lease() const { return lease_; }
   const Whereabouts& here() const { return here_; }
   transport::Notifier& notifier() { return participant_.notifier(); }
