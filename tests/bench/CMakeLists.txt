@@ -19,3 +19,6 @@ if(TANDEM_WITH_CYCLONEDDS OR TANDEM_WITH_FASTDDS)
   target_link_libraries(bench_state_to_command PRIVATE tandem_transport tandem_controller_core tandem_test_support
                                                        benchmark::benchmark)
 endif()
+# What one meeting of two threads costs (the case against stepping one process on two threads).
+add_executable(bench_thread_handoff bench_thread_handoff.cpp)
+target_link_libraries(bench_thread_handoff PRIVATE Threads::Threads)
