@@ -28,6 +28,7 @@ Membership::Membership(transport::Participant& participant, const QosResolver& q
       events_(events),
       here_{this_host_tag(), static_cast<int32_t>(getpid())} {
   for (const auto& m : roster_) members_[m.component_id].status.member = m;
+  for (const auto& [id, m] : members_) member_list_.push_back(&m);
   const auto prof = qos_(kProgressTopic);
   if (prof.liveliness_lease_ns != transport::kInfiniteNs) lease_ = std::chrono::nanoseconds(prof.liveliness_lease_ns);
   reader_ = participant_.create_reader<msg::Progress>(kProgressTopic, prof);

@@ -374,7 +374,8 @@ class LocalWriter final : public ErasedWriter {
     s.key = e_.ops.key(sample);
     std::unique_lock<std::mutex> lock(bus.mutex);
     s.data = copy_of(sample);
-    const bool new_instance = e_.instances.find(s.key) == e_.instances.end();
+    auto inst_it = e_.instances.find(s.key);
+    const bool new_instance = inst_it == e_.instances.end();
     if (new_instance && e_.qos.max_instances != kUnlimited &&
         e_.instances.size() >= static_cast<std::size_t>(e_.qos.max_instances)) {
       throw TransportError("local: write on topic '" + e_.topic.name + "' (profile '" + e_.qos.name +
@@ -388,9 +389,12 @@ class LocalWriter final : public ErasedWriter {
           if (r->qos.reliability == Reliability::Reliable && !has_room(*r, s.key)) return false;
         return true;
       };
-      if (!all_room() && !bus.room_cv.wait_until(lock, Clock::now() + to_duration(e_.qos.max_blocking_time_ns), all_room)) {
-        throw TransportError("local: write on topic '" + e_.topic.name + "' (profile '" + e_.qos.name +
-                             "') timed out after max_blocking_time: a reliable reader's history is full");
+      if (!all_room()) {
+        if (!bus.room_cv.wait_until(lock, Clock::now() + to_duration(e_.qos.max_blocking_time_ns), all_room)) {
+          throw TransportError("local: write on topic '" + e_.topic.name + "' (profile '" + e_.qos.name +
+                               "') timed out after max_blocking_time: a reliable reader's history is full");
+        }
+        inst_it = e_.instances.find(s.key);  // the lock was released while waiting
       }
     }
     // The clock only for the policies that need it (lifespan, deadline, a manual lease).
@@ -400,7 +404,8 @@ class LocalWriter final : public ErasedWriter {
     const auto now = timed ? Clock::now() : Clock::time_point{};
     s.seq = ++bus.next_seq;
     s.written = now;
-    auto& inst = e_.instances[s.key];
+    if (inst_it == e_.instances.end()) inst_it = e_.instances.try_emplace(s.key).first;
+    auto& inst = inst_it->second;
     if (e_.qos.durability == Durability::TransientLocal) {
       const std::size_t keep =
           e_.qos.history == HistoryKind::KeepLast

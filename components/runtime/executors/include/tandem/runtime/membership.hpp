@@ -128,8 +128,8 @@ class Membership {
   /// Whether every member satisfies pred (a template: the window check calls it every step).
   template <class Pred>
   bool all(const Pred& pred) const {
-    for (const auto& [id, m] : members_)
-      if (!pred(m)) return false;
+    for (const MemberRecord* m : member_list_)
+      if (!pred(*m)) return false;
     return true;
   }
   std::chrono::nanoseconds lease() const { return lease_; }
@@ -151,6 +151,7 @@ class Membership {
   MembershipEvents& events_;
   transport::Reader<msg::Progress> reader_;
   std::map<uint32_t, MemberRecord> members_;
+  std::vector<const MemberRecord*> member_list_;  // members_ in id order (map nodes stay put)
   std::deque<LocalProgress> locals_;  // stable references
   const Whereabouts here_;
   std::chrono::nanoseconds lease_{std::chrono::seconds(2)};

@@ -23,6 +23,7 @@ struct Schedule {
 
   /// Step of frame j.
   Step step_of(uint64_t j) const {
+    if (rate_hz == kStepsPerSecond) return j + offset;  // every step: the formula below, without dividing
     return rate_hz == 0 ? offset : (j * kStepsPerSecond) / rate_hz + offset;
   }
   /// The index j of the last frame at or before step k; nullopt when none is.
@@ -30,6 +31,7 @@ struct Schedule {
     const int64_t rel = k - static_cast<int64_t>(offset);
     if (rel < 0) return std::nullopt;
     if (rate_hz == 0) return 0;
+    if (rate_hz == kStepsPerSecond) return static_cast<uint64_t>(rel);  // ((rel + 1) 1000 - 1) / 1000
     // floor(j*1000/R) <= rel  <=>  j*1000 < (rel+1)*R  <=>  j <= ((rel+1)*R - 1) / 1000
     return (static_cast<uint64_t>(rel + 1) * rate_hz - 1) / kStepsPerSecond;
   }
