@@ -28,6 +28,7 @@ Membership::Membership(transport::Participant& participant, const QosResolver& q
       events_(events),
       here_{this_host_tag(), static_cast<int32_t>(getpid())} {
   for (const auto& m : roster_) members_[m.component_id].status.member = m;
+  for (const auto& [id, m] : members_) member_list_.push_back(&m);
   const auto prof = qos_(kProgressTopic);
   lease_ = lease_of(prof);
   reader_ = participant_.create_reader<msg::Progress>(kProgressTopic, prof);
@@ -184,10 +185,6 @@ std::string Membership::names_where(const std::function<bool(const MemberRecord&
   for (const auto& [id, rec] : members_)
     if (pred(rec)) s += (s.empty() ? "" : ", ") + name(id);
   return s;
-}
-
-bool Membership::all(const std::function<bool(const MemberRecord&)>& pred) const {
-  return std::all_of(members_.begin(), members_.end(), [&](const auto& kv) { return pred(kv.second); });
 }
 
 std::vector<MemberStatus> Membership::statuses() const {

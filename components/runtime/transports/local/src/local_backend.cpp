@@ -152,8 +152,8 @@ class Bus {
 
 // --- matching -----------------------------------------------------------------------------
 
-bool has_room(const ReaderEnt& r, uint64_t key) {
-  const auto it = r.instances.find(key);
+// `it`: r.instances.find(key), looked up once by the caller.
+bool has_room(const ReaderEnt& r, std::unordered_map<uint64_t, ReaderEnt::Instance>::const_iterator it) {
   const std::size_t in_instance = it == r.instances.end() ? 0 : it->second.samples.size();
   if (it == r.instances.end() && r.qos.max_instances != kUnlimited &&
       r.instances.size() >= static_cast<std::size_t>(r.qos.max_instances))
@@ -166,14 +166,17 @@ bool has_room(const ReaderEnt& r, uint64_t key) {
   if (r.qos.max_samples != kUnlimited && r.order.size() >= static_cast<std::size_t>(r.qos.max_samples)) return false;
   return true;
 }
+bool has_room(const ReaderEnt& r, uint64_t key) { return has_room(r, r.instances.find(key)); }
 
 // Inserts one sample into a reader's cache (the caller checked has_room or accepts rejection).
 void insert(ReaderEnt& r, const Sample& s, Clock::time_point now) {
-  if (!has_room(r, s.key)) {
+  auto it = r.instances.find(s.key);
+  if (!has_room(r, it)) {
     ++r.status.samples_rejected_total;
     return;
   }
-  auto& inst = r.instances[s.key];
+  if (it == r.instances.end()) it = r.instances.try_emplace(s.key).first;
+  auto& inst = it->second;
   if (r.qos.history == HistoryKind::KeepLast && inst.samples.size() >= static_cast<std::size_t>(r.qos.history_depth)) {
     recycle(r, inst.samples.front());
     inst.samples.pop_front();
@@ -371,7 +374,8 @@ class LocalWriter final : public ErasedWriter {
     s.key = e_.ops.key(sample);
     std::unique_lock<std::mutex> lock(bus.mutex);
     s.data = copy_of(sample);
-    const bool new_instance = e_.instances.find(s.key) == e_.instances.end();
+    auto inst_it = e_.instances.find(s.key);
+    const bool new_instance = inst_it == e_.instances.end();
     if (new_instance && e_.qos.max_instances != kUnlimited &&
         e_.instances.size() >= static_cast<std::size_t>(e_.qos.max_instances)) {
       throw TransportError("local: write on topic '" + e_.topic.name + "' (profile '" + e_.qos.name +
@@ -385,9 +389,12 @@ class LocalWriter final : public ErasedWriter {
           if (r->qos.reliability == Reliability::Reliable && !has_room(*r, s.key)) return false;
         return true;
       };
-      if (!all_room() && !bus.room_cv.wait_until(lock, Clock::now() + to_duration(e_.qos.max_blocking_time_ns), all_room)) {
-        throw TransportError("local: write on topic '" + e_.topic.name + "' (profile '" + e_.qos.name +
-                             "') timed out after max_blocking_time: a reliable reader's history is full");
+      if (!all_room()) {
+        if (!bus.room_cv.wait_until(lock, Clock::now() + to_duration(e_.qos.max_blocking_time_ns), all_room)) {
+          throw TransportError("local: write on topic '" + e_.topic.name + "' (profile '" + e_.qos.name +
+                               "') timed out after max_blocking_time: a reliable reader's history is full");
+        }
+        inst_it = e_.instances.find(s.key);  // the lock was released while waiting
       }
     }
     // The clock only for the policies that need it (lifespan, deadline, a manual lease).
@@ -397,7 +404,8 @@ class LocalWriter final : public ErasedWriter {
     const auto now = timed ? Clock::now() : Clock::time_point{};
     s.seq = ++bus.next_seq;
     s.written = now;
-    auto& inst = e_.instances[s.key];
+    if (inst_it == e_.instances.end()) inst_it = e_.instances.try_emplace(s.key).first;
+    auto& inst = inst_it->second;
     if (e_.qos.durability == Durability::TransientLocal) {
       const std::size_t keep =
           e_.qos.history == HistoryKind::KeepLast

@@ -128,7 +128,13 @@ class Membership {
   std::string name(uint32_t id) const;
   /// The names of the members for which `pred` holds, comma-separated, in id order.
   std::string names_where(const std::function<bool(const MemberRecord&)>& pred) const;
-  bool all(const std::function<bool(const MemberRecord&)>& pred) const;
+  /// Whether every member satisfies pred (a template: the window check calls it every step).
+  template <class Pred>
+  bool all(const Pred& pred) const {
+    for (const MemberRecord* m : member_list_)
+      if (!pred(*m)) return false;
+    return true;
+  }
   std::chrono::nanoseconds lease() const { return lease_; }
   /// The lease of a run whose Progress topic has this profile (see the header comment); the
   /// launcher times its supervision with it.
@@ -151,6 +157,7 @@ class Membership {
   MembershipEvents& events_;
   transport::Reader<msg::Progress> reader_;
   std::map<uint32_t, MemberRecord> members_;
+  std::vector<const MemberRecord*> member_list_;  // members_ in id order (map nodes stay put)
   std::deque<LocalProgress> locals_;  // stable references
   const Whereabouts here_;
   static constexpr std::chrono::seconds kDefaultLease{2};
