@@ -12,7 +12,8 @@
 #     own sources are compiled (after ctest -R fuzz.all: --fuzz-build build/fuzz-build).
 #   tests/stress/sanitize.sh thread [...]
 #     TSan (-DTANDEM_SANITIZE=thread): the executors, the transport on every backend and the
-#     recorder core, with the suppressions of tests/stress/tsan.supp (each justified there).
+#     recorder core, with the suppressions of tests/stress/tsan.supp (each justified there) and
+#     tests/stress/tsan_clocklock.c preloaded (Fast DDS's timed locks, which TSan would not see).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/../.." && pwd)
@@ -99,6 +100,9 @@ if [ "$mode" = address ]; then
 else
   TSAN_OPTIONS="$TSAN_OPTIONS:log_path=$reports/tsan"
   test_jobs=1
+  # The locks Fast DDS takes with pthread_mutex_clocklock, made visible to TSan (the file says why).
+  cc -O2 -shared -fPIC -o "$build/libtsan_clocklock.so" "$here/tsan_clocklock.c"
+  export LD_PRELOAD="$build/libtsan_clocklock.so${LD_PRELOAD:+:$LD_PRELOAD}"
 fi
 rc=0
 ctest "${ctest_args[@]}" --output-on-failure -j"$test_jobs" >"$build/ctest.log" 2>&1 || rc=$?
