@@ -48,6 +48,15 @@ if(TANDEM_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Under the sanitizers Eigen's small functions (EIGEN_STRONG_INLINE: plain `inline` on gcc and
+# clang) grow past the inliner's threshold with their checks and stay calls: the cable
+# simulations ran 5 times slower than with them forced inline (the checks stay in the inlined
+# code; docs/robustness.md). Clang's ASan + UBSan builds (the fuzz build, which CI runs the
+# simulation tiers in); gcc rejects always_inline where it cannot inline, so its builds keep
+# Eigen as it is.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND (TANDEM_FUZZ OR TANDEM_SANITIZE MATCHES "address"))
+  add_compile_definitions("EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

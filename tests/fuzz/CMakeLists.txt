@@ -46,6 +46,15 @@ if(TANDEM_CLANGXX)
                    --build-dir ${PROJECT_BINARY_DIR}/fuzz-build --jobs 2)
   # The timeout allows for a loaded machine: the cold build took 55 min of wall time at load 20-48.
   set_tests_properties(fuzz.all PROPERTIES LABELS fuzz TIMEOUT 3600 RUN_SERIAL TRUE)
+  # The core and component tiers under ASan + UBSan (label sanitize), built in the same fuzz
+  # build after fuzz.all, so that only the tests' sources and the libraries no fuzz target needs
+  # are compiled; any failure or sanitizer report fails it (tests/stress/sanitize.sh).
+  add_test(NAME sanitize.core_components
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/stress/sanitize.sh address
+                   --fuzz-build ${PROJECT_BINARY_DIR}/fuzz-build --jobs 2)
+  # Serial: it builds and runs its own tests two at a time; the timeout allows for a loaded machine.
+  set_tests_properties(sanitize.core_components PROPERTIES LABELS sanitize TIMEOUT 3600 RUN_SERIAL TRUE
+                       DEPENDS fuzz.all)
 else()
   message(STATUS "clang++-14 not found: the fuzz test is not registered (deploy/install-deps.sh installs it)")
 endif()
