@@ -4,7 +4,8 @@
   run NAME WIND_KM_H PAYLOAD_KG [dotted.path=JSON ...] [--runs-dir DIR]
         the figure-eight with its wind windows emptied and a constant wind along +x (what
         scenarios/wind-sweep.json does), the payload mass set, and any scenario value
-        overridden (e.g. controller.task4_wind.deflection_on_rad=0.0, or wind.windows=[...]);
+        overridden (e.g. controller.task4_wind.deflection_on_rad=0.0, wind.windows=[...], or
+        vehicles.0.initial_position_m=[6,3,0.25]: a number indexes a list);
         written to DIR/scenarios/NAME.json (the repository's files untouched) and run in one
         process on the local transport; prints the tracking RMS after 20 s and when the
         across-wind latch (controller flag wind_across) first held.
@@ -56,8 +57,8 @@ def run(args):
         o = s
         parts = key.split(".")
         for p in parts[:-1]:
-            o = o.setdefault(p, {})
-        o[parts[-1]] = json.loads(value)
+            o = o[int(p)] if isinstance(o, list) else o.setdefault(p, {})
+        o[int(parts[-1]) if isinstance(o, list) else parts[-1]] = json.loads(value)
     os.makedirs(os.path.join(runs_dir, "scenarios"), exist_ok=True)
     path = os.path.join(runs_dir, "scenarios", name + ".json")
     json.dump(s, open(path, "w"), indent=1)
