@@ -81,6 +81,7 @@ struct WindRun {
   double share_max = 0.0;      // largest f_i / (f1 + f2) after 40 s
   double gamma1_max_rad = 0.0;  // largest |gamma1| after 40 s
   double err_max_m = 0.0;      // largest payload tracking error after 40 s
+  double gamma2_err_max_rad = 0.0;  // largest |gamma2 - gamma2*| after 40 s
   double first_across_s = -1.0;
   bool across_at_end = false;
   double gamma2_end_rad = 0.0, psi1_end_rad = 0.0;
@@ -125,6 +126,7 @@ WindRun run_in_wind(const ControllerParams& params, double deflection_rad, doubl
       out.share_max = std::max(out.share_max, std::max(w.f1_n, w.f2_n) / (w.f1_n + w.f2_n));
       out.gamma1_max_rad = std::max(out.gamma1_max_rad, std::abs(tm.gamma1_rad));
       out.err_max_m = std::max(out.err_max_m, max_abs_xyz_error(tm));
+      out.gamma2_err_max_rad = std::max(out.gamma2_err_max_rad, std::abs(tm.gamma2_error_rad));
     }
     out.across_at_end = across;
     out.gamma2_end_rad = tm.gamma2_rad;
@@ -153,17 +155,22 @@ TEST(StrongWind, FormationTurnsAcrossAWindAlongItsAxisAndTheVehiclesShareTheDrag
   note("strong_wind_across_gamma1_max_after_40s_rad", across.gamma1_max_rad);
   note("strong_wind_across_err_max_after_40s_m", across.err_max_m);
   note("strong_wind_across_gamma2_end_rad", across.gamma2_end_rad);
+  note("strong_wind_across_gamma2_err_max_after_40s_rad", across.gamma2_err_max_rad);
   EXPECT_LT(paper.first_across_s, 0.0);  // off by default: the paper's task 4
   EXPECT_GT(paper.share_max, 0.95);      // along the wind one cable carries (nearly) all
   ASSERT_GE(across.first_across_s, 0.0);
   EXPECT_LT(across.first_across_s, 10.0);
   EXPECT_TRUE(across.across_at_end);
-  // Across the wind the two share it: 0.644 at worst (the load-share law and eq. (4)'s model
-  // of a payload that turns with the formation let gamma2 wander by up to 37 deg; gamma1
-  // drifts to 0.59 rad against 0.32 rad with the paper's task 4, both slowly at the law's
-  // bound of 0.01 rad/s).
-  EXPECT_LT(across.share_max, 0.7);
-  EXPECT_LT(across.err_max_m, 0.5 * paper.err_max_m);  // 0.19 m against 0.59 m
+  // Across the wind the two share it. While latched task 4 is above task 3, so gamma2 holds
+  // across (with task 4 below task 3 it wandered by up to 37 deg, the share reached 0.64 and
+  // gamma1 0.59 rad): the share stays 0.50, gamma1 near 0. The price is task 3's: the payload
+  // error is 0.79 m at worst against 0.59 m with the paper's task 4 (and 0.19 m with task 4
+  // below task 3), because eq. (4)'s payload turns with the formation and task 3 now gets
+  // only what gamma2 leaves.
+  EXPECT_LT(across.share_max, 0.55);
+  EXPECT_LT(across.gamma1_max_rad, 0.05);
+  EXPECT_LT(across.gamma2_err_max_rad, 0.05);
+  EXPECT_LT(across.err_max_m, 1.0);
   // The axis across the wind (+y): gamma2 = 0 or pi; the noses into it (-y).
   EXPECT_LT(std::abs(std::sin(across.gamma2_end_rad)), 0.05);
   EXPECT_NEAR(controller::wrap_angle(across.psi1_end_rad + 0.5 * std::numbers::pi), 0.0, 0.05);

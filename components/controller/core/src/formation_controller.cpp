@@ -380,7 +380,11 @@ Vector8 FormationController::combine_tasks(TaskSet& ts, ControllerTelemetry& tm,
   Vector8 v_c;
   if (P.combination == Combination::kNested) {
     // eq. (18)
-    const Vector8 inner3 = v3 + ts.N3 * v4;
+    // Across a strong wind (wind_across latched) task 4 goes above task 3: otherwise the
+    // minimum-norm answer to task 3's payload error turns the axis back along the wind
+    // (eq. (4)'s payload moves with gamma2), which task 4 in task 3's null space cannot stop.
+    const bool across = (flags & kFlagWindAcross) != 0u;
+    const Vector8 inner3 = across ? Vector8(v4 + P4.projector * v3) : Vector8(v3 + ts.N3 * v4);
     const Vector8 inner2 = v2 + ts.N2 * inner3;
     v_c = v1 + ts.N1 * inner2;
   } else {
@@ -390,8 +394,16 @@ Vector8 FormationController::combine_tasks(TaskSet& ts, ControllerTelemetry& tm,
     Eigen::Matrix<double, 6, 8> J123;
     J123 << ts.J1, ts.J2, ts.J3;
     ts.N12 = pseudo_inverse<4>(J12, P.pinv).projector;
-    ts.N123 = pseudo_inverse<6>(J123, P.pinv).projector;
-    v_c = v1 + ts.N1 * v2 + ts.N12 * v3 + ts.N123 * v4;
+    if ((flags & kFlagWindAcross) != 0u) {
+      // Across a strong wind task 4 above task 3 (as in the nested combination above).
+      Eigen::Matrix<double, 7, 8> J124;
+      J124 << ts.J1, ts.J2, ts.J4;
+      ts.N123 = pseudo_inverse<7>(J124, P.pinv).projector;
+      v_c = v1 + ts.N1 * v2 + ts.N12 * v4 + ts.N123 * v3;
+    } else {
+      ts.N123 = pseudo_inverse<6>(J123, P.pinv).projector;
+      v_c = v1 + ts.N1 * v2 + ts.N12 * v3 + ts.N123 * v4;
+    }
   }
   // Section 4.2: the printed shapes (C_12 is 3 x 1, C_34 is 3 x 2) are those of J_j J_i^+.
   tm.conflict_norm = {(ts.J2 * P1.pinv).norm(), (ts.J3 * P1.pinv).norm(), (ts.J4 * P1.pinv).norm(),

@@ -130,7 +130,8 @@ struct TaskSet {
   Vector2 u3 = Vector2::Zero();
   Vector3 u4 = Vector3::Zero();
   Matrix8 N1 = Matrix8::Identity(), N2 = Matrix8::Identity(), N3 = Matrix8::Identity();
-  // strict variant: projectors of the augmented Jacobians [J1; J2] and [J1; J2; J3]
+  // strict variant: projectors of the augmented Jacobians [J1; J2] and [J1; J2; J3] ([J1; J2; J4]
+  // while the across-wind latch holds: task 4 above task 3)
   Matrix8 N12 = Matrix8::Identity(), N123 = Matrix8::Identity();
 };
 
