@@ -1,5 +1,6 @@
-// Task 4 in strong wind (ControllerParams::wind_deflection_on_rad): the controller estimates the
-// wind from the hook forces along the cables and turns the formation's axis across it.
+// Task 4 in strong wind (ControllerParams::wind_force_on_n, wind_deflection_on_rad): the
+// controller estimates the wind from the hook forces along the cables and turns the formation's
+// axis across it.
 //
 // The payload here is quasi-static in a steady wind: the kinematic vehicles carry a point load
 // (weight plus drag, a constant force) on two inextensible cables of length l, and the payload
@@ -68,11 +69,19 @@ Vector3 wind_load(double deflection_rad, const Vector3& towards) {
   return weight_n * (std::tan(deflection_rad) * towards.normalized() - Vector3::UnitZ());
 }
 
+/// The load of a payload and cables of weight `weight_n` in a wind whose drag is `drag_n`
+/// towards the horizontal direction `towards`.
+Vector3 wind_load_n(double weight_n, double drag_n, const Vector3& towards) {
+  return drag_n * towards.normalized() - weight_n * Vector3::UnitZ();
+}
+
 ControllerParams strong_wind_params() {
   ControllerParams p = ControllerParams::section6();
   p.swing_feedforward = false;       // as the scenarios (the payload here does not swing anyway)
-  p.wind_deflection_on_rad = 0.7;    // the scenarios' values (40 deg on, 29 deg off, 5 s mean)
-  p.wind_deflection_off_rad = 0.5;
+  p.wind_force_on_n = 20.0;          // the scenarios' values (20 N on, 14 N off, 5 s mean,
+  p.wind_force_off_n = 14.0;         // the angle criterion off)
+  p.wind_deflection_on_rad = 0.0;
+  p.wind_deflection_off_rad = 0.0;
   p.wind_mean_samples = 300;
   return p;
 }
@@ -177,17 +186,19 @@ TEST(StrongWind, FormationTurnsAcrossAWindAlongItsAxisAndTheVehiclesShareTheDrag
 }
 
 TEST(StrongWind, LatchHasHysteresisAndAGustDoesNotEngageIt) {
-  // Fixed vehicles 4 m apart along x; the load leans towards +y by a scheduled angle. 30 deg
-  // (about the figure-eight's 5.5 m/s gust with the 1.5 kg payload) never engages the latch;
-  // 45 deg engages it, 33 deg (above the 29 deg release) keeps it, 10 deg releases it.
+  // Fixed vehicles 4 m apart along x; the load's drag pulls towards +y by a scheduled force.
+  // The latch reads the drag in newtons, not the cable angle. 12 N on a light load (0.5 kg:
+  // 68 deg from the vertical; about the figure-eight's 5.5 m/s gust, whose 5 s mean peaks at
+  // 12.7 N) never engages it; 25 N on a heavy one (4 kg: 33 deg, below an angle latch's
+  // 40 deg) engages it; 16 N (above the 14 N release) keeps it, 8 N releases it.
   ControllerParams p = strong_wind_params();
   FormationController ctrl(p);
   Vector8 q;
   q << 8.0, 0.0, 6.0, 0.0, 4.0, 0.0, 6.0, 0.0;
   const std::vector<ObstacleInput> none;
-  auto phase = [&](double deg, int samples) {
+  auto phase = [&](double weight_n, double drag_n, int samples) {
     const WindPayload w =
-        hang_in_wind(q.segment<3>(0), q.segment<3>(4), 4.0, wind_load(deg * std::numbers::pi / 180.0, Vector3::UnitY()));
+        hang_in_wind(q.segment<3>(0), q.segment<3>(4), 4.0, wind_load_n(weight_n, drag_n, Vector3::UnitY()));
     ControllerInput in;
     in.q = q;
     in.payload_p_world_m = w.p_m;
@@ -204,11 +215,13 @@ TEST(StrongWind, LatchHasHysteresisAndAGustDoesNotEngageIt) {
     }
     return std::make_pair(latched, last);
   };
-  const auto [gust, gust_tm] = phase(30.0, 1200);
+  const double light_n = 0.5 * 9.81, heavy_n = 4.0 * 9.81;
+  const auto [gust, gust_tm] = phase(light_n, 12.0, 1200);
   EXPECT_EQ(gust, 0);
-  EXPECT_NEAR(gust_tm.wind_deflection_rad, 30.0 * std::numbers::pi / 180.0, 1e-3);
+  EXPECT_NEAR(gust_tm.wind_deflection_rad, std::atan2(12.0, light_n), 1e-3);
   EXPECT_NEAR(gust_tm.gamma2_ref_rad, -0.5 * std::numbers::pi, 1e-9);  // the path's (v* along +y)
-  const auto [strong, strong_tm] = phase(45.0, 1200);
+  const auto [strong, strong_tm] = phase(heavy_n, 25.0, 1200);
+  EXPECT_LT(strong_tm.wind_deflection_rad, 0.6);  // 33 deg: the angle alone would not engage
   EXPECT_GT(strong, 0);
   EXPECT_TRUE(strong_tm.flags & kFlagWindAcross);
   EXPECT_NEAR(strong_tm.wind_direction_rad, 0.5 * std::numbers::pi, 1e-6);  // downwind +y
@@ -216,9 +229,9 @@ TEST(StrongWind, LatchHasHysteresisAndAGustDoesNotEngageIt) {
   EXPECT_NEAR(std::abs(strong_tm.gamma2_ref_rad), std::numbers::pi, 1e-9);
   EXPECT_NEAR(strong_tm.psi_ref_rad[0], -0.5 * std::numbers::pi, 1e-9);  // nose into the wind
   EXPECT_NEAR(strong_tm.psi_ref_rad[1], -0.5 * std::numbers::pi, 1e-9);
-  const auto [kept, kept_tm] = phase(33.0, 1200);
+  const auto [kept, kept_tm] = phase(heavy_n, 16.0, 1200);
   EXPECT_EQ(kept, 1200);
-  const auto [released, released_tm] = phase(10.0, 1200);
+  const auto [released, released_tm] = phase(heavy_n, 8.0, 1200);
   EXPECT_LT(released, 1200);
   EXPECT_FALSE(released_tm.flags & kFlagWindAcross);
 }

@@ -12,6 +12,11 @@
   deflection RUN_DIR...
         the payload's lean from below the vehicles' midpoint, atan2(|r_xy|, -r_z) of
         r = payload - midpoint: min, mean and max over 0-20 s, 20-240 s and 40-120 s.
+  force RUN_DIR...
+        the horizontal hook-force sum the across-wind latch measures, |R_xy| of
+        R = f1 c1 + f2 c2 (c_i the unit vector from the payload to vehicle i), through the
+        controller's 5 s first-order mean (from the timeseries' samples): max over 0-20 s and
+        40-240 s, mean over 40-240 s, and when it first passes 10, 15, 20 and 25 N.
   signals RUN_DIR T0 T1 DT
         one row per DT seconds: heights, the payload's and vehicles' x, gamma1, gamma2 and its
         error, the latch, vertical and x velocity against the command (vehicle 1), hook forces.
@@ -87,6 +92,33 @@ def deflection(dirs):
         print(f"{d}: lean [deg] min / mean / max  " + ", ".join(out))
 
 
+def force(dirs, tau_s=5.0):
+    for d in dirs:
+        mean, last_t, series = None, None, []
+        for r in load(d):
+            rs = [0.0, 0.0, 0.0]
+            for i, f in ((1, r["f1_n"]), (2, r["f2_n"])):
+                c = [r[f"v{i}_{a}_m"] - r[f"payload_{a}_m"] for a in "xyz"]
+                n = math.sqrt(sum(x * x for x in c))
+                if n > 1e-9:
+                    rs = [rs[k] + f * c[k] / n for k in range(3)]
+            if mean is None:
+                mean = rs
+            else:
+                k = min(1.0, (r["t_s"] - last_t) / tau_s)
+                mean = [mean[j] + k * (rs[j] - mean[j]) for j in range(3)]
+            last_t = r["t_s"]
+            series.append((r["t_s"], math.hypot(mean[0], mean[1])))
+        early = [x for t, x in series if t < 20]
+        late = [x for t, x in series if 40 <= t < 240]
+        first = []
+        for level in (10, 15, 20, 25):
+            t = next((t for t, x in series if x > level), None)
+            first.append(f"{level} N {'-' if t is None else f'{t:.1f} s'}")
+        print(f"{d}: mean |R_xy| [N] max 0-20 s {max(early):.1f}, 40-240 s max {max(late):.1f} mean "
+              f"{sum(late) / len(late):.1f}; first above " + ", ".join(first))
+
+
 def signals(d, t0, t1, dt):
     print("| t [s] | z1, z2 [m] | payload x [m] (vehicles' x) | gamma1 [deg] | gamma2 [deg] (error) | latched "
           "| vz1 (cmd) [m/s] | vx1 (cmd) [m/s] | f1, f2 [N] |")
@@ -111,6 +143,8 @@ def main():
         run(rest)
     elif verb == "deflection":
         deflection(rest)
+    elif verb == "force":
+        force(rest)
     elif verb == "signals":
         signals(rest[0], float(rest[1]), float(rest[2]), float(rest[3]))
     else:

@@ -74,6 +74,8 @@ const DoubleField kDoubleFields[] = {
     TANDEM_DF("task4_orientation", "k_psi2_2", k_psi2_2, kPositive),
     TANDEM_DF("task4_wind", "deflection_on_rad", wind_deflection_on_rad, kNonNegative),
     TANDEM_DF("task4_wind", "deflection_off_rad", wind_deflection_off_rad, kNonNegative),
+    TANDEM_DF("task4_wind", "force_on_n", wind_force_on_n, kNonNegative),
+    TANDEM_DF("task4_wind", "force_off_n", wind_force_off_n, kNonNegative),
     TANDEM_DF("numerics", "pinv_abs_tolerance", pinv.abs_tolerance, kNonNegative),
     TANDEM_DF("numerics", "pinv_rel_tolerance", pinv.rel_tolerance, kNonNegative),
     TANDEM_DF("numerics", "pinv_damping", pinv.damping, kNonNegative),
@@ -155,6 +157,8 @@ ControllerParams read_params(JsonReader& root) {
     if (!(p.wind_deflection_off_rad < p.wind_deflection_on_rad))
       wind.fail_key("deflection_off_rad", "must be below task4_wind.deflection_on_rad");
   }
+  if (p.wind_force_on_n > 0.0 && !(p.wind_force_off_n < p.wind_force_on_n))
+    r.group("task4_wind").fail_key("force_off_n", "must be below task4_wind.force_on_n");
   JsonReader& distance = r.group("task2_distance");
   if (!(p.d_min_m < p.d_max_m)) distance.fail_key("d_max_m", "must be greater than task2_distance.d_min_m");
   if (!(p.h_min_m < p.cable_length_m)) r.group("numerics").fail_key("h_min_m", "must be below geometry.cable_length_m");

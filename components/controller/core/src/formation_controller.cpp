@@ -250,8 +250,9 @@ bool FormationController::wind_across(const ControllerInput& in, const Formation
   // vertical, atan2(|R_xy|, R_z), is the cable angle drag / weight sets, whatever the
   // formation's orientation (both cables loaded or the downwind one slack). The running mean
   // over wind_mean_samples (5 s) averages the swing and the force noise out. The latch engages
-  // above deflection_on_rad while the payload hangs (more than l/4 below the vehicles'
-  // midpoint: not resting on the ground) and releases below deflection_off_rad; at engagement
+  // above wind_force_on_n (the mean's |R_xy|) or deflection_on_rad (each criterion that is on)
+  // while the payload hangs (more than l/4 below the vehicles' midpoint: not resting on the
+  // ground) and releases when each is below its off value; at engagement
   // it picks the across direction nearest the measured gamma2 and keeps that side, so the
   // formation turns by at most 90 deg and never flips while the latch holds.
   const Vector3& xi_l = in.payload_p_world_m;
@@ -271,15 +272,25 @@ bool FormationController::wind_across(const ControllerInput& in, const Formation
   const double direction = std::atan2(-wind_mean_n_.y(), -wind_mean_n_.x());  // downwind
   tm.wind_deflection_rad = deflection;
   tm.wind_direction_rad = direction;
-  if (params_.wind_deflection_on_rad > 0.0) {
+  // The horizontal magnitude is the drag itself (payload and cables), which is what the upwind
+  // vehicle must hold along the wind, whatever the payload's weight; the angle alone engages a
+  // heavier payload later in the same wind.
+  const double force_h = wind_mean_n_.head<2>().norm();
+  const bool by_angle = params_.wind_deflection_on_rad > 0.0;
+  const bool by_force = params_.wind_force_on_n > 0.0;
+  if (by_angle || by_force) {
     const Vector3 m = 0.5 * (vehicle_position(in.q, 1) + vehicle_position(in.q, 2));
     const bool hanging = m.z() - xi_l.z() > 0.25 * params_.cable_length_m;
-    if (wind_side_ == 0.0 && hanging && deflection > params_.wind_deflection_on_rad) {
+    const bool above = (by_angle && deflection > params_.wind_deflection_on_rad) ||
+                       (by_force && force_h > params_.wind_force_on_n);
+    const bool below = (!by_angle || deflection < params_.wind_deflection_off_rad) &&
+                       (!by_force || force_h < params_.wind_force_off_n);
+    if (wind_side_ == 0.0 && hanging && above) {
       const double plus = wrap_angle(direction + 0.5 * std::numbers::pi);
       const double minus = wrap_angle(direction - 0.5 * std::numbers::pi);
       wind_side_ = std::abs(wrap_angle(fv.gamma2_rad - plus)) <= std::abs(wrap_angle(fv.gamma2_rad - minus)) ? 1.0
                                                                                                              : -1.0;
-    } else if (wind_side_ != 0.0 && deflection < params_.wind_deflection_off_rad) {
+    } else if (wind_side_ != 0.0 && below) {
       wind_side_ = 0.0;
     }
   }

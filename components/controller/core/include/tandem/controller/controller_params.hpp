@@ -87,6 +87,14 @@ struct ControllerParams {
   // deflection is eq. (4)'s alpha (docs/strong-wind.md).
   double wind_deflection_on_rad = 0.0;   // [rad] 0 = off
   double wind_deflection_off_rad = 0.0;  // [rad] release threshold, below deflection_on_rad
+  // The same latch on the mean's horizontal magnitude |R_xy| (the drag on payload and cables,
+  // whatever the payload's weight): engaged above wind_force_on_n, released below
+  // wind_force_off_n (0 = this criterion off). What limits the vehicles is the horizontal pull
+  // the upwind one must hold along the wind, not the angle: a heavier payload hangs steeper in
+  // the same wind (docs/strong-wind.md, the trim table). With both criteria on, either engages
+  // and the latch releases when each enabled one is below its off value.
+  double wind_force_on_n = 0.0;   // [N] 0 = off
+  double wind_force_off_n = 0.0;  // [N] release threshold, below wind_force_on_n
   int wind_mean_samples = 300;           // [samples] the mean's time constant (5 s at 60 Hz)
 
   // combination

@@ -14,7 +14,7 @@
 //      imbalance (erratum 5), payload altitude
 //   3. payload x-y (eq. 16), plus the project's swing damping (ControllerParams::k_swing_1_s)
 //   4. gamma2 and the headings (eq. 17, errata 3 and 4), every angle error wrapped; in strong
-//      wind (ControllerParams::wind_deflection_on_rad > 0) gamma2* across the estimated wind
+//      wind (ControllerParams::wind_force_on_n or wind_deflection_on_rad > 0) gamma2* across the estimated wind
 //      and psi_i* into it
 // Combination: eq. (18) by default, or the strict-priority variant with augmented Jacobians.
 //
