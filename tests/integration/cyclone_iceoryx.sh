@@ -166,12 +166,7 @@ for _ in $(seq 1 100); do [ -z "$(pgrep -f -- "--runs-dir $WORK/a " || true)" ] 
 launch_bg "$WORK/b"
 r=$(roudi_of "$WORK/b"); [ -n "$r" ] || fail "no iox-roudi for the second run"
 kids=$(pgrep -P "$launcher" -f -- " run " || true)
-kill -9 "$r"
-rc=0
-for _ in $(seq 1 200); do kill -0 "$launcher" 2>/dev/null || break; sleep 0.1; done
-kill -0 "$launcher" 2>/dev/null && fail "the launcher still runs 20 s after RouDi was killed"
-wait "$launcher" || rc=$?
-[ "$rc" -ne 0 ] || fail "the launcher exited 0 after RouDi was killed"
+kill_expecting_launcher_failure "$r" 20 RouDi
 grep -q "iox-roudi (the shared-memory daemon of the run) was killed by signal" "$WORK/b.log" ||
   { cat "$WORK/b.log"; fail "the launcher does not name the killed RouDi"; }
 [ -z "$(roudi_leftovers)" ] || fail "left behind after RouDi was killed: $(roudi_leftovers)"

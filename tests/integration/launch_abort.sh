@@ -19,12 +19,7 @@ children=$(pgrep -P "$launcher" || true)
 [ "$(echo "$children" | wc -w)" = 8 ] || fail "expected 8 children of the launcher, found: $children"
 victim=$(pgrep -P "$launcher" -f -- "--process cable " || true)
 [ -n "$victim" ] || fail "no child runs --process cable"
-kill -9 "$victim"
-rc=0
-for _ in $(seq 1 150); do kill -0 "$launcher" 2>/dev/null || break; sleep 0.1; done
-kill -0 "$launcher" 2>/dev/null && fail "the launcher still runs 15 s after the kill"
-wait "$launcher" || rc=$?
-[ "$rc" -ne 0 ] || fail "the launcher exited 0"
+kill_expecting_launcher_failure "$victim" 15 "process cable"
 grep -q "process cable was killed by signal" "$WORK/launch.log" || { cat "$WORK/launch.log"; fail "the launcher does not name the killed process"; }
 for c in $children; do
   ! kill -0 "$c" 2>/dev/null || fail "child $c is left behind"

@@ -92,6 +92,17 @@ wait_for_line() {
   done
 }
 
+# kill_expecting_launcher_failure PID SECONDS WHAT: SIGKILLs PID (WHAT names it in messages);
+# the launcher ($launcher, started by the test) must then exit within SECONDS, and not with 0.
+kill_expecting_launcher_failure() {
+  local victim="$1" limit="$2" what="$3" rc=0 i
+  kill -9 "$victim"
+  for i in $(seq 1 $((limit * 10))); do kill -0 "$launcher" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$launcher" 2>/dev/null && fail "the launcher still runs $limit s after $what was killed"
+  wait "$launcher" || rc=$?
+  [ "$rc" -ne 0 ] || fail "the launcher exited 0 after $what was killed"
+}
+
 # compare_digests DIR_A DIR_B: every component's per-step digest stream must be identical.
 compare_digests() {
   local a="$1" b="$2" n=0

@@ -4,8 +4,9 @@
 # Live tracks are async-only by design (docs/async-and-external-tracks.md, "what breaks determinism"): a live
 # single update on tandem/obstacle_track has no step, so a lock-step run that read it would
 # depend on when it arrived. Two lock-step runs of scenarios/figure-eight-external.json (one
-# process, 30 s: a run must last long enough in wall time to match the injector's writer, which
-# can take a Fast DDS 2.9 newcomer a second or more, docs/ros2.md): a clean one, and one during
+# process, 120 s simulated: a run must last long enough in wall time to match the injector's
+# writer, which can take a Fast DDS 2.9 newcomer a second or more, docs/ros2.md, and a one-process
+# run steps at 20-40x real time): a clean one, and one during
 # which `tandem inject` publishes, live, a valid track of the declared external source 7 right
 # beside the payload's start (read in an async run, it activates task 1: tests external.*). Every component's per-step digests must equal the clean
 # run's, no detection may name source 7, and the run must say that it ignored the live updates.
@@ -15,7 +16,7 @@ dds="$1"
 acquire_domain
 run() {  # run NAME
   "$TANDEM" run --scenario "$SRC/scenarios/figure-eight-external.json" --deploy "$SRC/deploy/single-process.json" \
-    --dds "$dds" --domain "$DOMAIN" --duration-s 30 --runs-dir "$WORK/runs" --name "$1" --no-progress \
+    --dds "$dds" --domain "$DOMAIN" --duration-s 120 --runs-dir "$WORK/runs" --name "$1" --no-progress \
     >"$WORK/$1.txt" 2>&1 || { cat "$WORK/$1.txt"; fail "$1 run failed"; }
 }
 run clean
