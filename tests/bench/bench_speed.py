@@ -4,7 +4,7 @@ vendors' own latency, all measured in this one invocation. Not a test (CI does n
 speed is measured here, never asserted.
 
   tests/bench/bench_speed.py [--seconds 20] [--repeats 3] [--json FILE] [--no-build]
-                             [--compare LABEL=BUILD_DIR] [--skip-dds]
+                             [--compare LABEL=BUILD_DIR] [--skip-dds] [--only NAME] [--skip NAME]
 
 It builds tandem in Release (cmake -DCMAKE_BUILD_TYPE=Release on $TANDEM_BUILD_DIR, default
 build/), then, --repeats times and interleaved (so a change of machine load hits every row):
@@ -277,6 +277,7 @@ def main():
     ap.add_argument("--compare", action="append", default=[], metavar="LABEL=BUILD_DIR",
                     help="also run the placements and floor with BUILD_DIR's executables (repeatable)")
     ap.add_argument("--only", action="append", default=[], help="run only placements whose name contains this")
+    ap.add_argument("--skip", action="append", default=[], help="leave out placements whose name contains this")
     ap.add_argument("--skip-dds", action="store_true", help="no DDS placements or latency (local and floor only)")
     a = ap.parse_args()
     build_dir = Path(os.environ.get("TANDEM_BUILD_DIR", REPO / "build"))
@@ -293,7 +294,7 @@ def main():
             sys.exit(f"bench_speed: {label}: no {d / 'components/app/tandem'} (build it first)")
     domain, _lock = acquire_domain('bench_speed')
     placements = [p for p in PLACEMENTS if (not a.only or any(o in p[0] for o in a.only))
-                  and not (a.skip_dds and p[3] != "local")]
+                  and not any(k in p[0] for k in a.skip) and not (a.skip_dds and p[3] != "local")]
     report = {"machine": machine(), "scenario": str(SCENARIO.relative_to(REPO)), "simulated_s": a.seconds,
               "repeats": a.repeats, "domain": domain, "load_start": loadavg(), "builds": {}, "started": time.time()}
     samples = {label: {"floor": []} | {p[0]: [] for p in placements} for label, _ in builds}
