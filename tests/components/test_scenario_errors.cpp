@@ -152,10 +152,15 @@ TEST(Scenario, ConstantWindAndPayloadMass) {
   auto j = figure_eight();
   j["wind"]["constant_v_world_m_s"] = {10.0, 0.0, 0.0};
   j["payload"]["mass_kg"] = 3.0;
+  // Beside the shipped scenarios (its parameter files are found relative to it), removed also
+  // when the load throws.
   const std::string path = kSrc + "/scenarios/.test-ok-" + std::to_string(::getpid()) + ".json";
+  struct RemoveAtExit {
+    std::string path;
+    ~RemoveAtExit() { std::filesystem::remove(path); }
+  } remove_at_exit{path};
   std::ofstream(path) << j.dump(2);
   const auto s = tandem::scenario::load_scenario(path);
-  std::filesystem::remove(path);
   // The scenario's own window (5.5 m/s from 37.5 s to 120 s) adds to the constant wind.
   EXPECT_DOUBLE_EQ(s.wind.at(Eigen::Vector3d::Zero(), 0).x(), 10.0);
   EXPECT_DOUBLE_EQ(s.wind.at(Eigen::Vector3d::Zero(), 50'000'000'000).x(), 15.5);
