@@ -133,7 +133,7 @@ void init_fastdds_once() {
     // the profiles as loaded, so no later call can pick a file up.
     factory->load_profiles();
     remove_dead_shared_memory();
-    // Reads TANDEM_GETTID_CACHE before Fast DDS starts any thread (thread_id_cache.hpp).
+    // Links the gettid cache into every executable that uses this backend (thread_id_cache.hpp).
     (void)gettid_cache_active();
     dds::Log::SetVerbosity(dds::Log::Error);
     // Fast DDS's default consumer prints its errors on stdout, where they would interleave with

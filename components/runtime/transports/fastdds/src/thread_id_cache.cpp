@@ -37,15 +37,22 @@ SyscallFn next_syscall() {
   return f;
 }
 
+int read_switch() {
+  const char* v = std::getenv("TANDEM_GETTID_CACHE");
+  return (v != nullptr && std::strcmp(v, "off") == 0) ? 0 : 1;
+}
+
+// The switch is read once at static initialisation, while the process has one thread (getenv
+// must not race a later setenv). A call from an earlier initialiser reads it then.
 bool cache_on() {
   int s = cache_state.load(std::memory_order_relaxed);
   if (s < 0) {
-    const char* v = std::getenv("TANDEM_GETTID_CACHE");
-    s = (v != nullptr && std::strcmp(v, "off") == 0) ? 0 : 1;
+    s = read_switch();
     cache_state.store(s, std::memory_order_relaxed);
   }
   return s == 1;
 }
+const bool switch_read_at_start = cache_on();
 
 void clear_in_child() { cached_tid = 0; }
 const int atfork_registered = pthread_atfork(nullptr, nullptr, clear_in_child);
@@ -59,7 +66,7 @@ long kernel_gettid() {
 
 bool gettid_cache_active() {
   // The interposer is the one bound if a lookup from the global scope finds this definition.
-  return atfork_registered == 0 && cache_on() &&
+  return atfork_registered == 0 && switch_read_at_start &&
          reinterpret_cast<void*>(dlsym(RTLD_DEFAULT, "syscall")) == reinterpret_cast<void*>(&::syscall);
 }
 
