@@ -65,18 +65,18 @@ TEST(Campaign, WindSweepPointsAndConfigs) {
   const auto c = sc::load_campaign(kSweep);
   ASSERT_EQ(c.parameters.size(), 2u);
   EXPECT_EQ(c.samples, 1u);
-  EXPECT_EQ(c.point_count(), 22u);
+  EXPECT_EQ(c.point_count(), 26u);
   const auto points = sc::campaign_points(c);
-  // The first parameter (payload) varies slowest: points 0..10 are 1.5 kg, 0 .. 60 km/h.
+  // The first parameter (payload) varies slowest: points 0..12 are 1.5 kg, 0 .. 60 km/h.
   EXPECT_EQ(points[0].values[0].get<double>(), 1.5);
-  EXPECT_EQ(points[10].values[1].get<double>(), 60.0);
-  EXPECT_EQ(points[11].values[0].get<double>(), 3.0);
-  EXPECT_EQ(points[11].values[1].get<double>(), 0.0);
-  EXPECT_EQ(points[21].name, "p0021");
+  EXPECT_EQ(points[12].values[1].get<double>(), 60.0);
+  EXPECT_EQ(points[13].values[0].get<double>(), 3.0);
+  EXPECT_EQ(points[13].values[1].get<double>(), 0.0);
+  EXPECT_EQ(points[25].name, "p0025");
   // The point's configuration loads as a scenario, with the wind and the mass it names (the
   // wind in m/s as the earlier engine computed it: km/h * (1000 / 3600), bit for bit).
   const auto base = sc::campaign_base_config(c);
-  const auto s = sc::parse_scenario(sc::campaign_point_config(c, base, points[21]), "point");
+  const auto s = sc::parse_scenario(sc::campaign_point_config(c, base, points[25]), "point");
   const double w = 60.0 * (1000.0 / 3600.0);
   EXPECT_EQ(s.wind_constant_world_m_s.x(), w);
   EXPECT_EQ(s.wind.at(Eigen::Vector3d::Zero(), 50'000'000'000).x(), w);  // the gust window is removed
@@ -211,9 +211,9 @@ TEST(Campaign, MeasuresPredicateAndAggregation) {
   std::vector<sc::PointResult> rs;
   for (const auto& p : points) {
     // Series 1 grows with the wind level; series 2 stays flat; 60 km/h of series 1 aborted.
-    const std::size_t level = p.index % 11;
-    const double x = p.index < 11 ? 1.0 + 0.5 * level : 1.0;
-    if (p.index == 10) {
+    const std::size_t level = p.index % 13;
+    const double x = p.index < 13 ? 1.0 + 0.5 * level : 1.0;
+    if (p.index == 12) {
       EXPECT_THROW(sc::point_result_from_summary(c, p, summary(x, 0, 0, "aborted")), std::runtime_error);
       rs.push_back(sc::point_result_failed(p, "the run was aborted"));
       continue;
@@ -223,17 +223,17 @@ TEST(Campaign, MeasuresPredicateAndAggregation) {
   EXPECT_EQ(*rs[3].measures[3], 2.5);  // rms_m = sqrt(x^2) from the summary's x
   EXPECT_EQ(*rs[3].measures[4], 3.1);
   EXPECT_EQ(rs[3].final_digest, "00000000000000ab");
-  // Level 9 (50 km/h): rms 5.5; levels are 0..40 step 5, 50, 60.
-  EXPECT_FALSE(rs[9].failed());
-  // The predicate: x = 1 + 0.5 * level > 10 never within levels 0..9; force one.
-  auto big = sc::point_result_from_summary(c, points[12], summary(11.0, 0, 0));
+  // Level 10 (50 km/h): rms 6.0; levels are 0..45 step 5, 50, 55, 60.
+  EXPECT_FALSE(rs[10].failed());
+  // The predicate: x = 1 + 0.5 * level > 10 never within levels 0..11; force one.
+  auto big = sc::point_result_from_summary(c, points[14], summary(11.0, 0, 0));
   EXPECT_TRUE(big.predicate_failed);
   EXPECT_TRUE(big.failed());
   EXPECT_TRUE(big.completed);
   // point.json round trip.
-  const auto back = sc::point_result_from_json(c, points[12], sc::point_result_json(c, big));
+  const auto back = sc::point_result_from_json(c, points[14], sc::point_result_json(c, big));
   EXPECT_EQ(sc::point_result_json(c, back), sc::point_result_json(c, big));
-  EXPECT_THROW(sc::point_result_from_json(c, points[13], sc::point_result_json(c, big)), std::runtime_error);
+  EXPECT_THROW(sc::point_result_from_json(c, points[15], sc::point_result_json(c, big)), std::runtime_error);
   // A point without a result round-trips too (its measures all null).
   const auto none = sc::point_result_failed(points[4], "killed after the run timeout of 1 s");
   const auto none_back = sc::point_result_from_json(c, points[4], sc::point_result_json(c, none));
@@ -242,7 +242,7 @@ TEST(Campaign, MeasuresPredicateAndAggregation) {
   EXPECT_EQ(sc::point_result_json(c, none_back), sc::point_result_json(c, none));
 
   const auto s = sc::summarize_campaign(c, rs);
-  EXPECT_EQ(s.points, 22u);
+  EXPECT_EQ(s.points, 26u);
   EXPECT_EQ(s.failed, 1u);
   EXPECT_EQ(s.aborted, 1u);
   ASSERT_EQ(s.knees.size(), 2u);
@@ -263,10 +263,10 @@ TEST(Campaign, MeasuresPredicateAndAggregation) {
   // The outputs depend on the results only (the same twice), and list the failed point.
   const auto md = sc::campaign_markdown(c, rs, s);
   EXPECT_EQ(md, sc::campaign_markdown(c, rs, sc::summarize_campaign(c, rs)));
-  EXPECT_NE(md.find("p0010 (index 10): the run was aborted; payload_kg payload 1.5 kg (Table 1) wind_km_h 60"), std::string::npos) << md;
+  EXPECT_NE(md.find("p0012 (index 12): the run was aborted; payload_kg payload 1.5 kg (Table 1) wind_km_h 60"), std::string::npos) << md;
   EXPECT_NE(md.find("knee at 10.0 km/h"), std::string::npos) << md;
   const auto js = sc::campaign_json(c, rs, s);
-  EXPECT_EQ(js["points"].size(), 22u);
+  EXPECT_EQ(js["points"].size(), 26u);
   EXPECT_EQ(js["points"][3]["parameters"]["wind_km_h"], 15);
   EXPECT_EQ(js["points"][3]["final_digest"], "00000000000000ab");
 }
