@@ -141,14 +141,16 @@ bool check_recording(const LaunchPlan& plan, transport::RunMode mode) {
 /// may use same-host shared memory (a deployment that names no hosts).
 std::size_t shared_memory_daemon_processes(const RunArgs& a, const LaunchPlan& plan, const Deployment& deploy) {
   if (!env_switch_on("TANDEM_SHARED_MEMORY") || a.secure_dir) return 0;
-  const char* env = std::getenv("TANDEM_ICEORYX");
+  // Set: the switch decides for every process; unset: each vendor's default.
+  const bool forced = std::getenv("TANDEM_ICEORYX") != nullptr;
+  const bool forced_on = forced && env_switch_on("TANDEM_ICEORYX");
   std::size_t n = 0;
   for (const auto& c : plan.children) {
     const ProcessSpec& p = deploy.process(c.process);
     const transport::Vendor v = resolve_vendor(p.vendor, a.dds, deploy.file + ": process " + p.name);
     const transport::VendorCapabilities caps = transport::vendor_capabilities(v);
     if (!caps.shared_memory_needs_roudi || (p.network && !p.network->same_host_shared_memory)) continue;
-    if (env ? !env_switch_on("TANDEM_ICEORYX") : !caps.shared_memory_daemon_default_on) continue;
+    if (forced ? !forced_on : !caps.shared_memory_daemon_default_on) continue;
     ++n;
   }
   return n >= 2 ? n : 0;
