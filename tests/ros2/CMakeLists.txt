@@ -37,15 +37,20 @@ add_custom_command(
   DEPENDS ${TANDEM_ROS2_PACKAGE_DIR}/package.xml ${r2_dir}/make_peer_sources.sh ${r2_dir}/ros_idl_to_dds.py tandem_ros2_gen
   COMMENT "ROS 2 peers: msg2idl on tandem_msgs, fastddsgen -typeros2, rmw's DDS names for idlc"
   VERBATIM)
+# Both peers' targets consume this rule's outputs; with no target of its own ahead of them, make
+# runs the rule once per target, in parallel, into the same directory (a CI build failed so).
+add_custom_target(ros2_peer_sources DEPENDS ${r2_fdds_sources} ${r2_gen}/tandem_msgs_ros2.idl)
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 add_executable(ros2_fastdds_peer ros2_fastdds_peer.cpp ${r2_fdds_sources})
 target_include_directories(ros2_fastdds_peer PRIVATE ${r2_gen}/fastddsgen ${PROJECT_SOURCE_DIR}/tests/external)  # fastdds_loopback_qos.hpp
 target_link_libraries(ros2_fastdds_peer PRIVATE fastrtps fastcdr)
+add_dependencies(ros2_fastdds_peer ros2_peer_sources)
 
 find_package(CycloneDDS 0.10 REQUIRED)
 idlc_generate(TARGET ros2_cyclone_peer_idl FILES ${r2_gen}/tandem_msgs_ros2.idl WARNINGS no-implicit-extensibility)
+add_dependencies(ros2_cyclone_peer_idl_generate ros2_peer_sources)
 add_executable(ros2_cyclone_peer ros2_cyclone_peer.c)
 target_link_libraries(ros2_cyclone_peer PRIVATE ros2_cyclone_peer_idl CycloneDDS::ddsc)
 
