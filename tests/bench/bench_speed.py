@@ -14,7 +14,8 @@ build/), then, --repeats times and interleaved (so a change of machine load hits
     (TANDEM_SHARED_MEMORY=off) and with Fast DDS's gettid system calls (TANDEM_GETTID_CACHE=off),
     per component on Cyclone with iceoryx (TANDEM_ICEORYX=on) and without shared memory,
     variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
-    recorded (--record: the main job's configuration), and recorded with the recorder's
+    recorded (--record: the main job's configuration, the recorder in the monitor's process),
+    recorded with the recorder in a process of its own, and recorded with the recorder's
     writer inline (settings.write_queue_mib 0; a recorded run's digest includes the
     recorder's, so it differs from the unrecorded rows' and equals between the two);
   - the floor: tests/bench/bench_floor, the same physics steps with the cores called directly;
@@ -72,8 +73,12 @@ PLACEMENTS = [
      {"env": {"TANDEM_SHARED_MEMORY": "off"}}),
     ("per component, Cyclone, no write batching", "launch", "per-component.json", "cyclonedds",
      {"env": {"TANDEM_WRITE_BATCH": "off"}}),
-    # The main job's configuration (deploy/run-main.sh): per component, recorded.
+    # The main job's configuration (deploy/run-main.sh): per component, recorded (the recorder in
+    # the monitor's process, per-component.json's recorder_process), and the recorder in a
+    # process of its own.
     ("per component, Cyclone, recorded", "launch", "per-component.json", "cyclonedds", {"args": ["--record"]}),
+    ("per component, Cyclone, recorded, recorder's own process", "launch", "per-component.json", "cyclonedds",
+     {"recorder": {}, "recorder_own_process": True}),
     ("per component, Cyclone, recorded, writer inline", "launch", "per-component.json", "cyclonedds",
      {"recorder": {"write_queue_mib": 0}}),
     ("per component, Fast DDS", "launch", "per-component.json", "fastdds"),
@@ -127,11 +132,16 @@ def build(build_dir, targets):
                    stdout=subprocess.DEVNULL, env=env)
 
 
-def deployment_with_recorder(deploy, settings, work):
-    """The deployment plus a recorder component of its own process with `settings`."""
+def deployment_with_recorder(deploy, settings, own_process, work):
+    """The deployment plus a recorder component with `settings`, where --record would put it (the
+    deployment's recorder_process), or in a process of its own when `own_process`."""
     d = json.load(open(REPO / "deploy" / deploy))
     d["components"].append({"name": "recorder", "kind": "recorder", "settings": settings})
-    d["processes"].append({"name": "recorder", "vendor": "default", "components": ["recorder"]})
+    host = None if own_process else d.pop("recorder_process", None)
+    if host:
+        next(p for p in d["processes"] if p["name"] == host)["components"].append("recorder")
+    else:
+        d["processes"].append({"name": "recorder", "vendor": "default", "components": ["recorder"]})
     path = Path(tempfile.mkdtemp(dir=work)) / deploy
     path.write_text(json.dumps(d, indent=1))
     return path
@@ -145,8 +155,12 @@ def children_cpu_s():
 def run_placement(tandem, verb, deploy, vendor, seconds, domain, work, variant=None):
     variant = variant or {}
     out = Path(tempfile.mkdtemp(dir=work))
-    deploy_path = deployment_with_recorder(deploy, variant["recorder"], work) if "recorder" in variant else REPO / "deploy" / deploy
-    processes = len(json.load(open(deploy_path))["processes"]) + (1 if "--record" in variant.get("args", []) and verb == "launch" else 0)
+    deploy_path = REPO / "deploy" / deploy
+    if "recorder" in variant:
+        deploy_path = deployment_with_recorder(deploy, variant["recorder"], variant.get("recorder_own_process", False), work)
+    d = json.load(open(deploy_path))
+    recorder_added = "--record" in variant.get("args", []) and verb == "launch" and "recorder_process" not in d
+    processes = len(d["processes"]) + (1 if recorder_added else 0)
     cmd = [str(tandem), verb]
     cmd += ["--deploy", str(deploy_path)] if verb == "run" else [str(deploy_path)]
     cmd += ["--scenario", str(SCENARIO), "--dds", vendor, "--domain", str(domain), "--duration-s", str(seconds),

@@ -99,6 +99,14 @@ TEST(Deployment, UnknownKeyAndBadDomainAreNamed) {
   EXPECT_NE(error_of(k).find("$.domain_id: value 300 is outside [0, 232]"), std::string::npos);
 }
 
+TEST(Deployment, RecorderProcessMustNameAProcess) {
+  auto j = per_component();
+  j["recorder_process"] = "monitr";
+  EXPECT_NE(error_of(j).find("$.recorder_process: names no process 'monitr' (processes: heli1, "), std::string::npos);
+  j["recorder_process"] = 3;
+  EXPECT_NE(error_of(j).find("$.recorder_process: expected a string"), std::string::npos);
+}
+
 // ---- hosts (deploy/three-hosts.json) ------------------------------------------------------
 
 namespace {

@@ -167,6 +167,22 @@ TEST(LaunchPlan, OneChildPerProcessWithTheRunsOptions) {
   EXPECT_EQ(make_launch_plan(a, s, d, 1234).run_id, 77u);
 }
 
+TEST(LaunchPlan, RecordPutsTheRecorderInTheRecorderProcessElseInOneOfItsOwn) {
+  RunArgs a = args("per-component.json");
+  a.record = "";
+  Deployment d = run_deployment(a);
+  ASSERT_EQ(d.recorder_process, "monitor");
+  EXPECT_EQ(d.processes.size(), 8u);
+  EXPECT_EQ(d.process_of("recorder").name, "monitor");
+  EXPECT_EQ(d.process("monitor").components, (std::vector<std::string>{"monitor", "recorder"}));
+  d = load_deployment(a.deploy_path);
+  d.recorder_process.clear();
+  add_recorder(d, "");
+  EXPECT_EQ(d.processes.size(), 9u);
+  EXPECT_EQ(d.process_of("recorder").name, "recorder");
+  EXPECT_EQ(d.process("recorder").components, std::vector<std::string>{"recorder"});
+}
+
 TEST(LaunchPlan, HostsNeedAHostArgument) {
   RunArgs a = args("three-hosts.json");
   const auto s = scenario_of(a);

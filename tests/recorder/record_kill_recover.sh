@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# record_kill_recover.sh DDS: kill -9 the recorder process of a one-process-per-component run
-# mid-run. The run aborts (a roster member died); the recorder's run.mcap.active must not read
+# record_kill_recover.sh DDS: kill -9 the process hosting the recorder (the monitor's:
+# per-component.json's recorder_process) of a one-process-per-component run mid-run. The run aborts (a roster member died); the recorder's run.mcap.active must not read
 # as a complete file, `tandem record recover` must salvage every complete chunk (at most about
 # 1 s of data lost: the flush interval), and the recovered file must pass the npm readers.
 source "$(dirname "$0")/../integration/lib.sh"
@@ -17,7 +17,7 @@ for _ in $(seq 1 600); do
   sleep 0.1
 done
 [ -f "$active" ] || { cat "$WORK/out.txt"; fail "no $active"; }
-rec_pid=$(pgrep -P "$launcher" -f -- "--process recorder" | head -1)
+rec_pid=$(pgrep -P "$launcher" -f -- "--process monitor" | head -1)
 [ -n "$rec_pid" ] || fail "no recorder process"
 sleep 1.5
 kill -9 "$rec_pid"

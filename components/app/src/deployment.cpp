@@ -263,6 +263,14 @@ Deployment parse_deployment(const nlohmann::json& j, const std::string& file) {
   }
   for (const auto& c : d.components)
     if (!placed.count(c.name)) procs.fail("component '" + c.name + "' is placed in no process");
+  if (r.has("recorder_process")) {
+    d.recorder_process = r.string("recorder_process");
+    if (!pnames.count(d.recorder_process)) {
+      std::string known;
+      for (const auto& p : d.processes) known += (known.empty() ? "" : ", ") + p.name;
+      r.fail_key("recorder_process", "names no process '" + d.recorder_process + "' (processes: " + known + ")");
+    }
+  }
   const bool local_used = std::any_of(d.processes.begin(), d.processes.end(), [](const auto& p) { return p.vendor == "local"; });
   if (local_used && d.processes.size() > 1)
     procs.fail("vendor 'local' is in-process only: a deployment using it must have exactly one process");

@@ -71,6 +71,9 @@ struct Deployment {
   std::vector<ComponentSpec> components;
   std::vector<ProcessSpec> processes;
   std::vector<HostSpec> hosts;  // empty: one machine, loopback
+  /// The process that hosts the recorder `--record` adds (a process of this deployment); empty:
+  /// a process of its own (the one process of a one-process deployment).
+  std::string recorder_process;
 
   const ComponentSpec& component(const std::string& name) const;
   const ProcessSpec& process(const std::string& name) const;

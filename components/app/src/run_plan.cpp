@@ -89,7 +89,10 @@ void add_recorder(Deployment& d, const std::string& file) {
   for (const auto& existing : d.components)
     if (existing.name == c.name) throw config::ConfigError(d.file + ": already has a component named 'recorder'");
   d.components.push_back(c);
-  if (d.processes.size() == 1) {
+  if (!d.recorder_process.empty()) {
+    for (auto& p : d.processes)
+      if (p.name == d.recorder_process) p.components.push_back(c.name);
+  } else if (d.processes.size() == 1) {
     d.processes.front().components.push_back(c.name);
   } else {
     ProcessSpec p;

@@ -103,7 +103,8 @@ LaunchPlan make_launch_plan(const RunArgs& a, const scenario::Scenario& s, const
 /// processes started separately (by hand, or by the launchers of several hosts) agree.
 uint64_t config_run_id(const scenario::Scenario& s, uint32_t domain);
 
-/// The recorder `--record` adds, with the same id on every process of a run.
+/// The recorder `--record` adds, with the same id on every process of a run: in the
+/// deployment's recorder_process, else in a process of its own (the one process if only one).
 void add_recorder(Deployment& d, const std::string& file);
 
 }  // namespace tandem::app
