@@ -30,43 +30,66 @@ struct is_std_vector : std::false_type {};
 template <class E, class A>
 struct is_std_vector<std::vector<E, A>> : std::true_type {};
 
+/// Where a field is, as a chain from the field up to the sample: rendered ("tracks[2].source")
+/// only when a check fails, so that a sample that fits (every sample, twice per delivery on
+/// Fast DDS) builds no strings.
+struct Path {
+  const Path* parent = nullptr;
+  const char* name = nullptr;  // a field; null: element `index` of the parent
+  std::size_t index = 0;
+};
+
+inline std::string render(const Path* p) {
+  if (p == nullptr) return {};
+  std::string head = render(p->parent);
+  if (p->name == nullptr) return head + "[" + std::to_string(p->index) + "]";
+  return head.empty() ? std::string(p->name) : head + "." + p->name;
+}
+
 template <class T>
-void check(const T& v, std::size_t bound, const std::string& path, std::string& err) {
+void check(const T& v, std::size_t bound, const Path* path, std::string& err) {
   if (!err.empty()) return;
   if constexpr (std::is_same_v<T, std::string>) {
     if (bound != 0 && v.size() > bound) {
-      err = "field '" + path + "' has " + std::to_string(v.size()) + " characters, over its IDL bound string<" +
+      err = "field '" + render(path) + "' has " + std::to_string(v.size()) + " characters, over its IDL bound string<" +
             std::to_string(bound) + ">";
     } else if (v.find('\0') != std::string::npos) {
-      err = "field '" + path + "' contains a NUL character at " + std::to_string(v.find('\0')) +
+      err = "field '" + render(path) + "' contains a NUL character at " + std::to_string(v.find('\0')) +
             " (an IDL string cannot carry one)";
     }
   } else if constexpr (std::is_enum_v<T>) {
     const auto raw = static_cast<int64_t>(v);
     if (raw < 0 || raw >= enum_value_count(T{})) {
-      err = "field '" + path + "' has enumerator value " + std::to_string(raw) + ", outside the enum's " +
+      err = "field '" + render(path) + "' has enumerator value " + std::to_string(raw) + ", outside the enum's " +
             std::to_string(enum_value_count(T{})) + " values";
     }
   } else if constexpr (std::is_arithmetic_v<T>) {
     // every bit pattern is valid
   } else if constexpr (is_std_vector<T>::value) {
     if (bound != 0 && v.size() > bound) {
-      err = "field '" + path + "' has " + std::to_string(v.size()) + " elements, over its IDL bound sequence<T, " +
+      err = "field '" + render(path) + "' has " + std::to_string(v.size()) + " elements, over its IDL bound sequence<T, " +
             std::to_string(bound) + ">";
       return;
     }
     using E = typename T::value_type;
     if constexpr (!std::is_arithmetic_v<E>) {
-      for (std::size_t i = 0; i < v.size() && err.empty(); ++i) check(v[i], 0, path + "[" + std::to_string(i) + "]", err);
+      for (std::size_t i = 0; i < v.size() && err.empty(); ++i) {
+        const Path element{path, nullptr, i};
+        check(v[i], 0, &element, err);
+      }
     }
   } else if constexpr (is_std_array<T>::value) {
     using E = typename T::value_type;
     if constexpr (!std::is_arithmetic_v<E>) {
-      for (std::size_t i = 0; i < v.size() && err.empty(); ++i) check(v[i], 0, path + "[" + std::to_string(i) + "]", err);
+      for (std::size_t i = 0; i < v.size() && err.empty(); ++i) {
+        const Path element{path, nullptr, i};
+        check(v[i], 0, &element, err);
+      }
     }
   } else {
     T::visit(v, [&](const auto& info, const auto& field) {
-      check(field, info.bound, path.empty() ? std::string(info.name) : path + "." + info.name, err);
+      const Path member{path, info.name, 0};
+      check(field, info.bound, &member, err);
     });
   }
 }
@@ -76,7 +99,7 @@ void check(const T& v, std::size_t bound, const std::string& path, std::string& 
 template <class T>
 std::string check_bounds(const T& sample) {
   std::string err;
-  bounds_detail::check(sample, 0, std::string(), err);
+  bounds_detail::check(sample, 0, nullptr, err);
   return err;
 }
 
