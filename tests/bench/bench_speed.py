@@ -14,6 +14,7 @@ build/), then, --repeats times and interleaved (so a change of machine load hits
     (TANDEM_SHARED_MEMORY=off) and with Fast DDS's gettid system calls (TANDEM_GETTID_CACHE=off),
     per component on Cyclone with iceoryx (TANDEM_ICEORYX=on) and without shared memory,
     variants of per component on Cyclone: without write batching (TANDEM_WRITE_BATCH=off),
+    with the earlier flow-control window and Progress batching (--set lockstep.*: 16, 8),
     recorded (--record: the main job's configuration, the recorder in the monitor's process),
     recorded with the recorder in a process of its own, and recorded with the recorder's
     writer inline (settings.write_queue_mib 0; a recorded run's digest includes the
@@ -73,6 +74,9 @@ PLACEMENTS = [
      {"env": {"TANDEM_SHARED_MEMORY": "off"}}),
     ("per component, Cyclone, no write batching", "launch", "per-component.json", "cyclonedds",
      {"env": {"TANDEM_WRITE_BATCH": "off"}}),
+    # The flow-control window and Progress batching the scenarios had before (W 16, P 8).
+    ("per component, Cyclone, window 16, Progress every 8", "launch", "per-component.json", "cyclonedds",
+     {"args": ["--set", "lockstep.window_steps=16", "--set", "lockstep.progress_every_steps=8"]}),
     # The main job's configuration (deploy/run-main.sh): per component, recorded (the recorder in
     # the monitor's process, per-component.json's recorder_process), and the recorder in a
     # process of its own.

@@ -105,8 +105,8 @@ struct Scenario {
   Eigen::Vector3d wind_constant_world_m_s = Eigen::Vector3d::Zero();  // [m/s] $.wind.constant_v_world_m_s
   std::vector<ObstacleSource> obstacles;
   std::vector<ExternalSource> external_sources;  // optional key "external_sources"
-  uint32_t window_steps = 16;                 // lock-step flow-control window W
-  uint32_t progress_every_steps = 8;          // lock-step Progress batching P (RunOptions)
+  uint32_t window_steps = 32;                 // lock-step flow-control window W
+  uint32_t progress_every_steps = 24;         // lock-step Progress batching P (RunOptions)
   uint32_t command_latency_steps = 0;         // extra latency of the velocity commands (0 = next step)
   /// Vehicle-cable coupling in lock-step: "jacobi" (both step from the states exchanged at t_k,
   /// in parallel) or "gauss_seidel" (the vehicles step first; the cable takes their states at

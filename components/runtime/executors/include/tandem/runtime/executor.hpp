@@ -39,11 +39,14 @@ struct RunOptions {
   std::function<void(Step done_steps, uint64_t total_steps, double wall_s)> on_progress;
 
   // ---- lock-step ----
-  uint32_t window_steps = 16;  // W: nobody runs more than W steps ahead of the slowest member
+  /// W: nobody runs more than W steps ahead of the slowest member. W + max(latency_steps) + 1
+  /// must not exceed the frames' history depth (qos/profiles.xml Frame: 64), or a reliable
+  /// KEEP_LAST history could overwrite a frame still needed.
+  uint32_t window_steps = 32;
   /// P (1..kMaxStepDigests): a member publishes Progress every P completed steps (with the P
   /// digests), and sooner when it has waited LockstepExecutor::kProgressIdle. The numbers do
   /// not depend on P; only how closely the window tracks the slowest member does.
-  uint32_t progress_every_steps = 8;
+  uint32_t progress_every_steps = 24;
   std::chrono::milliseconds stall_timeout{10'000};
   /// Called after every completed iteration of every local component (per-step digests).
   std::function<void(uint32_t component_id, Step k, uint64_t digest)> on_digest;
