@@ -36,6 +36,7 @@ d = json.load(open(sys.argv[1]))
 names = [c["name"] for c in d["components"]]
 stale_proc, stale_components = sys.argv[3], json.loads(sys.argv[4])
 d["name"] = "failsafe-three-processes"
+d["recorder_process"] = "rest"  # the monitor's process, as in per-component.json
 d["processes"] = [
     {"name": "ctrl", "vendor": "default", "components": ["controller"]},
     {"name": stale_proc, "vendor": "default", "components": stale_components},

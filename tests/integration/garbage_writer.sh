@@ -10,7 +10,7 @@
 #    for each of the two readers of each topic (controller, monitor), N = what the writer sent
 #    undecodable, the samples under an unknown encapsulation id included;
 #  - cyclonedds: by Cyclone itself, before any reader sees them: one warning "deserialization
-#    T/TYPE failed" per sample and matched reader; the unknown-encapsulation sample is a
+#    T/TYPE failed" per sample, or per sample and matched reader (below); the unknown-encapsulation sample is a
 #    "malformed packet" to Cyclone, dropped with its packet, and blocks its writer's stream
 #    (robustness.md, "Garbage from a raw DDS writer").
 # The writer's decodable samples (NaN in every double, run id 0) are ignored as another run's.
@@ -81,10 +81,13 @@ for topic, s in sent.items():
             print(f"{component} {topic}: {got} rejected (sent {want} undecodable)")
             assert got == want, f"{component} {topic}: {got} samples rejected, {want} sent"
     else:
+        # Cyclone 0.10.2 deserialises a sample once for all readers of a process that are in
+        # sync with the writer, and once per reader that is still catching up on the writer's
+        # transient-local history: one warning per sample, or one per sample and reader.
         got = len(re.findall(rf"deserialization {topic}/{types[topic]} failed", out))
-        want = s["undecodable"] * s["matched"]
+        least, most = s["undecodable"], s["undecodable"] * s["matched"]
         print(f"{topic}: Cyclone warned of {got} samples that did not deserialize (sent {s['undecodable']} to {s['matched']} readers)")
-        assert got == want, f"{topic}: {got} deserialization warnings, {want} expected"
+        assert least <= got <= most, f"{topic}: {got} deserialization warnings, {least} to {most} expected"
         malformed = len(re.findall(r"malformed packet received from vendor 1\.15", out))
         print(f"Cyclone dropped {malformed} packets as malformed (the unknown encapsulation id)")
         assert malformed >= 1, "no malformed-packet warning for the unknown encapsulation id"

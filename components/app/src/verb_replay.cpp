@@ -5,7 +5,11 @@
 // order). --paced-by NAMES replays into live lock-step components: their own outputs and
 // Progress are not replayed, and a frame of step s waits until every named member has
 // completed s - 1 - --window (as the lock-step window holds any producer), so none of the
-// consumers' KEEP_LAST histories can overflow. Filters: --topics, --exclude-topics, and a time
+// consumers' KEEP_LAST histories can overflow. --window defaults to the recorded run's
+// lockstep.window_steps: the replayed members' Progress then comes as early as it could in the
+// run (a member's first recorded Progress may be its first batch, progress_every_steps in,
+// when the recorder matched it after its READY; a narrower window than the run's would hold
+// that Progress back from live members still waiting to hear every member). Filters: --topics, --exclude-topics, and a time
 // range --start-s/--end-s (seconds of log time from the first message).
 //
 // The recorded payloads are decoded with the neutral XCDR1 decoder (tandem/transport/xcdr1.hpp)
@@ -43,7 +47,7 @@ struct ReplayArgs {
   std::vector<std::string> topics, exclude;
   std::optional<double> start_s, end_s;
   std::vector<std::string> paced_by;
-  int64_t window = 16;
+  std::optional<int64_t> window;  // default: the recorded run's lockstep.window_steps
   std::optional<std::string> mode;
   double linger_s = 1.0;
   double timeout_s = 60.0;
@@ -147,10 +151,19 @@ struct Rejected {
   }
 };
 
-/// The messages to replay in log-time order (--start-s, --end-s), the recorded roster (name ->
-/// component id, from the recorded RunConfig) for --paced-by, and the undecodable ones left out.
+/// What --paced-by takes from the recorded RunConfig.
+struct RecordedRun {
+  std::map<std::string, uint32_t> roster;  // name -> component id
+  std::optional<int64_t> window_steps;     // lockstep.window_steps of its effective configuration
+};
+
+/// The window a run without lockstep.window_steps in its RunConfig gets.
+constexpr int64_t kDefaultReplayWindow = 16;
+
+/// The messages to replay in log-time order (--start-s, --end-s), the recorded run (from its
+/// RunConfig) for --paced-by, and the undecodable ones left out.
 std::vector<Msg> collect_messages(const recorder::McapReader& r, const std::map<uint16_t, Channel>& channels,
-                                  const ReplayArgs& a, std::map<std::string, uint32_t>& roster, Rejected& rejected) {
+                                  const ReplayArgs& a, RecordedRun& run, Rejected& rejected) {
   std::vector<Msg> msgs;
   uint64_t first = UINT64_MAX;
   r.for_each_message([&](const recorder::MessageView& m) { first = std::min(first, m.log_time); });
@@ -160,7 +173,12 @@ std::vector<Msg> collect_messages(const recorder::McapReader& r, const std::map<
       msg::RunConfig rc;
       try {
         transport::xcdr1::decode(m.data, m.size, rc);
-        for (const auto& e : rc.roster) roster[e.name] = e.component_id;
+        for (const auto& e : rc.roster) run.roster[e.name] = e.component_id;
+        const auto config = nlohmann::json::parse(rc.config_json, nullptr, /*allow_exceptions=*/false);
+        if (config.is_object() && config.contains("lockstep") && config["lockstep"].is_object()) {
+          const auto& w = config["lockstep"]["window_steps"];
+          if (w.is_number_unsigned()) run.window_steps = w.get<int64_t>();
+        }
       } catch (const transport::xcdr1::DecodeError&) {
       }
     }
@@ -184,12 +202,13 @@ std::vector<Msg> collect_messages(const recorder::McapReader& r, const std::map<
 /// --paced-by: the live lock-step members the replay feeds, and their Progress.
 class LivePacing {
  public:
-  LivePacing(const ReplayArgs& a, const std::map<std::string, uint32_t>& roster, transport::Participant& participant,
-             transport::RunMode mode)
-      : participant_(participant), window_(a.window), timeout_s_(a.timeout_s) {
+  LivePacing(const ReplayArgs& a, const RecordedRun& run, transport::Participant& participant, transport::RunMode mode)
+      : participant_(participant),
+        window_(a.window.value_or(run.window_steps.value_or(kDefaultReplayWindow))),
+        timeout_s_(a.timeout_s) {
     for (const auto& name : a.paced_by) {
-      const auto it = roster.find(name);
-      if (it == roster.end()) throw std::runtime_error("--paced-by " + name + ": no such member in the recording's RunConfig roster");
+      const auto it = run.roster.find(name);
+      if (it == run.roster.end()) throw std::runtime_error("--paced-by " + name + ": no such member in the recording's RunConfig roster");
       live_.insert(it->second);
     }
     if (!live_.empty())
@@ -258,9 +277,9 @@ int replay(const ReplayArgs& a) {
   po.name = "tandem-replay";
   auto participant = transport::make_participant(po);
   std::map<uint16_t, Channel> channels = open_channels(r, a, *participant, mode);
-  std::map<std::string, uint32_t> roster;
+  RecordedRun run;
   Rejected rejected;
-  const std::vector<Msg> msgs = collect_messages(r, channels, a, roster, rejected);
+  const std::vector<Msg> msgs = collect_messages(r, channels, a, run, rejected);
   if (rejected.total() > 0) {
     std::cerr << "replay: " << a.file << ": " << rejected.total() << " undecodable samples not sent (";
     bool first = true;
@@ -270,7 +289,7 @@ int replay(const ReplayArgs& a) {
     }
     std::cerr << "); first: " << rejected.first_error << "\n";
   }
-  LivePacing live(a, roster, *participant, mode);
+  LivePacing live(a, run, *participant, mode);
 
   std::cerr << "replay: " << msgs.size() << " messages on " << transport::to_string(vendor) << " domain " << a.domain
             << (a.asap ? ", as fast as possible" : ", rate " + std::to_string(a.rate))
@@ -317,7 +336,8 @@ Verb add_replay_verb(CLI::App& app) {
   cmd->add_option("--start-s", a->start_s, "skip messages before this many seconds of log time from the first");
   cmd->add_option("--end-s", a->end_s, "stop after this many seconds of log time from the first");
   cmd->add_option("--paced-by", a->paced_by, "live lock-step members (names in the recording's roster) to replay into")->delimiter(',');
-  cmd->add_option("--window", a->window, "with --paced-by: steps the replay may run ahead of the live members")->check(CLI::Range(0, 40));
+  cmd->add_option("--window", a->window, "with --paced-by: steps the replay may run ahead of the live members (default: the recorded run's "
+                  "lockstep.window_steps)")->check(CLI::Range(0, 40));
   cmd->add_option("--mode", a->mode, "lockstep or async QoS profiles (default: the recording's mode)")
       ->check(CLI::IsMember({"lockstep", "async"}));
   cmd->add_option("--linger-s", a->linger_s, "seconds to keep the writers after the last message");
