@@ -10,9 +10,9 @@
 #    for each of the two readers of each topic (controller, monitor), N = what the writer sent
 #    undecodable, the samples under an unknown encapsulation id included;
 #  - cyclonedds: by Cyclone itself, before any reader sees them: one warning "deserialization
-#    T/TYPE failed" per sample, or per sample and matched reader (below); the unknown-encapsulation sample is a
-#    "malformed packet" to Cyclone, dropped with its packet, and blocks its writer's stream
-#    (robustness.md, "Garbage from a raw DDS writer").
+#    T/TYPE failed" per sample, or per sample and matched reader (below); the
+#    unknown-encapsulation sample is a "malformed packet" to Cyclone, dropped with its packet,
+#    and blocks its writer's stream (robustness.md, "Garbage from a raw DDS writer").
 # The writer's decodable samples (NaN in every double, run id 0) are ignored as another run's.
 source "$(dirname "$0")/lib.sh"
 dds="$1" writer="$2" duration="$3"

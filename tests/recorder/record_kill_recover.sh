@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # record_kill_recover.sh DDS: kill -9 the process hosting the recorder (the monitor's:
-# per-component.json's recorder_process) of a one-process-per-component run mid-run. The run aborts (a roster member died); the recorder's run.mcap.active must not read
-# as a complete file, `tandem record recover` must salvage every complete chunk (at most about
-# 1 s of data lost: the flush interval), and the recovered file must pass the npm readers.
+# per-component.json's recorder_process) of a one-process-per-component run mid-run. The run
+# aborts (a roster member died); the recorder's run.mcap.active must not read as a complete
+# file, `tandem record recover` must salvage every complete chunk (at most about 1 s of data
+# lost: the flush interval), and the recovered file must pass the npm readers.
 source "$(dirname "$0")/../integration/lib.sh"
 dds="$1"
 acquire_domain

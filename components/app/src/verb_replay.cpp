@@ -9,8 +9,9 @@
 // lockstep.window_steps: the replayed members' Progress then comes as early as it could in the
 // run (a member's first recorded Progress may be its first batch, progress_every_steps in,
 // when the recorder matched it after its READY; a narrower window than the run's would hold
-// that Progress back from live members still waiting to hear every member). Filters: --topics, --exclude-topics, and a time
-// range --start-s/--end-s (seconds of log time from the first message).
+// that Progress back from live members still waiting to hear every member). Filters:
+// --topics, --exclude-topics, and a time range --start-s/--end-s (seconds of log time from the
+// first message).
 //
 // The recorded payloads are decoded with the neutral XCDR1 decoder (tandem/transport/xcdr1.hpp)
 // and written through the typed path; since every type is @final XCDR1, the vendor puts the
@@ -175,9 +176,10 @@ std::vector<Msg> collect_messages(const recorder::McapReader& r, const std::map<
         transport::xcdr1::decode(m.data, m.size, rc);
         for (const auto& e : rc.roster) run.roster[e.name] = e.component_id;
         const auto config = nlohmann::json::parse(rc.config_json, nullptr, /*allow_exceptions=*/false);
-        if (config.is_object() && config.contains("lockstep") && config["lockstep"].is_object()) {
-          const auto& w = config["lockstep"]["window_steps"];
-          if (w.is_number_unsigned()) run.window_steps = w.get<int64_t>();
+        const auto lockstep = config.is_object() ? config.find("lockstep") : config.end();
+        if (lockstep != config.end() && lockstep->is_object()) {
+          const auto w = lockstep->find("window_steps");
+          if (w != lockstep->end() && w->is_number_unsigned()) run.window_steps = w->get<int64_t>();
         }
       } catch (const transport::xcdr1::DecodeError&) {
       }
