@@ -8,10 +8,10 @@
 
 #include <chrono>
 #include <cstdlib>
-#include <optional>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "async_counts.hpp"
@@ -135,16 +135,20 @@ bool check_recording(const LaunchPlan& plan, transport::RunMode mode) {
   return true;
 }
 
-/// Whether this launch runs its Cyclone processes with iceoryx: TANDEM_ICEORYX (on/off; unset:
-/// the vendor file's default), never with TANDEM_SHARED_MEMORY=off or DDS Security, and only
-/// when at least two processes of this host are of a vendor whose shared memory needs RouDi and
-/// may use same-host shared memory (a deployment that names no hosts).
-std::size_t shared_memory_daemon_processes(const RunArgs& a, const LaunchPlan& plan, const Deployment& deploy) {
-  if (!env_switch_on("TANDEM_SHARED_MEMORY") || a.secure_dir) return 0;
+/// The RouDi configuration when this launch runs its Cyclone processes with iceoryx
+/// (shared_memory_daemon_wanted), else nullopt: TANDEM_ICEORYX (on/off; unset: the vendor
+/// file's default), never with TANDEM_SHARED_MEMORY=off or DDS Security, and only when at least
+/// two processes of this host are of a vendor whose shared memory needs RouDi and may use
+/// same-host shared memory (a deployment that names no hosts). The configuration is that
+/// vendor's, sized for every process of this host.
+std::optional<std::string> shared_memory_daemon_wanted(const RunArgs& a, const LaunchPlan& plan,
+                                                       const Deployment& deploy) {
+  if (!env_switch_on("TANDEM_SHARED_MEMORY") || a.secure_dir) return std::nullopt;
   // Set: the switch decides for every process; unset: each vendor's default.
   const bool forced = std::getenv("TANDEM_ICEORYX") != nullptr;
   const bool forced_on = forced && env_switch_on("TANDEM_ICEORYX");
   std::size_t n = 0;
+  std::string (*config)(std::size_t processes) = nullptr;
   for (const auto& c : plan.children) {
     const ProcessSpec& p = deploy.process(c.process);
     const transport::Vendor v = resolve_vendor(p.vendor, a.dds, deploy.file + ": process " + p.name);
@@ -152,17 +156,10 @@ std::size_t shared_memory_daemon_processes(const RunArgs& a, const LaunchPlan& p
     if (!caps.shared_memory_needs_roudi || (p.network && !p.network->same_host_shared_memory)) continue;
     if (forced ? !forced_on : !caps.shared_memory_daemon_default_on) continue;
     ++n;
+    if (!config) config = caps.roudi_config;
   }
-  return n >= 2 ? n : 0;
-}
-
-std::string roudi_config(const RunArgs& a, const LaunchPlan& plan, const Deployment& deploy) {
-  for (const auto& c : plan.children) {
-    const ProcessSpec& p = deploy.process(c.process);
-    const auto caps = transport::vendor_capabilities(resolve_vendor(p.vendor, a.dds, deploy.file));
-    if (caps.roudi_config) return caps.roudi_config(plan.children.size());
-  }
-  return "";
+  if (n < 2) return std::nullopt;
+  return config ? config(plan.children.size()) : std::string();
 }
 
 }  // namespace
@@ -202,8 +199,8 @@ int launch(const RunArgs& a, const std::string& self_exe) {
     sigaction(SIGTERM, &sa, nullptr);
     // Shared memory between the Cyclone processes: RouDi first (found or started), and the
     // children told so through the environment they inherit.
-    if (shared_memory_daemon_processes(a, plan, deploy) > 0) {
-      roudi.emplace(plan.run_dir, roudi_config(a, plan, deploy));
+    if (const auto roudi_config = shared_memory_daemon_wanted(a, plan, deploy)) {
+      roudi.emplace(plan.run_dir, *roudi_config);
       setenv("TANDEM_SHARED_MEMORY_DAEMON", "iceoryx", 1);
       std::cerr << "launch: shared memory through iceoryx (" << (roudi->pid() > 0 ? "iox-roudi started, " : "")
                 << "RouDi at /tmp/roudi)\n";

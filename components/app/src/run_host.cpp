@@ -233,7 +233,6 @@ int finish_done_run(const RunPlan& plan, const Deployment& deploy, const runtime
   return print_end_reports(result, pfx) ? 2 : 0;
 }
 
-
 /// Runs the plan: the participant, the handshake, the components, the reports. Returns the
 /// exit code of a run that was done; an aborted run leaves the process from here.
 int execute(const RunPlan& plan, const Scenario& scenario, const Deployment& deploy, const RunArgs& a) {

@@ -96,7 +96,8 @@ DomainLease::DomainLease(uint32_t id, const NetworkConfig& net, bool batch_write
     if (it->second.config != config_)
       throw TransportError("cyclonedds: domain " + std::to_string(id) +
                            " already exists in this process with a different network configuration, write "
-                           "batching or shared memory (iceoryx is off for secured participants); one process can hold only one configuration per Cyclone domain");
+                           "batching or shared memory (iceoryx is off for secured participants); one process can "
+                           "hold only one configuration per Cyclone domain");
     ++it->second.refs;
     return;
   }

@@ -42,20 +42,23 @@ int read_switch() {
   return (v != nullptr && std::strcmp(v, "off") == 0) ? 0 : 1;
 }
 
+void clear_in_child() { cached_tid = 0; }
+// 0: registered, so the child of fork() clears the cache. Before this initialiser runs it reads
+// 0 as well (zero-initialised); no fork happens that early.
+const int atfork_registered = pthread_atfork(nullptr, nullptr, clear_in_child);
+
 // The switch is read once at static initialisation, while the process has one thread (getenv
-// must not race a later setenv). A call from an earlier initialiser reads it then.
+// must not race a later setenv). A call from an earlier initialiser reads it then. Without the
+// fork handler the cache stays off: a child would keep its parent's id.
 bool cache_on() {
   int s = cache_state.load(std::memory_order_relaxed);
   if (s < 0) {
     s = read_switch();
     cache_state.store(s, std::memory_order_relaxed);
   }
-  return s == 1;
+  return s == 1 && atfork_registered == 0;
 }
 const bool switch_read_at_start = cache_on();
-
-void clear_in_child() { cached_tid = 0; }
-const int atfork_registered = pthread_atfork(nullptr, nullptr, clear_in_child);
 
 long kernel_gettid() {
   kernel_calls.fetch_add(1, std::memory_order_relaxed);
@@ -66,7 +69,7 @@ long kernel_gettid() {
 
 bool gettid_cache_active() {
   // The interposer is the one bound if a lookup from the global scope finds this definition.
-  return atfork_registered == 0 && switch_read_at_start &&
+  return switch_read_at_start &&
          reinterpret_cast<void*>(dlsym(RTLD_DEFAULT, "syscall")) == reinterpret_cast<void*>(&::syscall);
 }
 
