@@ -33,7 +33,9 @@ if(TANDEM_NODE)
                          COMMAND ${d}/view_publish.sh cyclonedds)
   endif()
   if(TANDEM_WITH_FASTDDS)
+    # 10 s: a Fast DDS run that starts after the view can take up to the participant announcement
+    # period to meet it (docs/known-limitations.md), and a one-process run steps at 20-40x real time
     tandem_add_view_test(view.live_fastdds_single_process TIMEOUT 600 LABELS "view;integration"
-                         COMMAND ${d}/view_live.sh run single-process.json fastdds 3)
+                         COMMAND ${d}/view_live.sh run single-process.json fastdds 10)
   endif()
 endif()

@@ -48,7 +48,7 @@ const byTopic = new Map();    // topic -> [{timestamp, value}]
 const order = [];             // [topic, timestamp, bytes length, first bytes] in arrival order (for --mcap)
 const times = [];
 const statuses = [];
-let received = 0, lastData = Date.now(), serverInfo;
+let received = 0, lastData = Date.now(), firstDataMs, serverInfo;
 const arrivalLatencyNs = [];  // async runs: arrival - header.stamp_ns (the producer's CLOCK_REALTIME at writing)
 
 const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
@@ -104,6 +104,7 @@ client.on("message", ({ subscriptionId, timestamp, data }) => {
   }
   received++;
   lastData = Date.now();
+  if (firstDataMs === undefined) firstDataMs = lastData;
   if (mcapFile) order.push([channel.topic, timestamp, Buffer.from(bytes).toString("base64")]);
   if (!byTopic.has(channel.topic)) byTopic.set(channel.topic, []);
   const list = byTopic.get(channel.topic);
@@ -139,6 +140,9 @@ client.close();
 // ---- checks
 const summary = { received, channels: channels.size, times: times.length, statuses, topics: {} };
 for (const [t, l] of byTopic) summary.topics[t] = l.length;
+const vehicleSteps = (byTopic.get("tandem/vehicle_state") ?? []).map(({ value }) => Number(value.header.step));
+if (vehicleSteps.length > 0) summary.first_vehicle_step = Math.min(...vehicleSteps);
+if (firstDataMs !== undefined) summary.first_message_unix_ms = firstDataMs;
 if (!serverInfo) fail("no serverInfo");
 const expectChannels = opt("--expect-channels");
 if (expectChannels !== undefined && channels.size !== Number(expectChannels))
@@ -269,6 +273,7 @@ if (arrivalLatencyNs.length > 0) {
 }
 if (outFile) await writeFile(outFile, JSON.stringify(summary, (k, v) => (typeof v === "bigint" ? String(v) : v), 1));
 console.log(`client OK: ${received} messages on ${channels.size} channels, ${times.length} time messages` +
+  (summary.first_vehicle_step !== undefined ? `, vehicle states from step ${summary.first_vehicle_step}` : "") +
   (summary.matched ? `, timeseries rows matched ${JSON.stringify(summary.matched)}` : "") +
   (summary.scene_vehicles_checked ? `, ${summary.scene_vehicles_checked} scene vehicles checked` : "") +
   (summary.mcap_equal ? `, ${summary.mcap_equal} messages equal to the file's` : "") +

@@ -13,7 +13,7 @@ how="$1" deploy="$2" dds="$3" seconds="${4:-3}"
 [ -d "$SRC/tests/view/node_modules/@foxglove/ws-protocol" ] || { echo "SKIPPED: npm ci in tests/view first"; exit 77; }
 acquire_domain
 serve_view "$WORK/view.txt" view --dds "$dds" --domain "$DOMAIN" --port 0
-node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 900 --run-dir "$WORK/runs/run" \
+node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 240 --run-dir "$WORK/runs/run" \
   --expect-time --expect-scene --min-messages 100 >"$WORK/client.txt" 2>&1 &
 client_pid=$!
 PIDS+=($client_pid)
@@ -34,7 +34,7 @@ cat "$WORK/view.txt"
 # a queue that holds the whole file (the client decodes slower than 4x a 1 kHz run).
 serve_view "$WORK/fview.txt" view "$WORK/runs/run/run.mcap" --port 0 --max-rate-hz 0 --rate 4 --queue-bytes 536870912
 fview_pid=$view_pid
-node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 600 --mcap "$WORK/runs/run/run.mcap" \
+node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 240 --mcap "$WORK/runs/run/run.mcap" \
   --expect-time --publish-track --expect-refused >"$WORK/fclient.txt" 2>&1 || { cat "$WORK/fclient.txt" "$WORK/fview.txt"; fail "the file client's checks failed"; }
 cat "$WORK/fclient.txt"
 wait "$fview_pid" || { cat "$WORK/fview.txt"; fail "tandem view FILE failed"; }

@@ -18,7 +18,7 @@ start_view() {  # start_view NAME ARGS...: sets NAME_pid and port
 }
 start_view plain
 start_view secure --secure "$pki"
-node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 600 --run-dir "$WORK/runs/run" \
+node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --idle-exit-s 5 --max-wait-s 300 --run-dir "$WORK/runs/run" \
   --expect-time --min-messages 100 >"$WORK/client.txt" 2>&1 &
 client_pid=$!
 PIDS+=($client_pid)

@@ -26,7 +26,7 @@ run() {  # run NAME: prints the wall time in seconds
 
 serve_view "$WORK/view.txt" view --dds "$dds" --domain "$DOMAIN" --port 0 --queue-bytes 65536
 base1=$(run base1)
-node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --stall-s 300 --idle-exit-s 3 --max-wait-s 900 --expect-drops \
+node "$SRC/tests/view/client.mjs" "ws://127.0.0.1:$port" --stall-s 300 --idle-exit-s 3 --max-wait-s 600 --expect-drops \
   --out "$WORK/slow.json" >"$WORK/slow.txt" 2>&1 &
 slow_pid=$!
 PIDS+=($slow_pid)
