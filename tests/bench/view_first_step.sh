@@ -4,7 +4,8 @@
 # (tests/view/client.mjs), then runs figure-eight.json for SECONDS simulated in one process
 # (deploy/single-process.json) and prints how long after the run's start the client's first
 # message came, and the first vehicle-state step it received ("none": nothing during the run).
-# SPINNERS busy loops load the machine meanwhile (default 0; each ends with the script). Not a test: a measurement for docs/known-limitations.md.
+# SPINNERS busy loops load the machine meanwhile (default 0; each ends with the script).
+# Not a test: the measurement in docs/known-limitations.md.
 #   TANDEM=build/components/app/tandem TANDEM_SOURCE_DIR=. tests/bench/view_first_step.sh fastdds 14 6 3
 source "$(dirname "$0")/../integration/lib.sh"
 source "$(dirname "$0")/../view/view_lib.sh"
@@ -31,9 +32,15 @@ for r in $(seq "$repeats"); do
   wall=$(echo "$(date +%s.%N) - $start" | bc)
   first="none"
   if wait "$client_pid"; then
-    first=$(python3 -c 'import json,sys; s = json.load(open(sys.argv[1])); print("%.2f s after the start, step %s" % ((s["first_message_unix_ms"] - int(sys.argv[2])) / 1e3, s.get("first_vehicle_step", "none")))' "$WORK/summary.json" "$start_ms")
+    first=$(python3 -c '
+import json, sys
+s = json.load(open(sys.argv[1]))
+delay_s = (s["first_message_unix_ms"] - int(sys.argv[2])) / 1e3
+step = s.get("first_vehicle_step", "none")
+print(f"{delay_s:.2f} s after the start, step {step}")' "$WORK/summary.json" "$start_ms")
   fi
   kill -TERM "$view_pid"
   wait "$view_pid" || true
-  printf 'repeat %d: run %.2f s wall, first message %s, load %s\n' "$r" "$wall" "$first" "$(cut -d' ' -f1 /proc/loadavg)"
+  printf 'repeat %d: run %.2f s wall, first message %s, load %s\n' "$r" "$wall" "$first" \
+    "$(cut -d' ' -f1 /proc/loadavg)"
 done
