@@ -140,8 +140,10 @@ client.close();
 // ---- checks
 const summary = { received, channels: channels.size, times: times.length, statuses, topics: {} };
 for (const [t, l] of byTopic) summary.topics[t] = l.length;
-const vehicleSteps = (byTopic.get("tandem/vehicle_state") ?? []).map(({ value }) => Number(value.header.step));
-if (vehicleSteps.length > 0) summary.first_vehicle_step = Math.min(...vehicleSteps);
+// (reduce, not Math.min(...): a long run's states outnumber the arguments a call may take)
+const firstVehicleStep = (byTopic.get("tandem/vehicle_state") ?? []).reduce(
+  (m, { value }) => Math.min(m, Number(value.header.step)), Infinity);
+if (firstVehicleStep !== Infinity) summary.first_vehicle_step = firstVehicleStep;
 if (firstDataMs !== undefined) summary.first_message_unix_ms = firstDataMs;
 if (!serverInfo) fail("no serverInfo");
 const expectChannels = opt("--expect-channels");
