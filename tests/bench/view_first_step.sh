@@ -25,11 +25,10 @@ for r in $(seq "$repeats"); do
   client_pid=$!
   wait_for_line "$WORK/client.txt" "^client: subscribed" 60
   start_ms=$(date +%s%3N)
-  start=$(date +%s.%N)
   "$TANDEM" run --deploy "$SRC/deploy/single-process.json" --scenario "$SRC/scenarios/figure-eight.json" \
     --dds "$dds" --domain "$DOMAIN" --duration-s "$seconds" --runs-dir "$WORK/runs" --name run --no-progress \
     >"$WORK/out.txt" 2>&1 || { cat "$WORK/out.txt"; fail "run $r failed"; }
-  wall=$(echo "$(date +%s.%N) - $start" | bc)
+  wall_ms=$(($(date +%s%3N) - start_ms))
   first="none"
   if wait "$client_pid"; then
     first=$(python3 -c '
@@ -41,6 +40,6 @@ print(f"{delay_s:.2f} s after the start, step {step}")' "$WORK/summary.json" "$s
   fi
   kill -TERM "$view_pid"
   wait "$view_pid" || true
-  printf 'repeat %d: run %.2f s wall, first message %s, load %s\n' "$r" "$wall" "$first" \
+  printf 'repeat %d: run %d.%03d s wall, first message %s, load %s\n' "$r" $((wall_ms / 1000)) $((wall_ms % 1000)) "$first" \
     "$(cut -d' ' -f1 /proc/loadavg)"
 done
