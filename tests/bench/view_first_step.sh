@@ -40,6 +40,6 @@ print(f"{delay_s:.2f} s after the start, step {step}")' "$WORK/summary.json" "$s
   fi
   kill -TERM "$view_pid"
   wait "$view_pid" || true
-  printf 'repeat %d: run %d.%03d s wall, first message %s, load %s\n' "$r" $((wall_ms / 1000)) $((wall_ms % 1000)) "$first" \
-    "$(cut -d' ' -f1 /proc/loadavg)"
+  printf 'repeat %d: run %d.%03d s wall, first message %s, load %s\n' "$r" $((wall_ms / 1000)) $((wall_ms % 1000)) \
+    "$first" "$(cut -d' ' -f1 /proc/loadavg)"
 done
